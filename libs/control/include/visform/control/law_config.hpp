@@ -1,0 +1,42 @@
+#pragma once
+// Plain configuration of robots' limits, formation specs and control laws, as
+// read from a scenario. No behaviour here.
+
+#include <string>
+#include <vector>
+
+namespace visform::control {
+
+struct RobotLimits {
+  double d = 0.0;      // camera offset ahead of the axle [m] (0: Scorpion, >0: TXT)
+  double vmax = 1.6;   // [m/s]
+  double wmax = 3.0;   // [rad/s]
+  double Fmax = 10.0;  // force limit of the dynamic model [N] (m = 1)
+  double Tmax = 20.0;  // torque limit [N m] (J = 1)
+};
+
+// Desired edge specification for a follower (§2.3).
+struct FollowerSpec {
+  int mode_leaders = 1;       // 1: leader–follower s = (ell, alpha); 2: two-leader s = (ell_ik, ell_jk)
+  double ell_d = 1.0;         // lf: desired ell [m];   2lf: desired ell_ik
+  double second_d = 0.0;      // lf: desired alpha [rad]; 2lf: desired ell_jk [m]
+};
+
+enum class LawKind { Psfb, Rsfb, Ofb };
+enum class RobustSwitch { Tanh, Sign };
+
+struct LawConfig {
+  LawKind kind = LawKind::Ofb;
+  double k1 = 5.0, k2 = 5.0;        // K = diag(k1, k2)      (eq 5.38)
+  double beta1 = 5.0, beta2 = 5.0;  // beta = diag(b1, b2)   (eq 5.40–5.43)
+  RobustSwitch robust_switch = RobustSwitch::Tanh;
+  double eps0 = 0.05;               // tanh width of eq 5.43
+  double hgo_eps = 0.01;            // HGO epsilon (eq 3.18, 5.44)
+  std::vector<double> hgo_alpha = {2.0, 1.0};  // Hurwitz coefficients of the HGO
+  double hgo_saturation = 10.0;     // bound on estimated rates (against peaking)
+  double kz = 30.0;                 // backstepping gain on omega for d = 0 (not in the thesis)
+  double vmin = 0.05;               // d = 0: |v| kept above this (Remark 5.1.4) [m/s]
+  double ell_min = 0.3;             // below this the law stops (collision guard) [m]
+};
+
+}  // namespace visform::control

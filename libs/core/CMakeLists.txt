@@ -1,0 +1,3 @@
+visform_library(core
+  SOURCES src/angles.cpp src/se2.cpp src/rng.cpp
+  DEPS Eigen3::Eigen)

@@ -1,0 +1,1 @@
+visform_test(test_core SOURCES test_angles.cpp test_se2.cpp test_rng.cpp DEPS visform::core)
