@@ -1,0 +1,1 @@
+visform_library(formation SOURCES src/graph.cpp DEPS visform::core)
