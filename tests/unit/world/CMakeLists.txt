@@ -1,0 +1,4 @@
+if(TARGET test_world)
+  return()
+endif()
+visform_test(test_world SOURCES test_physics.cpp DEPS visform::world)
