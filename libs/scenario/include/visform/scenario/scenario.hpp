@@ -1,0 +1,103 @@
+#pragma once
+// A scenario: the robots, their formation graph and laws, time, sensing and
+// the world around them, as read from a YAML file (format: README.md, "Scenario
+// format"). Every program of visform takes one.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "visform/control/law_config.hpp"
+#include "visform/control/leader.hpp"
+#include "visform/core/se2.hpp"
+#include "visform/formation/graph.hpp"
+
+namespace visform::scenario {
+
+struct TimeConfig {
+  double dt = 0.01;          // control period [s]
+  double duration = 20.0;    // [s]
+  int substeps = 10;         // RK4 integration sub-steps per control period (visform-sim)
+  // Period of the relative measurements fed to the followers [s]; 0 means
+  // "continuous": a fresh measurement every integration sub-step (the thesis' setting).
+  double measurement_period = 0.01;
+  bool continuous() const { return measurement_period <= 0.0; }
+};
+
+struct MeasurementConfig {
+  bool noise = false;              // add N(bias, diag(covariance)) to (ell, alpha, theta) (§4.5)
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d covariance = Eigen::Vector3d::Zero();
+};
+
+struct BodyConfig {
+  double length = 0.30, width = 0.25, height = 0.15;  // [m], box around the axle centre
+};
+
+struct RobotConfig {
+  int id = 0;
+  core::Pose2 pose;
+  double speed = 0.0;  // initial linear speed [m/s]
+  control::RobotLimits limits;
+  BodyConfig body;
+  // Exactly one of the two: a formation leader follows a trajectory, a follower a spec.
+  std::optional<control::TrajectoryConfig> trajectory;
+  std::optional<formation::Spec> follow;
+  control::LawConfig law;  // follower law (unused by a formation leader)
+  int line = 0;            // line of this robot in the file, for messages
+
+  std::string name() const { return "robot" + std::to_string(id); }
+  bool isLeader() const { return trajectory.has_value(); }
+};
+
+struct CameraConfig {
+  int width = 640, height = 480;
+  double hfov_deg = 60.0;
+  double mount_height = 0.30;  // [m] above the floor
+  double period = 0.03;        // frame period of the world's cameras [s]
+  bool pan = true;             // pan joint driven by the vision service
+  double pan_rate = 3.0;       // pan joint rate limit [rad/s]
+  bool rgb = false;            // publish rgb8 (else mono8)
+  // Image effects (§4.3.2, Fig. 4.29), all off by default.
+  double noise_sigma = 0.0, blur_sigma = 0.0, gain = 1.0, offset = 0.0, fog = 0.0;
+};
+
+struct MarkerConfig {
+  double face_width = 0.10, face_height = 0.125;  // [m]
+  double radius = 0.12;                            // octagon apothem [m]
+  double mount_height = 0.16;                      // bottom of the faces above the floor [m]
+  std::string family = "visform";                  // visform | apriltag | aruco
+};
+
+struct WorldConfig {
+  std::string mode = "lockstep";     // lockstep | realtime
+  double command_timeout = 2.0;      // lockstep: wall seconds before a robot is declared dead
+  double physics_rate = 1000.0;      // [Hz]
+  Eigen::Vector2d odom_noise = Eigen::Vector2d::Zero();  // std dev of (v, w) odometry
+};
+
+struct Scenario {
+  std::string name;
+  std::string path;  // file it was read from ("" when parsed from text)
+  std::uint64_t seed = 1;
+  TimeConfig time;
+  MeasurementConfig measurement;
+  std::vector<RobotConfig> robots;
+  formation::Graph graph;
+  CameraConfig camera;
+  MarkerConfig markers;
+  WorldConfig world;
+
+  const RobotConfig& robot(int id) const;  // throws core::InputError for an unknown id
+  std::vector<int> followers() const;      // in topological order
+};
+
+// Reads and validates a scenario. Every problem is a core::InputError whose
+// message is `file:line: field: reason` (programs print it and exit with 2).
+Scenario loadScenario(const std::string& path);
+Scenario parseScenario(const std::string& yaml_text, const std::string& origin = "<text>");
+
+}  // namespace visform::scenario

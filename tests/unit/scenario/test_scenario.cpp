@@ -1,0 +1,105 @@
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "visform/core/error.hpp"
+#include "visform/scenario/scenario.hpp"
+
+using namespace visform;
+
+namespace {
+const char* kGood = R"(name: two
+seed: 7
+time: {dt: 0.01, duration: 5, measurement_period: 0.03}
+defaults:
+  vmax: 1.6
+  law: {type: ofb, k: [5, 5], hgo: {eps: 0.01}}
+robots:
+  - id: 1
+    pose: [0, 0, 0]
+    speed: 0.01
+    trajectory: {type: circle, v: 1.0, w: 0.3}
+  - id: 2
+    pose: [-2, -1, 0]
+    d: 0.1
+    follow: {leader: 1, ell: 2.0, alpha_deg: 45}
+    law: {type: rsfb, switch: sign}
+  - id: 3
+    pose: [-2, 1, 0]
+    follow: {leaders: [1, 2], ell: [2.0, 1.5]}
+)";
+
+std::string errorOf(const std::string& text) {
+  try {
+    scenario::parseScenario(text, "s.yaml");
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+}  // namespace
+
+TEST(Scenario, ParsesRobotsLawsAndGraph) {
+  auto sc = scenario::parseScenario(kGood, "s.yaml");
+  EXPECT_EQ(sc.name, "two");
+  EXPECT_EQ(sc.seed, 7u);
+  EXPECT_DOUBLE_EQ(sc.time.measurement_period, 0.03);
+  ASSERT_EQ(sc.robots.size(), 3u);
+  const auto& r2 = sc.robot(2);
+  EXPECT_DOUBLE_EQ(r2.limits.d, 0.1);
+  EXPECT_EQ(r2.law.kind, control::LawKind::Rsfb);
+  EXPECT_EQ(r2.law.robust_switch, control::RobustSwitch::Sign);
+  EXPECT_DOUBLE_EQ(r2.law.hgo_eps, 0.01);  // inherited from defaults.law
+  EXPECT_NEAR(r2.follow->second, M_PI / 4, 1e-12);
+  EXPECT_EQ(sc.robot(3).law.kind, control::LawKind::Ofb);
+  EXPECT_EQ(sc.graph.inDegree(3), 2);
+  EXPECT_EQ(sc.followers(), (std::vector<int>{2, 3}));
+  EXPECT_TRUE(sc.robot(1).isLeader());
+  EXPECT_EQ(sc.robot(1).trajectory->kind, control::TrajectoryKind::Circle);
+}
+
+TEST(Scenario, ContinuousMeasurement) {
+  auto sc = scenario::parseScenario(replace(kGood, "measurement_period: 0.03", "measurement_period: continuous"));
+  EXPECT_TRUE(sc.time.continuous());
+}
+
+TEST(Scenario, ErrorsNameFileLineFieldAndReason) {
+  EXPECT_EQ(errorOf(replace(kGood, "seed: 7", "seed: 7\nbogus: 1")), "s.yaml:3: bogus: unknown key");
+  EXPECT_EQ(errorOf(replace(kGood, "dt: 0.01", "dt: -0.01")),
+            "s.yaml:3: time.dt: must be > 0, got -0.010000");
+  EXPECT_EQ(errorOf(replace(kGood, "ell: 2.0, alpha_deg", "alpha_deg")),
+            "s.yaml:15: robots[1].follow.ell: missing (required)");
+  EXPECT_EQ(errorOf(replace(kGood, "k: [5, 5]", "k: [5, .nan]")),
+            "s.yaml:6: defaults.law.k[1]: must be a finite number, got .nan");
+  EXPECT_EQ(errorOf(replace(kGood, "type: rsfb", "type: pid")),
+            "s.yaml:16: robots[1].law.type: 'pid' is not one of psfb, rsfb, ofb");
+  EXPECT_EQ(errorOf(replace(kGood, "    pose: [-2, 1, 0]\n", "")),
+            "s.yaml:17: robots[2].pose: missing (required)");
+}
+
+TEST(Scenario, GraphProblemsAreReported) {
+  const std::string cyc = replace(replace(kGood, "trajectory: {type: circle, v: 1.0, w: 0.3}",
+                                          "follow: {leader: 3, ell: 1.0, alpha: 0}"),
+                                  "", "");
+  const std::string e = errorOf(cyc);
+  EXPECT_NE(e.find("formation"), std::string::npos) << e;
+  EXPECT_NE(e.find("cycle"), std::string::npos) << e;
+  const std::string three = errorOf(replace(kGood, "leaders: [1, 2]", "leaders: [1, 2, 2]"));
+  EXPECT_NE(three.find("exactly 2 leaders, got 3"), std::string::npos) << three;
+  const std::string unknown = errorOf(replace(kGood, "leader: 1,", "leader: 9,"));
+  EXPECT_NE(unknown.find("edge 9 -> 2: leader 9 is not a robot"), std::string::npos) << unknown;
+}
+
+TEST(Scenario, MissingFileAndBrokenYaml) {
+  EXPECT_THROW(scenario::loadScenario("/nonexistent/x.yaml"), core::InputError);
+  const std::string e = errorOf("robots: [\n");
+  EXPECT_EQ(e.rfind("s.yaml:", 0), 0u) << e;
+  EXPECT_EQ(errorOf(""), "s.yaml:1: <top>: the file is empty");
+}
