@@ -138,7 +138,7 @@ Physics::Physics(PhysicsConfig cfg) : impl_(std::make_unique<Impl>(cfg)) {
 
 Physics::~Physics() = default;
 
-int Physics::addRobot(const BodyConfig& body, const core::Pose2& pose) {
+int Physics::addRobot(const BodyConfig& body, const core::Pose2& pose, double v0) {
   if (!(body.length > 0 && body.width > 0 && body.height > 0 && body.mass > 0 && body.inertia > 0))
     throw core::InputError("physics: robot body needs positive size, mass and inertia");
   if (!pose.isFinite()) throw core::InputError("physics: robot pose is not finite");
@@ -170,6 +170,9 @@ int Physics::addRobot(const BodyConfig& body, const core::Pose2& pose) {
   r.body = std::make_unique<btRigidBody>(info);
   r.body->setAngularFactor(btVector3(0, 0, 1));  // planar: yaw only, never tips over
   r.body->setActivationState(DISABLE_DEACTIVATION);
+  v0 = clampAbs(std::isfinite(v0) ? v0 : 0.0, body.limits.vmax);
+  r.body->setLinearVelocity(btVector3(std::cos(pose.theta), std::sin(pose.theta), 0) * v0);
+  r.v_cmd = v0;
   const int index = static_cast<int>(robots.size());
   r.body->setUserIndex(index);
   impl_->dynamics.addRigidBody(r.body.get());

@@ -1,4 +1,4 @@
 if(TARGET test_world)
   return()
 endif()
-visform_test(test_world SOURCES test_physics.cpp DEPS visform::world)
+visform_test(test_world SOURCES test_physics.cpp test_world.cpp DEPS visform::world)

@@ -43,8 +43,9 @@ class Physics {
   Physics(const Physics&) = delete;
   Physics& operator=(const Physics&) = delete;
 
-  // Adds a robot at rest at `pose`; returns its index (0, 1, ... in call order).
-  int addRobot(const BodyConfig& body, const core::Pose2& pose);
+  // Adds a robot at `pose` moving forward at v0; returns its index (0, 1, ...
+  // in call order). Its command starts at (v0, 0).
+  int addRobot(const BodyConfig& body, const core::Pose2& pose, double v0 = 0.0);
   // The (v, w) the drive tracks from now on; clamped to the robot's vmax, wmax.
   void setCommand(int robot, double v_cmd, double w_cmd);
   // Advances one physics step of cfg.dt.

@@ -1,0 +1,30 @@
+#pragma once
+// What the world writes into the run folder: ground_truth.csv (one row per
+// control tick: t, then per robot x, y, theta, v, w, alive) and events.json.
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "visform/world/world.hpp"
+
+namespace visform::world {
+
+class GroundTruthCsv {
+ public:
+  // Columns: t, then for each id: x<id>, y<id>, theta<id>, v<id>, w<id>, alive<id>.
+  GroundTruthCsv(const std::string& path, const std::vector<int>& ids);
+  void write(double t, const std::vector<RobotTruth>& robots);
+  void flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
+  std::string path_;
+};
+
+// events.json: {"events": [{"t", "kind", "robots", "detail"}, ...]}.
+void writeEventsJson(const std::string& path, const std::vector<Event>& events);
+// One human-readable line, as world.log has it.
+std::string describe(const Event& e);
+
+}  // namespace visform::world

@@ -1,0 +1,54 @@
+#include "visform/world/run_record.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "visform/core/error.hpp"
+
+namespace visform::world {
+
+GroundTruthCsv::GroundTruthCsv(const std::string& path, const std::vector<int>& ids)
+    : out_(path), path_(path) {
+  if (!out_) throw core::Error("cannot write " + path);
+  out_ << "t";
+  for (int id : ids)
+    for (const char* c : {"x", "y", "theta", "v", "w", "alive"}) out_ << ',' << c << id;
+  out_ << '\n';
+}
+
+void GroundTruthCsv::write(double t, const std::vector<RobotTruth>& robots) {
+  // %.17g round-trips doubles: two runs are identical iff their files are.
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", t);
+  out_ << buf;
+  for (const auto& r : robots) {
+    for (double x : {r.pose.x, r.pose.y, r.pose.theta, r.v, r.w}) {
+      std::snprintf(buf, sizeof buf, ",%.17g", x);
+      out_ << buf;
+    }
+    out_ << ',' << (r.alive ? 1 : 0);
+  }
+  out_ << '\n';
+  if (!out_) throw core::Error("write failed: " + path_);
+}
+
+void writeEventsJson(const std::string& path, const std::vector<Event>& events) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& e : events)
+    list.push_back({{"t", e.t}, {"kind", e.kind}, {"robots", e.robots}, {"detail", e.detail}});
+  std::ofstream out(path);
+  if (!out) throw core::Error("cannot write " + path);
+  out << nlohmann::json{{"events", list}}.dump(2) << '\n';
+}
+
+std::string describe(const Event& e) {
+  std::ostringstream s;
+  s << "t=" << e.t << " " << e.kind;
+  for (int id : e.robots) s << " robot" << id;
+  if (!e.detail.empty()) s << ": " << e.detail;
+  return s.str();
+}
+
+}  // namespace visform::world
