@@ -2,10 +2,9 @@
 
 #include <cmath>
 #include <memory>
-#include <string>
-
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 extern "C" {
 #include <apriltag/apriltag.h>
@@ -39,7 +38,7 @@ cv::Mat sampleGrid(const cv::Mat& grid, cv::Size size) {
 // tag36h11 grid of 8×8 cells: black border plus 6×6 data, without the white ring.
 cv::Mat aprilTagGrid(int id) {
   std::unique_ptr<apriltag_family_t, void (*)(apriltag_family_t*)> fam(tag36h11_create(),
-                                                                        tag36h11_destroy);
+                                                                       tag36h11_destroy);
   if (id < 0 || id >= static_cast<int>(fam->ncodes)) {
     throw core::InputError("tag36h11 id " + std::to_string(id) + " out of range");
   }

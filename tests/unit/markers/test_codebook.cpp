@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <bit>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "visform/core/error.hpp"
 #include "visform/core/rng.hpp"
@@ -56,7 +56,7 @@ TEST(Codebook, NoNearUniformWords) {
     EXPECT_LE(ones, 14);
     EXPECT_EQ(w >> 20, 0U);
   }
-  EXPECT_FALSE(book().match(0U).has_value());            // blank white panel
+  EXPECT_FALSE(book().match(0U).has_value());              // blank white panel
   EXPECT_FALSE(book().match((1U << 20) - 1).has_value());  // all black
 }
 

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 

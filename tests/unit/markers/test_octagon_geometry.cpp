@@ -1,7 +1,7 @@
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
@@ -67,7 +67,7 @@ TEST(OctagonGeometry, CellCentresFollowBitOrder) {
   const OctagonGeometry g;
   const auto cells = cellCentres2d(g);
   ASSERT_EQ(cells.size(), 20U);
-  EXPECT_NEAR(cells[1].x() - cells[0].x(), g.cellWidth(), 1e-12);  // along a row: right
+  EXPECT_NEAR(cells[1].x() - cells[0].x(), g.cellWidth(), 1e-12);   // along a row: right
   EXPECT_NEAR(cells[0].y() - cells[4].y(), g.cellHeight(), 1e-12);  // next row: down
   EXPECT_NEAR(cells[0].x(), -0.5 * g.faceWidth + 1.5 * g.cellWidth(), 1e-12);
   EXPECT_NEAR(cells[19].y(), -0.5 * g.faceHeight + 1.5 * g.cellHeight(), 1e-12);

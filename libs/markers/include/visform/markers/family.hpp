@@ -7,11 +7,10 @@
 // edge is faceWidth wide, centred on the same marker centre (the white panel
 // around it is the tag's quiet zone).
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "visform/markers/octagon_geometry.hpp"
 
@@ -34,7 +33,7 @@ struct FaceId {
 // Visform and tag36h11 number all 8 sides (44 and 73 robots); DICT_4X4_50 only
 // has room for the 5 rear sides 2..6 (10 robots).
 struct FamilyInfo {
-  int capacity = 0;   // ids usable by the mapping
+  int capacity = 0;  // ids usable by the mapping
   int firstFace = 0;
   int faceCount = 0;
   int robotCapacity() const { return capacity / faceCount; }

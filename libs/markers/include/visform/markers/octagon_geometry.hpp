@@ -12,10 +12,9 @@
 // 4 = rear, 6 = right). A face is named by its side index everywhere in
 // visform (codebook, tag-id mapping, detections).
 
+#include <Eigen/Core>
 #include <array>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace visform::markers {
 
@@ -40,12 +39,13 @@ struct CodeLayout {
 // near face whole (0.196 m tall against a 0.26 m vertical view at 0.3 m) when
 // the camera is mounted at faceCentreHeight().
 struct OctagonGeometry {
-  double faceWidth = 0.14;     // m, outer edge of the black border, horizontal
-  double faceHeight = 0.196;   // m, outer edge of the black border, vertical (cells taller than wide)
-  double apothem = 0.22;       // m, octagon centre to each side's plane
-  double centreX = -0.05;      // m, octagon axis position along robot x (behind the axle)
-  double faceBottom = 0.18;    // m, height of the marker's bottom edge above the floor
-  double panelMargin = 0.02;   // m, white panel above and below the marker
+  double faceWidth = 0.14;  // m, outer edge of the black border, horizontal
+  double faceHeight =
+      0.196;                 // m, outer edge of the black border, vertical (cells taller than wide)
+  double apothem = 0.22;     // m, octagon centre to each side's plane
+  double centreX = -0.05;    // m, octagon axis position along robot x (behind the axle)
+  double faceBottom = 0.18;  // m, height of the marker's bottom edge above the floor
+  double panelMargin = 0.02;                 // m, white panel above and below the marker
   std::vector<int> faces = {2, 3, 4, 5, 6};  // sides that carry a marker: the 5 rear ones
   CodeLayout layout{};
 
