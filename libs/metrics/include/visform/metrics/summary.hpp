@@ -1,0 +1,43 @@
+#pragma once
+// summary.json: the headline numbers of a run, in the schema every tool of
+// visform shares (README, "Run folders").
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "visform/metrics/run_log.hpp"
+
+namespace visform::metrics {
+
+inline constexpr double kSettleEll = 0.05;    // [m]   settle band on ell errors
+inline constexpr double kSettleAlpha = 0.05;  // [rad] settle band on alpha errors
+inline constexpr double kSteadyWindow = 5.0;  // [s]   RMS over the last seconds
+
+struct FollowerSummary {
+  int id = 0;
+  std::string mode;  // "lf" | "2lf"
+  std::vector<int> leaders;
+  std::optional<double> settle_time_s;
+  Eigen::Vector2d rms_last5s = Eigen::Vector2d::Zero();
+  double max_abs_v = 0.0, max_abs_w = 0.0;
+  double peak_abs_e1 = 0.0, peak_abs_e2 = 0.0;  // transient peaks (|e| maximum over the run)
+};
+
+struct Summary {
+  std::string scenario;
+  double duration_s = 0.0, dt_s = 0.0;
+  std::vector<FollowerSummary> followers;
+  double min_pair_distance_m = 0.0;
+  int collisions = 0;  // episodes in which two robots' bodies overlap (bounding circles)
+  double max_abs_v = 0.0, max_abs_w = 0.0;  // over all robots
+};
+
+Summary summarize(const scenario::Scenario& sc, const TrajectoryLog& log, const ErrorLog& errors);
+nlohmann::json toJson(const Summary& s);
+// A table for the terminal: one line per follower.
+std::string formatTable(const Summary& s);
+
+}  // namespace visform::metrics

@@ -1,0 +1,128 @@
+#include "visform/metrics/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace visform::metrics {
+
+Summary summarize(const scenario::Scenario& sc, const TrajectoryLog& log, const ErrorLog& errors) {
+  Summary s;
+  s.scenario = sc.name;
+  s.dt_s = sc.time.dt;
+  s.duration_s = log.t.empty() ? 0.0 : log.t.back();
+  const double t_end = s.duration_s;
+
+  for (std::size_t f = 0; f < errors.followers.size(); ++f) {
+    const int id = errors.followers[f];
+    const auto& spec = *sc.robot(id).follow;
+    FollowerSummary fs;
+    fs.id = id;
+    fs.leaders = spec.leaders;
+    fs.mode = spec.leaders.size() == 2 ? "2lf" : "lf";
+    const double band2 = fs.mode == "2lf" ? kSettleEll : kSettleAlpha;
+    const std::size_t r = log.indexOf(id);
+    // Settled from the sample after the last one outside the band, if the run ends inside it.
+    std::optional<std::size_t> last_out;
+    double sq1 = 0, sq2 = 0;
+    int n_last = 0;
+    for (std::size_t n = 0; n < errors.e.size(); ++n) {
+      const auto& e = errors.e[n][f];
+      if (!(std::abs(e[0]) < kSettleEll && std::abs(e[1]) < band2)) last_out = n;
+      if (log.t[n] >= t_end - kSteadyWindow - 1e-9) {
+        sq1 += e[0] * e[0];
+        sq2 += e[1] * e[1];
+        ++n_last;
+      }
+      fs.peak_abs_e1 = std::max(fs.peak_abs_e1, std::abs(e[0]));
+      fs.peak_abs_e2 = std::max(fs.peak_abs_e2, std::abs(e[1]));
+      fs.max_abs_v = std::max(fs.max_abs_v, std::abs(log.rows[n][r].v));
+      fs.max_abs_w = std::max(fs.max_abs_w, std::abs(log.rows[n][r].w));
+    }
+    if (!errors.e.empty()) {
+      if (!last_out) fs.settle_time_s = log.t.front();
+      else if (*last_out + 1 < errors.e.size()) fs.settle_time_s = log.t[*last_out + 1];
+    }
+    if (n_last > 0) fs.rms_last5s = {std::sqrt(sq1 / n_last), std::sqrt(sq2 / n_last)};
+    s.followers.push_back(fs);
+  }
+
+  // Pairwise distances; a collision episode starts when two bounding circles overlap.
+  s.min_pair_distance_m = std::numeric_limits<double>::infinity();
+  const std::size_t nr = log.ids.size();
+  std::vector<double> radius(nr);
+  for (std::size_t i = 0; i < nr; ++i) {
+    const auto& b = sc.robot(log.ids[i]).body;
+    radius[i] = 0.5 * std::min(b.length, b.width);
+  }
+  std::vector<char> touching(nr * nr, 0);
+  for (const auto& row : log.rows) {
+    for (std::size_t i = 0; i < nr; ++i) {
+      s.max_abs_v = std::max(s.max_abs_v, std::abs(row[i].v));
+      s.max_abs_w = std::max(s.max_abs_w, std::abs(row[i].w));
+      for (std::size_t j = i + 1; j < nr; ++j) {
+        const double dist = std::hypot(row[i].x - row[j].x, row[i].y - row[j].y);
+        s.min_pair_distance_m = std::min(s.min_pair_distance_m, dist);
+        const bool now = dist < radius[i] + radius[j];
+        if (now && !touching[i * nr + j]) ++s.collisions;
+        touching[i * nr + j] = now;
+      }
+    }
+  }
+  if (!std::isfinite(s.min_pair_distance_m)) s.min_pair_distance_m = 0.0;
+  return s;
+}
+
+nlohmann::json toJson(const Summary& s) {
+  nlohmann::json j;
+  j["scenario"] = s.scenario;
+  j["duration_s"] = s.duration_s;
+  j["dt_s"] = s.dt_s;
+  j["followers"] = nlohmann::json::array();
+  for (const auto& f : s.followers) {
+    nlohmann::json o;
+    o["id"] = f.id;
+    o["mode"] = f.mode;
+    o["leaders"] = f.leaders;
+    o["settle_time_s"] = f.settle_time_s ? nlohmann::json(*f.settle_time_s) : nlohmann::json(nullptr);
+    o["rms_last5s"] = {f.rms_last5s[0], f.rms_last5s[1]};
+    o["max_abs_v"] = f.max_abs_v;
+    o["max_abs_w"] = f.max_abs_w;
+    o["peak_abs_e"] = {f.peak_abs_e1, f.peak_abs_e2};
+    j["followers"].push_back(o);
+  }
+  j["min_pair_distance_m"] = s.min_pair_distance_m;
+  j["collisions"] = s.collisions;
+  j["max_abs_v"] = s.max_abs_v;
+  j["max_abs_w"] = s.max_abs_w;
+  return j;
+}
+
+std::string formatTable(const Summary& s) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-8s %-4s %-8s %9s %10s %10s %7s %7s\n", "follower", "mode",
+                "leaders", "settle_s", "rms_e1", "rms_e2", "max|v|", "max|w|");
+  out += buf;
+  for (const auto& f : s.followers) {
+    std::string leaders;
+    for (int l : f.leaders) {
+      if (!leaders.empty()) leaders += ',';
+      leaders += std::to_string(l);
+    }
+    char settle[32];
+    if (f.settle_time_s) std::snprintf(settle, sizeof settle, "%.2f", *f.settle_time_s);
+    else std::snprintf(settle, sizeof settle, "never");
+    std::snprintf(buf, sizeof buf, "%-8d %-4s %-8s %9s %10.4f %10.4f %7.3f %7.3f\n", f.id,
+                  f.mode.c_str(), leaders.c_str(), settle, f.rms_last5s[0], f.rms_last5s[1],
+                  f.max_abs_v, f.max_abs_w);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "min pair distance %.3f m, collisions %d\n", s.min_pair_distance_m,
+                s.collisions);
+  out += buf;
+  return out;
+}
+
+}  // namespace visform::metrics
