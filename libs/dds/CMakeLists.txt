@@ -1,0 +1,8 @@
+# Thin Fast DDS layer (DESIGN §4): participants scoped per robot, QoS presets,
+# typed pub/sub, shutdown signal. The message types come from idl/.
+add_subdirectory(${PROJECT_SOURCE_DIR}/idl ${CMAKE_BINARY_DIR}/idl)
+
+visform_library(dds
+  SOURCES src/domain.cpp src/participant.cpp src/participant_core.cpp src/qos.cpp
+          src/shutdown_signal.cpp src/time.cpp src/topics.cpp
+  DEPS visform::core visform::msgs fastrtps fastcdr)

@@ -1,0 +1,54 @@
+// Domain id and transport settings shared by every visform participant.
+//
+// Default (no environment): shared memory + UDPv4 restricted to 127.0.0.1,
+// builtin transports off, so no DDS packet leaves the machine (DESIGN §6).
+// deploy/profiles/localhost.xml is the same configuration as an XML profile.
+// Environment:
+//   VISFORM_DOMAIN       domain id (default 42; tests pick their own)
+//   VISFORM_DDS_PROFILE  path of a Fast DDS XML file whose participant profile
+//                        "visform_participant" replaces the in-code transport
+//                        (e.g. deploy/profiles/udp_only.xml for multi-host)
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace visform::dds {
+
+inline constexpr int kDefaultDomain = 42;
+inline constexpr const char* kProfileName = "visform_participant";
+
+// VISFORM_DOMAIN or kDefaultDomain; throws core::InputError when set but not
+// an integer in [0, 232].
+int domainFromEnv();
+
+struct TransportOptions {
+  bool sharedMemory = true;
+  bool udp = true;
+  std::vector<std::string> udpWhitelist{"127.0.0.1"};
+  // 8 MB holds several 921 KB rgb8 frames in flight (PLATFORM-NOTES).
+  std::uint32_t shmSegmentSize = 8u * 1024u * 1024u;
+  std::uint32_t udpMaxMessageSize = 65500;  // fragments carry large samples
+  std::uint32_t udpSocketBuffer = 4u * 1024u * 1024u;
+};
+
+struct ParticipantOptions {
+  std::string name;                 // e.g. "robot1/vision", "world", "audit"
+  std::vector<std::string> partitions;  // default partitions of endpoints
+  int domain = kDefaultDomain;
+  // Participant lease: a kill -9'd peer is dropped after this (PLATFORM-NOTES).
+  std::chrono::milliseconds lease{3000};
+  std::chrono::milliseconds announcementPeriod{1000};
+  TransportOptions transport;
+  std::string profileFile;          // XML file; empty = in-code transport
+};
+
+// Options for a robot service: name "robot<k>/<service>", partition
+// "robot<k>", domain and profile from the environment.
+ParticipantOptions robotOptions(int robot, const std::string& service);
+// Options for a non-robot participant (world, audit, recorder, tools).
+ParticipantOptions namedOptions(const std::string& name, std::vector<std::string> partitions);
+
+}  // namespace visform::dds

@@ -1,0 +1,34 @@
+// Endpoint QoS presets of DESIGN §2. A small value type so callers never need
+// the Fast DDS QoS classes; the writer and reader of a topic use the same preset.
+#pragma once
+
+#include <chrono>
+
+namespace visform::dds {
+
+struct Qos {
+  enum class Reliability { BestEffort, Reliable };
+  enum class Durability { Volatile, TransientLocal };
+
+  Reliability reliability = Reliability::Reliable;
+  Durability durability = Durability::Volatile;
+  int depth = 10;  // KEEP_LAST depth
+  // Automatic liveliness lease; zero means infinite. A reader notices a writer
+  // whose process died after this long (DESIGN §2, status topic).
+  std::chrono::milliseconds livelinessLease{0};
+};
+
+namespace qos {
+
+Qos clock();               // reliable, keep-last 1
+Qos image(bool lockstep);  // best-effort keep-last 1 (realtime) / reliable keep-last 2 (lockstep)
+Qos cameraInfo();          // reliable, transient-local, keep-last 1
+Qos pan();                 // reliable, keep-last 5
+Qos odom();                // reliable, keep-last 10
+Qos observations();        // reliable, keep-last 10
+Qos cmdVel();              // reliable, keep-last 1
+Qos status();              // reliable, keep-last 1, liveliness lease 1 s
+Qos groundTruth();         // reliable, keep-last 100
+
+}  // namespace qos
+}  // namespace visform::dds

@@ -1,0 +1,154 @@
+#include "visform/dds/detail/participant_core.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include "visform/dds/reader.hpp"
+
+namespace visform::dds::detail {
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) {
+  // Builtin transports would add UDPv4 on every interface (multicast leaving
+  // the machine): never (PLATFORM-NOTES, DESIGN §6).
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  if (t.sharedMemory) {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(t.shmSegmentSize);
+    shm->max_message_size(t.shmSegmentSize);
+    qos.transport().user_transports.push_back(shm);
+  }
+  if (t.udp) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList = t.udpWhitelist;
+    udp->maxMessageSize = t.udpMaxMessageSize;
+    udp->sendBufferSize = t.udpSocketBuffer;
+    udp->receiveBufferSize = t.udpSocketBuffer;
+    qos.transport().user_transports.push_back(udp);
+  }
+  if (qos.transport().user_transports.empty()) throw DdsError("no transport enabled");
+}
+
+fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (!o.profileFile.empty()) {
+    if (factory->load_XML_profiles_file(o.profileFile) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("cannot load XML profile file '" + o.profileFile + "'");
+    if (factory->get_participant_qos_from_profile(kProfileName, qos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("'" + o.profileFile + "' has no participant profile '" + kProfileName + "'");
+  } else {
+    applyTransport(qos, o.transport);
+  }
+  qos.name(o.name);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = toDuration(o.lease);
+  discovery.leaseDuration_announcementperiod = toDuration(o.announcementPeriod);
+  return qos;
+}
+
+fdds::PartitionQosPolicy partitionPolicy(const std::vector<std::string>& partitions) {
+  fdds::PartitionQosPolicy p;
+  for (const auto& name : partitions) p.push_back(name.c_str());
+  return p;
+}
+
+}  // namespace
+
+ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::DomainParticipantListener* listener)
+    : name_(options.name), domain_(options.domain), partitions_(options.partitions) {
+  const auto mask = listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none();
+  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<fdds::DomainId_t>(domain_), participantQos(options), listener, mask);
+  if (participant_ == nullptr)
+    throw DdsError("cannot create participant '" + name_ + "' on domain " + std::to_string(domain_));
+}
+
+ParticipantCore::~ParticipantCore() {
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* ParticipantCore::topic(const std::string& name, fdds::TopicDataType* newType) {
+  std::lock_guard lock(mutex_);
+  fdds::TypeSupport type(newType);  // owns newType from here on
+  const std::string typeName = type.get_type_name();
+  if (participant_->find_type(typeName).empty()) {
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw DdsError(name_ + ": cannot register type " + typeName);
+  }
+  if (auto* existing = participant_->lookup_topicdescription(name)) {
+    auto* t = dynamic_cast<fdds::Topic*>(existing);
+    if (t == nullptr || t->get_type_name() != typeName)
+      throw DdsError(name_ + ": topic " + name + " already exists with type " + existing->get_type_name());
+    return t;
+  }
+  auto* t = participant_->create_topic(name, typeName, fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError(name_ + ": cannot create topic " + name);
+  return t;
+}
+
+fdds::Publisher* ParticipantCore::publisher(const std::vector<std::string>& partitions) {
+  std::lock_guard lock(mutex_);
+  if (auto it = publishers_.find(partitions); it != publishers_.end()) return it->second;
+  fdds::PublisherQos qos = participant_->get_default_publisher_qos();
+  qos.partition() = partitionPolicy(partitions);
+  auto* p = participant_->create_publisher(qos);
+  if (p == nullptr) throw DdsError(name_ + ": cannot create publisher");
+  publishers_.emplace(partitions, p);
+  return p;
+}
+
+fdds::Subscriber* ParticipantCore::subscriber(const std::vector<std::string>& partitions) {
+  std::lock_guard lock(mutex_);
+  if (auto it = subscribers_.find(partitions); it != subscribers_.end()) return it->second;
+  fdds::SubscriberQos qos = participant_->get_default_subscriber_qos();
+  qos.partition() = partitionPolicy(partitions);
+  auto* s = participant_->create_subscriber(qos);
+  if (s == nullptr) throw DdsError(name_ + ": cannot create subscriber");
+  subscribers_.emplace(partitions, s);
+  return s;
+}
+
+namespace {
+
+template <class EntityQos>
+void applyEndpoint(EntityQos& q, const Qos& qos) {
+  q.reliability().kind = qos.reliability == Qos::Reliability::Reliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                                        : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = qos.durability == Qos::Durability::TransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                          : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = qos.depth;
+  if (qos.livelinessLease.count() > 0) {
+    q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = toDuration(qos.livelinessLease);
+    q.liveliness().announcement_period = toDuration(qos.livelinessLease / 2);
+  }
+}
+
+}  // namespace
+
+fdds::DataWriterQos ParticipantCore::writerQos(const Qos& qos) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  applyEndpoint(q, qos);
+  // Synchronous publication carries 921 KB frames fine (PLATFORM-NOTES).
+  q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  return q;
+}
+
+fdds::DataReaderQos ParticipantCore::readerQos(const Qos& qos) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  applyEndpoint(q, qos);
+  return q;
+}
+
+}  // namespace visform::dds::detail
