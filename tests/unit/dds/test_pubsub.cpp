@@ -1,0 +1,181 @@
+// Two participants in one process exchange samples over the project transport
+// (SHM + UDPv4 on 127.0.0.1). Each test uses its own domain so ctest -j2 can
+// run them side by side.
+#include <gtest/gtest.h>
+
+#include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+#include <visform/msg/ObservationsPubSubTypes.h>
+#include <visform/msg/ServiceStatusPubSubTypes.h>
+
+#include <chrono>
+
+#include "visform/dds/participant.hpp"
+#include "visform/dds/time.hpp"
+#include "visform/dds/topics.hpp"
+
+namespace visform::dds {
+namespace {
+
+using std::chrono::milliseconds;
+using TwistType = geometry_msgs::msg::dds_::TwistStamped_PubSubType;
+constexpr auto kMatch = milliseconds(5000);
+
+ParticipantOptions options(const std::string& name, int robot, int domain) {
+  ParticipantOptions o = robotOptions(robot, name);
+  o.domain = domain;
+  o.profileFile.clear();
+  return o;
+}
+
+geometry_msgs::msg::dds_::TwistStamped_ twist(double v, double w, std::int64_t ns) {
+  geometry_msgs::msg::dds_::TwistStamped_ m;
+  m.header().stamp(toTime(ns));
+  m.twist().linear().x(v);
+  m.twist().angular().z(w);
+  return m;
+}
+
+TEST(PubSub, ReliableCommandsArriveInOrder) {
+  Participant a(options("controller", 1, 151));
+  Participant b(options("world_side", 1, 151));
+  EXPECT_EQ(a.name(), "robot1/controller");
+  auto w = a.makeWriter<TwistType>(topics::cmdVel(1), qos::observations());
+  auto r = b.makeReader<TwistType>(topics::cmdVel(1), qos::observations());
+  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  ASSERT_TRUE(r.waitForWriters(1, kMatch));
+  EXPECT_FALSE(r.take().has_value());
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(w.write(twist(0.1 * i, -0.2 * i, 10'000'000LL * i)));
+  for (int i = 0; i < 5; ++i) {
+    auto m = r.waitForSample(milliseconds(2000));
+    ASSERT_TRUE(m.has_value()) << i;
+    EXPECT_DOUBLE_EQ(m->twist().linear().x(), 0.1 * i);
+    EXPECT_DOUBLE_EQ(m->twist().angular().z(), -0.2 * i);
+    EXPECT_EQ(toNanoseconds(m->header().stamp()), 10'000'000LL * i);
+  }
+}
+
+TEST(PubSub, WaitForSampleTimesOut) {
+  Participant a(options("vision", 1, 152));
+  auto r = a.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(r.waitForSample(milliseconds(100)).has_value());
+  const auto dt = std::chrono::steady_clock::now() - t0;
+  EXPECT_GE(dt, milliseconds(95));
+  EXPECT_LT(dt, milliseconds(1500));
+}
+
+TEST(PubSub, PartitionsIsolateRobots) {
+  // robot2's reader on robot1's topic name never matches robot1's writer.
+  Participant a(options("vision", 1, 153));
+  Participant b(options("controller", 2, 153));
+  auto w = a.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  auto r = b.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  // A world-like reader that joins robot1's partition explicitly does match.
+  Participant c([] {
+    ParticipantOptions o = namedOptions("world", {"world"});
+    o.domain = 153;
+    return o;
+  }());
+  auto rw = c.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel(), {topics::robotPartition(1)});
+  ASSERT_TRUE(rw.waitForWriters(1, kMatch));
+  ASSERT_TRUE(w.write(twist(1.0, 0.0, 1)));
+  EXPECT_TRUE(rw.waitForSample(milliseconds(2000)).has_value());
+  EXPECT_FALSE(r.waitForSample(milliseconds(300)).has_value());
+  EXPECT_EQ(r.matchedWriters(), 0);
+}
+
+TEST(PubSub, FullRgbFrameArrives) {
+  using ImageType = sensor_msgs::msg::dds_::Image_PubSubType;
+  Participant world([] {
+    ParticipantOptions o = namedOptions("world", {"world"});
+    o.domain = 154;
+    return o;
+  }());
+  Participant vision(options("vision", 4, 154));
+  auto w = world.makeWriter<ImageType>(topics::image(4), qos::image(true), {topics::robotPartition(4)});
+  auto r = vision.makeReader<ImageType>(topics::image(4), qos::image(true));
+  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  sensor_msgs::msg::dds_::Image_ img;
+  img.width(640);
+  img.height(480);
+  img.encoding("rgb8");
+  img.step(640 * 3);
+  img.data().resize(640u * 480u * 3u);
+  for (int frame = 0; frame < 3; ++frame) {
+    for (std::size_t i = 0; i < img.data().size(); ++i)
+      img.data()[i] = static_cast<std::uint8_t>((i * 7 + static_cast<std::size_t>(frame)) & 0xff);
+    img.header().frame_id("robot4/camera");
+    ASSERT_TRUE(w.write(img));
+    auto got = r.waitForSample(milliseconds(3000));
+    ASSERT_TRUE(got.has_value()) << "frame " << frame;
+    EXPECT_EQ(got->data().size(), 921'600u);
+    EXPECT_EQ(got->data(), img.data());
+    EXPECT_EQ(got->encoding(), "rgb8");
+  }
+}
+
+TEST(PubSub, CameraInfoReachesLateJoiner) {
+  using InfoType = sensor_msgs::msg::dds_::CameraInfo_PubSubType;
+  Participant world([] {
+    ParticipantOptions o = namedOptions("world", {"world"});
+    o.domain = 155;
+    return o;
+  }());
+  auto w = world.makeWriter<InfoType>(topics::cameraInfo(2), qos::cameraInfo(), {topics::robotPartition(2)});
+  sensor_msgs::msg::dds_::CameraInfo_ info;
+  info.width(640);
+  info.height(480);
+  info.k()[0] = 525.0;
+  info.distortion_model("plumb_bob");
+  ASSERT_TRUE(w.write(info));
+  Participant vision(options("vision", 2, 155));  // joins after the write
+  auto r = vision.makeReader<InfoType>(topics::cameraInfo(2), qos::cameraInfo());
+  auto got = r.waitForSample(milliseconds(5000));
+  ASSERT_TRUE(got.has_value());
+  EXPECT_DOUBLE_EQ(got->k()[0], 525.0);
+  EXPECT_EQ(got->width(), 640u);
+}
+
+TEST(PubSub, ObservationsSequence) {
+  using ObsType = visform::msg::ObservationsPubSubType;
+  Participant vision(options("vision", 3, 156));
+  Participant controller(options("controller", 3, 156));
+  auto w = vision.makeWriter<ObsType>(topics::observations(3), qos::observations());
+  auto r = controller.makeReader<ObsType>(topics::observations(3), qos::observations());
+  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  visform::msg::Observations obs;
+  obs.observer(3);
+  obs.frame_seq(17);
+  visform::msg::RobotObservation seen;
+  seen.robot_id(1);
+  seen.ell(1.25);
+  seen.alpha(-0.3);
+  seen.covariance()[8] = 0.01;
+  seen.faces({2, 3});
+  obs.robots().push_back(seen);
+  ASSERT_TRUE(w.write(obs));
+  visform::msg::Observations empty;
+  empty.frame_seq(18);
+  ASSERT_TRUE(w.write(empty));
+  auto a = r.waitForSample(milliseconds(2000));
+  auto b = r.waitForSample(milliseconds(2000));
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->robots().size(), 1u);
+  EXPECT_EQ(a->frame_seq(), 17u);
+  EXPECT_DOUBLE_EQ(a->robots()[0].ell(), 1.25);
+  EXPECT_EQ(a->robots()[0].faces().size(), 2u);
+  EXPECT_DOUBLE_EQ(a->robots()[0].covariance()[8], 0.01);
+  EXPECT_EQ(b->frame_seq(), 18u);
+  EXPECT_TRUE(b->robots().empty());
+}
+
+TEST(PubSub, TopicTypeNamesAreRos2) {
+  EXPECT_EQ(std::string(TwistType().getName()), "geometry_msgs::msg::dds_::TwistStamped_");
+  EXPECT_EQ(std::string(sensor_msgs::msg::dds_::Image_PubSubType().getName()), "sensor_msgs::msg::dds_::Image_");
+  EXPECT_EQ(std::string(visform::msg::ServiceStatusPubSubType().getName()), "visform::msg::ServiceStatus");
+}
+
+}  // namespace
+}  // namespace visform::dds
