@@ -1,4 +1,11 @@
 visform_library(estimation
   SOURCES
     src/high_gain_observer.cpp
+    src/model_functions.cpp
+    src/unscented_transform.cpp
+    src/ekf.cpp
+    src/ukf.cpp
+    src/ukf_parameter_estimator.cpp
+    src/dual_ukf.cpp
+    src/hosm_differentiator.cpp
   DEPS visform::core Eigen3::Eigen)
