@@ -5,6 +5,10 @@ namespace visform::dds {
 Participant::Participant(const ParticipantOptions& options)
     : core_(std::make_shared<detail::ParticipantCore>(options)) {}
 
+Participant::Participant(const ParticipantOptions& options,
+                         eprosima::fastdds::dds::DomainParticipantListener* listener)
+    : core_(std::make_shared<detail::ParticipantCore>(options, listener)) {}
+
 Participant Participant::forRobot(int robot, const std::string& service) {
   return Participant(robotOptions(robot, service));
 }

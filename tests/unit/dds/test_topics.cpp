@@ -51,3 +51,40 @@ TEST(QosPresets, MatchDesignTable) {
 
 }  // namespace
 }  // namespace visform::dds
+
+#include "visform/dds/isolation.hpp"
+
+namespace visform::dds {
+namespace {
+
+TEST(Isolation, OwnTopicsAndClockAreAllowed) {
+  const std::vector<std::string> own{"robot2"};
+  EXPECT_EQ(isolationViolation("robot2/vision", "rt/robot2/camera/image_raw", own), std::nullopt);
+  EXPECT_EQ(isolationViolation("robot2/controller", "rt/robot2/cmd_vel", own), std::nullopt);
+  EXPECT_EQ(isolationViolation("robot2/controller", "rt/clock", own), std::nullopt);
+}
+
+TEST(Isolation, OtherRobotsTopicIsCaught) {
+  const auto r = isolationViolation("robot2/vision", "rt/robot1/observations", {"robot2"});
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NE(r->find("robot1"), std::string::npos) << *r;
+  // robot1 vs robot12: a prefix is not the same robot.
+  EXPECT_TRUE(isolationViolation("robot1/vision", "rt/robot12/odom", {"robot1"}).has_value());
+}
+
+TEST(Isolation, GroundTruthAndForeignTopicsAndPartitions) {
+  EXPECT_TRUE(isolationViolation("robot3/controller", "rt/world/ground_truth", {"robot3"}).has_value());
+  EXPECT_TRUE(isolationViolation("robot3/controller", "rt/chatter", {"robot3"}).has_value());
+  EXPECT_TRUE(isolationViolation("robot3/controller", "rt/robot3/odom", {"robot*"}).has_value());
+  EXPECT_TRUE(isolationViolation("robot3/controller", "rt/robot3/odom", {}).has_value());
+  EXPECT_TRUE(isolationViolation("robot3/controller", "rt/robot3/odom", {"robot3", "robot4"}).has_value());
+}
+
+TEST(Isolation, NonRobotParticipantsAreFree) {
+  EXPECT_EQ(isolationViolation("world", "rt/world/ground_truth", {"world"}), std::nullopt);
+  EXPECT_EQ(isolationViolation("world", "rt/robot1/cmd_vel", {"robot1"}), std::nullopt);
+  EXPECT_EQ(isolationViolation("audit", "rt/robot7/status", {}), std::nullopt);
+}
+
+}  // namespace
+}  // namespace visform::dds

@@ -30,6 +30,9 @@ namespace visform::dds {
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& options);
+  // With a listener for discovery and status callbacks (the audit); the
+  // listener must outlive the participant's DDS entities.
+  Participant(const ParticipantOptions& options, eprosima::fastdds::dds::DomainParticipantListener* listener);
   // "robot<k>/<service>" in partition "robot<k>", domain from VISFORM_DOMAIN.
   static Participant forRobot(int robot, const std::string& service);
   // Any other participant (world, audit, tools) with default partitions.

@@ -1,0 +1,32 @@
+# Integration tests: real processes talking DDS on this machine.
+# One add_test per test file; each test gets its own DDS domain
+# (VISFORM_DOMAIN) so `ctest -j2` can run them side by side. To add one:
+#   visform_integration_test(<name> <script-or-binary> DOMAIN <unique id> [ARGS ...])
+# Domains 60-99 are for tests here (unit tests use 150-199).
+find_package(CLI11 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_executable(visform-dds-probe dds_probe.cpp)
+target_link_libraries(visform-dds-probe PRIVATE visform::dds CLI11::CLI11 visform_warnings)
+set_target_properties(visform-dds-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+function(visform_integration_test name script)
+  cmake_parse_arguments(ARG "" "DOMAIN;TIMEOUT" "ARGS;DEPENDS_ON" ${ARGN})
+  if(NOT ARG_DOMAIN)
+    message(FATAL_ERROR "visform_integration_test(${name}): DOMAIN is required")
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  if(script MATCHES "\\.py$")
+    set(cmd ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+  else()
+    set(cmd ${script})
+  endif()
+  add_test(NAME ${name} COMMAND ${cmd} ${ARG_ARGS})
+  set_tests_properties(${name} PROPERTIES
+    LABELS integration TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "VISFORM_DOMAIN=${ARG_DOMAIN};VISFORM_SOURCE_DIR=${PROJECT_SOURCE_DIR};VISFORM_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+visform_integration_test(dds_audit dds_audit_test.py DOMAIN 61 TIMEOUT 60)

@@ -1,0 +1,58 @@
+// Records every participant and endpoint that DDS discovery reports on the
+// domain and judges each endpoint with dds::isolationViolation.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace visform::audit {
+
+struct Endpoint {
+  std::string participantGuid;  // GUID prefix of the owning participant
+  std::string topic;
+  std::string type;
+  std::string kind;  // "writer" | "reader"
+  std::vector<std::string> partitions;
+};
+
+struct Violation {
+  std::string participant;
+  std::string topic;
+  std::string kind;
+  std::string reason;
+};
+
+class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
+
+  // Violations so far; an endpoint counts once even if it later went away.
+  std::vector<Violation> violations() const;
+  // {"clean", "violations": [...], "participants": [...]} (tools/audit/README).
+  nlohmann::json report() const;
+  // Number of discovery events so far (to write the report only on change).
+  std::size_t events() const;
+
+ private:
+  struct ParticipantRecord {
+    std::string name;
+    bool alive = true;
+  };
+  void addEndpoint(Endpoint e, std::string guid);
+
+  mutable std::mutex mutex_;
+  std::map<std::string, ParticipantRecord> participants_;  // by GUID prefix
+  std::map<std::string, Endpoint> endpoints_;              // by endpoint GUID
+  std::size_t events_ = 0;
+};
+
+}  // namespace visform::audit
