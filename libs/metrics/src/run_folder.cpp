@@ -32,7 +32,11 @@ bool plotRunFolder(const std::string& dir) {
     std::cerr << "visform: no plots: " << script << " not found (set VISFORM_PLOT_SCRIPT)\n";
     return false;
   }
-  const std::string cmd = "python3 '" + script + "' '" + dir + "' > '" + dir + "/plot.log' 2>&1";
+  // Debian's interpreter has python3-matplotlib (scripts/setup); a python3 first
+  // on PATH (pyenv, venv) may not.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + script + "' '" + dir + "' > '" + dir + "/plot.log' 2>&1";
   if (std::system(cmd.c_str()) != 0) {
     std::cerr << "visform: plotting failed, see " << dir << "/plot.log\n";
     return false;
