@@ -1,0 +1,15 @@
+# The default scenario of scripts/demo: three robots, the leader drives a
+# circle, two followers hold 2 m at +-45 deg behind it with the output-feedback
+# law (OFB, eq 5.52) fed only by relative measurements every 30 ms (the camera rate).
+name: demo
+seed: 1
+time: {dt: 0.01, duration: 20, substeps: 10, measurement_period: 0.03}
+defaults:
+  d: 0.1
+  vmax: 1.6
+  wmax: 11.5
+  law: {type: ofb, hgo: {eps: 0.01}}
+robots:
+  - {id: 1, pose: [0, 0, 0], speed: 0.01, trajectory: {type: circle, v: 1.0, w: 0.3}}
+  - {id: 2, pose: [-2, -1, 0], speed: 0.01, follow: {leader: 1, ell: 2.0, alpha_deg: 45}}
+  - {id: 3, pose: [-2, 1, 0], speed: 0.01, follow: {leader: 1, ell: 2.0, alpha_deg: -45}}

@@ -1,0 +1,4 @@
+time: {dt: 0.01, duration: 5}
+robots:
+  - {id: 1, pose: [0, 0, 0], trajectory: {type: line, v: 1.0}}
+  - {id: 2, pose: [-2, -1, 0], follow: {leader: 1, alpha: 0.7}}

@@ -1,0 +1,2 @@
+time: {dt: 0.01, duration: 5
+robots: [
