@@ -7,6 +7,10 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include <fstream>
+#include <iterator>
+#include <regex>
+
 #include "visform/dds/reader.hpp"
 
 namespace visform::dds::detail {
@@ -37,14 +41,42 @@ void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) 
   if (qos.transport().user_transports.empty()) throw DdsError("no transport enabled");
 }
 
+// The participant profile of an XML file marked is_default_profile="true",
+// else its only participant profile. (Fast DDS 2.9 does not make a file
+// loaded with load_XML_profiles_file the factory default, and profile names
+// are global per process, so each file names its profile differently.)
+std::string defaultParticipantProfile(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw DdsError("cannot read XML profile file '" + file + "'");
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const std::regex tag(R"re(<participant\s[^>]*>)re");
+  static const std::regex nameAttr(R"re(profile_name\s*=\s*"([^"]+)")re");
+  std::vector<std::string> all, defaults;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), tag); it != std::sregex_iterator(); ++it) {
+    const std::string t = it->str();
+    std::smatch m;
+    if (!std::regex_search(t, m, nameAttr)) continue;
+    all.push_back(m[1]);
+    if (std::regex_search(t, std::regex(R"re(is_default_profile\s*=\s*"true")re"))) defaults.push_back(m[1]);
+  }
+  if (defaults.size() == 1) return defaults.front();
+  if (defaults.empty() && all.size() == 1) return all.front();
+  throw DdsError("'" + file + "': needs exactly one participant profile with is_default_profile=\"true\"");
+}
+
 fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   if (!o.profileFile.empty()) {
+    const std::string profile = defaultParticipantProfile(o.profileFile);
     if (factory->load_XML_profiles_file(o.profileFile) != ReturnCode_t::RETCODE_OK)
       throw DdsError("cannot load XML profile file '" + o.profileFile + "'");
-    if (factory->get_participant_qos_from_profile(kProfileName, qos) != ReturnCode_t::RETCODE_OK)
-      throw DdsError("'" + o.profileFile + "' has no participant profile '" + kProfileName + "'");
+    if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("'" + o.profileFile + "': cannot use participant profile '" + profile + "'");
+    if (qos.transport().use_builtin_transports)
+      throw DdsError("'" + o.profileFile + "': profile '" + profile +
+                     "' keeps the builtin transports (multicast on every interface); "
+                     "set useBuiltinTransports false");
   } else {
     applyTransport(qos, o.transport);
   }

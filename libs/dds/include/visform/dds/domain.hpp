@@ -5,9 +5,11 @@
 // deploy/profiles/localhost.xml is the same configuration as an XML profile.
 // Environment:
 //   VISFORM_DOMAIN       domain id (default 42; tests pick their own)
-//   VISFORM_DDS_PROFILE  path of a Fast DDS XML file whose participant profile
-//                        "visform_participant" replaces the in-code transport
-//                        (e.g. deploy/profiles/udp_only.xml for multi-host)
+//   VISFORM_DDS_PROFILE  path of a Fast DDS XML file whose default participant
+//                        profile (is_default_profile="true") replaces the
+//                        in-code transport (e.g. deploy/profiles/udp_only.xml
+//                        for multi-host). A profile that keeps the builtin
+//                        transports is refused.
 #pragma once
 
 #include <chrono>
@@ -18,7 +20,6 @@
 namespace visform::dds {
 
 inline constexpr int kDefaultDomain = 42;
-inline constexpr const char* kProfileName = "visform_participant";
 
 // VISFORM_DOMAIN or kDefaultDomain; throws core::InputError when set but not
 // an integer in [0, 232].
