@@ -41,8 +41,8 @@ void HosmDifferentiator::reset(double f, const Eigen::VectorXd& derivatives) {
   if (derivatives.size() != n_) throw core::InputError("HosmDifferentiator::reset: need n derivatives");
   z_(0) = f;
   z_.tail(n_) = derivatives;
-  v_.setZero();
   initialized_ = true;
+  computeRates(f);
 }
 
 void HosmDifferentiator::update(double dt, double f) {
@@ -51,6 +51,25 @@ void HosmDifferentiator::update(double dt, double f) {
     reset(f);
     return;
   }
+  // Advance z from the previous sample's time to now with the previous sample:
+  // explicit Euler of eq 3.20 plus the Taylor terms Σ_{j≥2} dt^j/j! z_{i+j} of
+  // the chain of integrators (Livne & Levant's discrete differentiator), which
+  // keeps the sampled accuracy at O(dt^{n−i+1}) for z_i.
+  Eigen::VectorXd z_new = z_;
+  for (int i = 0; i < n_; ++i) {
+    z_new(i) += dt * v_(i);
+    double term = dt;
+    for (int j = 2; i + j <= n_; ++j) {
+      term *= dt / j;
+      z_new(i) += term * z_(i + j);
+    }
+  }
+  z_new(n_) += dt * zn_dot_;
+  z_ = z_new;
+  computeRates(f);
+}
+
+void HosmDifferentiator::computeRates(double f) {
   // eq 3.20
   double prev = f;
   for (int i = 0; i < n_; ++i) {
@@ -58,9 +77,7 @@ void HosmDifferentiator::update(double dt, double f) {
     v_(i) = -lambda_[i] * signedPow(z_(i) - prev, p) + z_(i + 1);
     prev = v_(i);
   }
-  const double zn_dot = -lambda_[n_] * sign(z_(n_) - v_(n_ - 1));
-  for (int i = 0; i < n_; ++i) z_(i) += dt * v_(i);
-  z_(n_) += dt * zn_dot;
+  zn_dot_ = -lambda_[n_] * sign(z_(n_) - v_(n_ - 1));
 }
 
 double HosmDifferentiator::derivative(int i) const {

@@ -10,8 +10,10 @@
 // Order 1 is eq 3.21 ((λ0, λ1) = (2.8, 0.75) in §3.6.1); order 2 is eq 3.22
 // ((7.5, 5.0, 1.5)), whose print has "+ x̂1", "+ x̂2" for + x̂2, + x̂3 and
 // λ0, λ2, λ3 for λ0, λ1, λ2.
-// Discrete time: one explicit Euler step per sample with f held, as in
-// Levant's sampled differentiator (accuracy ~ μ_i τ^{n−i+1} for sample step τ).
+// Discrete time: explicit Euler between samples with the previous sample held,
+// as in Levant's sampled differentiator (accuracy ~ μ_i τ^{n−i+1} for sample
+// step τ). After update(dt, f_k), z() is the estimate at the time of f_k (it
+// uses samples up to f_{k−1}); v() is evaluated at (z, f_k), so v_0 also uses f_k.
 
 #include <vector>
 
@@ -36,20 +38,23 @@ class HosmDifferentiator {
   void reset(double f, const Eigen::VectorXd& derivatives);
   bool initialized() const { return initialized_; }
 
-  // One sample of period dt > 0 (explicit Euler of eq 3.20 with f held). An
-  // uninitialised differentiator is reset to f instead.
+  // A new sample f taken dt > 0 after the previous one. An uninitialised
+  // differentiator is reset to f instead.
   void update(double dt, double f);
 
   double value() const { return z_(0); }          // z_0 ≈ f0
   double derivative(int i) const;                 // z_i ≈ f0^(i), 0 ≤ i ≤ n
   const Eigen::VectorXd& z() const { return z_; }
-  const Eigen::VectorXd& v() const { return v_; }  // v_0..v_{n−1} of the last update
+  const Eigen::VectorXd& v() const { return v_; }  // v_0..v_{n−1} at (z, last f)
 
  private:
+  void computeRates(double f);
+
   int n_;
   std::vector<double> lambda_;
   Eigen::VectorXd z_;
   Eigen::VectorXd v_;
+  double zn_dot_ = 0.0;
   bool initialized_ = false;
 };
 

@@ -1,0 +1,126 @@
+// §3.4.1: UKF parameter estimation (Alg. 3) of w = [1.5, 1.0] in system (3.16)
+// from ŵ0 = [0.1, 0.1], P_w0 = diag(50, 50), with the stabilising law
+// u = −x2³ − 5 x1 − 3 x2. The parameter map is the one-step output prediction
+//   g(x_k, w) = 10 · [x_k + ∫ (3.16) dt]_1 (RK4, u_k held),
+// with the true x_k known (as in the thesis' open-loop "optimisation block")
+// and y_{k+1} = 10 x1_{k+1} + n, n ~ N(0, 3e-6).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "example_system.hpp"
+#include "visform/core/rng.hpp"
+#include "visform/estimation/ukf_parameter_estimator.hpp"
+
+namespace visform::estimation {
+namespace {
+
+constexpr double kNoiseVar = 3e-6;
+
+enum class MapKind { Rk4, Euler };
+
+struct ParamRun {
+  Eigen::VectorXd w;        // final estimate
+  Eigen::VectorXd w_at_2s;  // estimate after 2 s
+  Eigen::MatrixXd P;
+};
+
+ParamRun runParameterExample(bool noisy, std::uint64_t seed, double dt = 0.01, MapKind map = MapKind::Rk4) {
+  const double duration = 20.0;
+  const Eigen::Vector2d w_true(1.5, 1.0);
+  const ParameterMapFn g = [dt, map](const Eigen::VectorXd& xu, const Eigen::VectorXd& w) {
+    const Eigen::VectorXd x = xu.head(2);
+    const double u = xu(2);
+    const auto xdot = [&](const Eigen::VectorXd& s) { return test::sys316(s, w, u); };
+    const Eigen::VectorXd xn = map == MapKind::Rk4 ? rk4Step(xdot, x, dt) : Eigen::VectorXd(x + dt * xdot(x));
+    return Eigen::VectorXd::Constant(1, 10.0 * xn(0));
+  };
+  UkfParameterEstimator est(g, Eigen::Vector2d(0.1, 0.1), Eigen::Matrix2d::Identity() * 50.0,
+                            Eigen::MatrixXd::Constant(1, 1, noisy ? kNoiseVar : 1e-10));
+  core::Rng rng(seed);
+  Eigen::VectorXd x(2);
+  x << 0.1, 0.0;
+  ParamRun r;
+  const int steps = static_cast<int>(std::round(duration / dt));
+  for (int k = 0; k < steps; ++k) {
+    const double u = test::law316(x);
+    Eigen::VectorXd xu(3);
+    xu << x, u;
+    x = test::plantStep([&](const Eigen::VectorXd& s) { return test::sys316(s, w_true, u); }, x, dt, 50);
+    const double y = 10.0 * x(0) + (noisy ? rng.normal(0.0, std::sqrt(kNoiseVar)) : 0.0);
+    est.update(xu, Eigen::VectorXd::Constant(1, y));
+    if (k + 1 == static_cast<int>(std::round(2.0 / dt))) r.w_at_2s = est.parameters();
+  }
+  r.w = est.parameters();
+  r.P = est.covariance();
+  return r;
+}
+
+TEST(UkfParameterExample, ConvergesToTruthWithoutNoise) {
+  const ParamRun r = runParameterExample(false, 1);
+  std::printf("noiseless: w(2 s) = [%.5f, %.5f], w(20 s) = [%.6f, %.6f]\n", r.w_at_2s(0), r.w_at_2s(1),
+              r.w(0), r.w(1));
+  EXPECT_NEAR(r.w(0), 1.5, 1e-3);
+  EXPECT_NEAR(r.w(1), 1.0, 1e-3);
+  EXPECT_NEAR(r.w_at_2s(0), 1.5, 1e-2);  // converged within a couple of seconds
+}
+
+TEST(UkfParameterExample, NoisyOutputBiasesEstimateLikeTheThesis) {
+  // Thesis Fig. 3.6: w(∞) = (1.4083, 0.9318), i.e. 6 % and 7 % low. The
+  // regressor (x1, x2) decays with the closed loop (poles −0.5, −1), so after
+  // a few seconds the output carries no information about w (no persistent
+  // excitation) and the estimate freezes at whatever the noise made of it
+  // during the transient: a seed-dependent error of 0–3 % (σ ≈ 0.03, 0.019).
+  // The thesis' point is ~4.3 σ away from the truth under this filter's own
+  // covariance, so noise alone does not explain it (see the Euler test below).
+  double sum_abs0 = 0.0, sum_abs1 = 0.0, max_d_thesis = 0.0;
+  const int seeds = 8;
+  for (int s = 0; s < seeds; ++s) {
+    const ParamRun r = runParameterExample(true, 100 + s);
+    std::printf("noisy seed %d: w = [%.4f, %.4f]  (thesis 1.4083, 0.9318)  sd = [%.4f, %.4f]\n", s, r.w(0),
+                r.w(1), std::sqrt(r.P(0, 0)), std::sqrt(r.P(1, 1)));
+    // The filter's own covariance explains its error (consistency), and the
+    // thesis' values are a plausible outcome of the same experiment.
+    const Eigen::Vector2d e = r.w - Eigen::Vector2d(1.5, 1.0);
+    const Eigen::Vector2d e_thesis = Eigen::Vector2d(1.4083, 0.9318) - Eigen::Vector2d(1.5, 1.0);
+    const double d_own = std::sqrt(e.dot(r.P.ldlt().solve(e)));
+    const double d_thesis = std::sqrt(e_thesis.dot(r.P.ldlt().solve(e_thesis)));
+    std::printf("  Mahalanobis distance from truth: ours %.2f, thesis' %.2f\n", d_own, d_thesis);
+    EXPECT_LT(d_own, 4.0);
+    EXPECT_NEAR(r.w(0), 1.5, 0.15);
+    EXPECT_NEAR(r.w(1), 1.0, 0.15);
+    max_d_thesis = std::max(max_d_thesis, d_thesis);
+    sum_abs0 += std::abs(r.w(0) - 1.5);
+    sum_abs1 += std::abs(r.w(1) - 1.0);
+  }
+  // Not exact: noticeably off the truth, of the order of the thesis' bias.
+  EXPECT_GT(sum_abs0 / seeds, 1e-3);
+  EXPECT_GT(sum_abs1 / seeds, 1e-3);
+  EXPECT_GT(max_d_thesis, 3.0);  // thesis' bias is beyond what the noise explains here
+}
+
+TEST(UkfParameterExample, EulerParameterMapReproducesThesisBias) {
+  // The thesis' (1.4083, 0.9318) is reproduced when g is a forward-Euler
+  // one-step prediction at a 50 ms sample period: the UKF then fits the
+  // discretisation error, w is biased low with or without noise (seen:
+  // (1.429, 0.962) noiseless, ≈ (1.41, 0.95) noisy). With an exact (RK4)
+  // prediction at the same period the noiseless estimate is exact.
+  const ParamRun exact = runParameterExample(false, 1, 0.05, MapKind::Rk4);
+  const ParamRun euler = runParameterExample(false, 1, 0.05, MapKind::Euler);
+  const ParamRun euler_noisy = runParameterExample(true, 105, 0.05, MapKind::Euler);
+  std::printf("dt 50 ms: RK4 map w = [%.4f, %.4f]; Euler map w = [%.4f, %.4f], noisy [%.4f, %.4f]\n", exact.w(0),
+              exact.w(1), euler.w(0), euler.w(1), euler_noisy.w(0), euler_noisy.w(1));
+  EXPECT_NEAR(exact.w(0), 1.5, 1e-3);
+  EXPECT_NEAR(exact.w(1), 1.0, 1e-3);
+  EXPECT_NEAR(euler.w(0), 1.4083, 0.03);
+  EXPECT_NEAR(euler.w(1), 0.9318, 0.04);
+  EXPECT_NEAR(euler_noisy.w(0), 1.4083, 0.05);
+  EXPECT_NEAR(euler_noisy.w(1), 0.9318, 0.05);
+}
+
+}  // namespace
+}  // namespace visform::estimation
