@@ -41,7 +41,7 @@ foreach(lib IN LISTS VISFORM_LIBS)
   endif()
 endforeach()
 
-foreach(dir IN ITEMS sim/ideal sim/world services/vision services/controller tools/markers tools/detect tools/vision_bench tools/audit)
+foreach(dir IN ITEMS sim/ideal sim/world services/vision services/controller tools/markers tools/detect tools/vision_bench tools/audit tools/scenario_info)
   visform_wanted(${dir} _want)
   if(_want AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
