@@ -3,7 +3,7 @@
 namespace visform::dds {
 
 Participant::Participant(const ParticipantOptions& options)
-    : core_(std::make_shared<detail::ParticipantCore>(options)) {}
+    : core_(std::make_shared<detail::ParticipantCore>(options, nullptr)) {}
 
 Participant::Participant(const ParticipantOptions& options,
                          eprosima::fastdds::dds::DomainParticipantListener* listener)

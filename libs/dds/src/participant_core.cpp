@@ -1,5 +1,7 @@
 #include "visform/dds/detail/participant_core.hpp"
 
+#include "participant_impl.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -11,11 +13,18 @@
 #include <iterator>
 #include <regex>
 
-#include "visform/dds/reader.hpp"
+#include "visform/dds/error.hpp"
 
 namespace visform::dds::detail {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
+
+eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds d) {
+  if (d.count() < 0) d = std::chrono::nanoseconds(0);
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(d);
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()),
+                                        static_cast<std::uint32_t>((d - s).count()));
+}
 
 namespace {
 
@@ -96,58 +105,66 @@ fdds::PartitionQosPolicy partitionPolicy(const std::vector<std::string>& partiti
 }  // namespace
 
 ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::DomainParticipantListener* listener)
-    : name_(options.name), domain_(options.domain), partitions_(options.partitions) {
+    : impl_(std::make_unique<Impl>()) {
+  impl_->name = options.name;
+  impl_->domain = options.domain;
+  impl_->partitions = options.partitions;
   const auto mask = listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none();
-  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<fdds::DomainId_t>(domain_), participantQos(options), listener, mask);
-  if (participant_ == nullptr)
-    throw DdsError("cannot create participant '" + name_ + "' on domain " + std::to_string(domain_));
+  impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<fdds::DomainId_t>(options.domain), participantQos(options), listener, mask);
+  if (impl_->participant == nullptr)
+    throw DdsError("cannot create participant '" + options.name + "' on domain " + std::to_string(options.domain));
 }
 
 ParticipantCore::~ParticipantCore() {
-  participant_->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  impl_->participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
 }
 
-fdds::Topic* ParticipantCore::topic(const std::string& name, fdds::TopicDataType* newType) {
-  std::lock_guard lock(mutex_);
+const std::string& ParticipantCore::name() const { return impl_->name; }
+int ParticipantCore::domain() const { return impl_->domain; }
+const std::vector<std::string>& ParticipantCore::defaultPartitions() const { return impl_->partitions; }
+fdds::DomainParticipant* ParticipantCore::participant() const { return impl_->participant; }
+
+fdds::Topic* ParticipantCore::Impl::topic(const std::string& topicName, fdds::TopicDataType* newType) {
+  std::lock_guard lock(mutex);
   fdds::TypeSupport type(newType);  // owns newType from here on
   const std::string typeName = type.get_type_name();
-  if (participant_->find_type(typeName).empty()) {
-    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      throw DdsError(name_ + ": cannot register type " + typeName);
+  if (participant->find_type(typeName).empty()) {
+    if (type.register_type(participant) != ReturnCode_t::RETCODE_OK)
+      throw DdsError(name + ": cannot register type " + typeName);
   }
-  if (auto* existing = participant_->lookup_topicdescription(name)) {
+  if (auto* existing = participant->lookup_topicdescription(topicName)) {
     auto* t = dynamic_cast<fdds::Topic*>(existing);
     if (t == nullptr || t->get_type_name() != typeName)
-      throw DdsError(name_ + ": topic " + name + " already exists with type " + existing->get_type_name());
+      throw DdsError(name + ": topic " + topicName + " already exists with type " + existing->get_type_name());
     return t;
   }
-  auto* t = participant_->create_topic(name, typeName, fdds::TOPIC_QOS_DEFAULT);
-  if (t == nullptr) throw DdsError(name_ + ": cannot create topic " + name);
+  auto* t = participant->create_topic(topicName, typeName, fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError(name + ": cannot create topic " + topicName);
   return t;
 }
 
-fdds::Publisher* ParticipantCore::publisher(const std::vector<std::string>& partitions) {
-  std::lock_guard lock(mutex_);
-  if (auto it = publishers_.find(partitions); it != publishers_.end()) return it->second;
-  fdds::PublisherQos qos = participant_->get_default_publisher_qos();
-  qos.partition() = partitionPolicy(partitions);
-  auto* p = participant_->create_publisher(qos);
-  if (p == nullptr) throw DdsError(name_ + ": cannot create publisher");
-  publishers_.emplace(partitions, p);
+fdds::Publisher* ParticipantCore::Impl::publisher(const std::vector<std::string>& names) {
+  std::lock_guard lock(mutex);
+  if (auto it = publishers.find(names); it != publishers.end()) return it->second;
+  fdds::PublisherQos qos = participant->get_default_publisher_qos();
+  qos.partition() = partitionPolicy(names);
+  auto* p = participant->create_publisher(qos);
+  if (p == nullptr) throw DdsError(name + ": cannot create publisher");
+  publishers.emplace(names, p);
   return p;
 }
 
-fdds::Subscriber* ParticipantCore::subscriber(const std::vector<std::string>& partitions) {
-  std::lock_guard lock(mutex_);
-  if (auto it = subscribers_.find(partitions); it != subscribers_.end()) return it->second;
-  fdds::SubscriberQos qos = participant_->get_default_subscriber_qos();
-  qos.partition() = partitionPolicy(partitions);
-  auto* s = participant_->create_subscriber(qos);
-  if (s == nullptr) throw DdsError(name_ + ": cannot create subscriber");
-  subscribers_.emplace(partitions, s);
-  return s;
+fdds::Subscriber* ParticipantCore::Impl::subscriber(const std::vector<std::string>& names) {
+  std::lock_guard lock(mutex);
+  if (auto it = subscribers.find(names); it != subscribers.end()) return it->second;
+  fdds::SubscriberQos qos = participant->get_default_subscriber_qos();
+  qos.partition() = partitionPolicy(names);
+  auto* sub = participant->create_subscriber(qos);
+  if (sub == nullptr) throw DdsError(name + ": cannot create subscriber");
+  subscribers.emplace(names, sub);
+  return sub;
 }
 
 namespace {
@@ -169,7 +186,7 @@ void applyEndpoint(EntityQos& q, const Qos& qos) {
 
 }  // namespace
 
-fdds::DataWriterQos ParticipantCore::writerQos(const Qos& qos) {
+fdds::DataWriterQos writerQos(const Qos& qos) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   applyEndpoint(q, qos);
   // Synchronous publication carries 921 KB frames fine (PLATFORM-NOTES).
@@ -177,7 +194,7 @@ fdds::DataWriterQos ParticipantCore::writerQos(const Qos& qos) {
   return q;
 }
 
-fdds::DataReaderQos ParticipantCore::readerQos(const Qos& qos) {
+fdds::DataReaderQos readerQos(const Qos& qos) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   applyEndpoint(q, qos);
   return q;

@@ -40,6 +40,7 @@ class Participant {
 
   const std::string& name() const { return core_->name(); }
   int domain() const { return core_->domain(); }
+  const std::vector<std::string>& partitions() const { return core_->defaultPartitions(); }
 
   // Endpoints in the participant's default partitions, or in `partitions`
   // (the world writes robot k's topics in partition "robot<k>").
@@ -62,7 +63,8 @@ class Participant {
     return Reader<PubSubType>(core_, topic, qos, partitions);
   }
 
-  // The raw Fast DDS participant, for what this layer does not wrap.
+  // The raw Fast DDS participant, for what this layer does not wrap
+  // (include <fastdds/dds/domain/DomainParticipant.hpp> to use it).
   eprosima::fastdds::dds::DomainParticipant* native() const { return core_->participant(); }
 
  private:

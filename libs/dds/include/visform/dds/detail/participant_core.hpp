@@ -1,57 +1,86 @@
-// Internal: owns the Fast DDS participant and its publishers/subscribers per
-// partition set; shared by the Participant handle and every endpoint.
+// Internal: the Fast DDS participant and its publishers/subscribers per
+// partition set, and the untyped endpoint cores behind Writer<T>/Reader<T>.
+// Fast DDS's entity headers stay in the .cpp files: they declare a global
+// `namespace dds` that would make `dds::` ambiguous in any file doing
+// `using namespace visform;`, and they are slow to compile.
 #pragma once
 
-#include <fastdds/dds/core/policy/QosPolicies.hpp>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TopicDataType.hpp>
-#include <map>
-#include <mutex>
+#include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "visform/dds/domain.hpp"
-#include "visform/dds/error.hpp"
 #include "visform/dds/qos.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class DomainParticipantListener;
+class TopicDataType;
+}  // namespace eprosima::fastdds::dds
 
 namespace visform::dds::detail {
 
 class ParticipantCore {
  public:
-  explicit ParticipantCore(const ParticipantOptions& options,
-                           eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+  ParticipantCore(const ParticipantOptions& options, eprosima::fastdds::dds::DomainParticipantListener* listener);
   ~ParticipantCore();
   ParticipantCore(const ParticipantCore&) = delete;
   ParticipantCore& operator=(const ParticipantCore&) = delete;
 
-  const std::string& name() const { return name_; }
-  int domain() const { return domain_; }
-  const std::vector<std::string>& defaultPartitions() const { return partitions_; }
-  eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
+  const std::string& name() const;
+  int domain() const;
+  const std::vector<std::string>& defaultPartitions() const;
+  eprosima::fastdds::dds::DomainParticipant* participant() const;
 
-  // Registers the type (once) and finds or creates the topic.
-  eprosima::fastdds::dds::Topic* topic(const std::string& name,
-                                       eprosima::fastdds::dds::TopicDataType* newType);
-  eprosima::fastdds::dds::Publisher* publisher(const std::vector<std::string>& partitions);
-  eprosima::fastdds::dds::Subscriber* subscriber(const std::vector<std::string>& partitions);
-
-  static eprosima::fastdds::dds::DataWriterQos writerQos(const Qos& qos);
-  static eprosima::fastdds::dds::DataReaderQos readerQos(const Qos& qos);
+  struct Impl;
+  Impl& impl() { return *impl_; }
 
  private:
-  std::string name_;
-  int domain_;
-  std::vector<std::string> partitions_;
-  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  std::mutex mutex_;
-  std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> publishers_;
-  std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> subscribers_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Untyped writer: `sample` points to the PubSubType's `type`.
+class WriterCore {
+ public:
+  // Takes ownership of `type` (registered once per participant).
+  WriterCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic,
+             eprosima::fastdds::dds::TopicDataType* type, const Qos& qos, const std::vector<std::string>& partitions);
+  ~WriterCore();
+  WriterCore(const WriterCore&) = delete;
+  WriterCore& operator=(const WriterCore&) = delete;
+
+  bool write(const void* sample);
+  int matchedReaders() const;
+  bool waitForReaders(int count, std::chrono::milliseconds timeout) const;
+  const std::string& topic() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Untyped reader.
+class ReaderCore {
+ public:
+  ReaderCore(std::shared_ptr<ParticipantCore> participant, const std::string& topic,
+             eprosima::fastdds::dds::TopicDataType* type, const Qos& qos, const std::vector<std::string>& partitions);
+  ~ReaderCore();
+  ReaderCore(const ReaderCore&) = delete;
+  ReaderCore& operator=(const ReaderCore&) = delete;
+
+  // Fills `sample` with the oldest unread valid sample; false when none.
+  bool takeNext(void* sample);
+  // Blocks until an unread sample may be there or `timeout` passes.
+  void waitForUnread(std::chrono::nanoseconds timeout);
+  int matchedWriters() const;
+  int aliveWriters() const;
+  bool waitForWriters(int count, std::chrono::milliseconds timeout) const;
+  const std::string& topic() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace visform::dds::detail
