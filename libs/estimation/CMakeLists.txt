@@ -8,4 +8,5 @@ visform_library(estimation
     src/ukf_parameter_estimator.cpp
     src/dual_ukf.cpp
     src/hosm_differentiator.cpp
+    src/leader_velocity_dukf.cpp
   DEPS visform::core Eigen3::Eigen)

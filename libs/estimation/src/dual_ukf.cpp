@@ -58,23 +58,27 @@ UkfModel DualUkf::stateModel(const Eigen::VectorXd& w) const {
 }
 
 void DualUkf::step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const StepOverrides& overrides) {
-  // 1. Parameter filter, states taken as known.
   const Eigen::VectorXd x_prev = overrides.x_for_parameters ? *overrides.x_for_parameters : state_.state();
+  Eigen::VectorXd xu(x_prev.size() + u.size());
+  xu << x_prev, u;
+  // 1. Parameter filter, states taken as known.
   Eigen::VectorXd y_par = y;
   if (injection_sqrt_.size() != 0) {
     Eigen::VectorXd z(y.size());
     for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = rng_.normal();
     y_par += injection_sqrt_ * z;
   }
-  Eigen::VectorXd xu(x_prev.size() + u.size());
-  xu << x_prev, u;
   params_.update(xu, y_par);
-
   // 2. State filter, parameters taken as known.
   const Eigen::VectorXd w = overrides.w_for_state ? *overrides.w_for_state : params_.parameters();
   state_.setModel(stateModel(w));
   state_.predict(u);
   state_.correct(y, u);
+}
+
+void DualUkf::setNoise(const Eigen::MatrixXd& Rv_x, const Eigen::MatrixXd& Rv_w) {
+  state_.setProcessNoise(Rv_x);
+  params_.setProcessNoise(Rv_w);
 }
 
 void DualUkf::predict(const Eigen::VectorXd& u) {

@@ -30,6 +30,17 @@ void UkfParameterEstimator::setParameters(const Eigen::VectorXd& w, const Eigen:
   P_ = P;
 }
 
+void UkfParameterEstimator::setProcessNoise(const Eigen::MatrixXd& Rv) {
+  if (Rv.size() != 0 && (Rv.rows() != w_.size() || Rv.cols() != w_.size()))
+    throw core::InputError("UkfParameterEstimator::setProcessNoise: Rv must be nw x nw");
+  cfg_.Rv = Rv;
+}
+
+void UkfParameterEstimator::setMeasurementNoise(const Eigen::MatrixXd& Rn) {
+  if (Rn.rows() != Rn.cols()) throw core::InputError("UkfParameterEstimator::setMeasurementNoise: Rn must be square");
+  Rn_ = Rn;
+}
+
 void UkfParameterEstimator::update(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   // Time update: P⁻ = P + (λ⁻¹ − 1) P + R_v.
   bool inflate = cfg_.forgetting < 1.0;

@@ -5,4 +5,5 @@ visform_test(test_estimation
     test_ukf_parameter_example.cpp
     test_hgo_example.cpp
     test_hosm_differentiator.cpp
+    test_leader_velocity_dukf.cpp
   DEPS visform::estimation)

@@ -64,6 +64,9 @@ class DualUkf {
   const Eigen::VectorXd& parameters() const { return params_.parameters(); }
   const Eigen::MatrixXd& parameterCovariance() const { return params_.covariance(); }
   void setState(const Eigen::VectorXd& x, const Eigen::MatrixXd& P) { state_.setState(x, P); }
+  // Process noise of the state filter and fixed random walk of the parameter
+  // filter (e.g. scaled by a variable sample period).
+  void setNoise(const Eigen::MatrixXd& Rv_x, const Eigen::MatrixXd& Rv_w);
 
  private:
   UkfModel stateModel(const Eigen::VectorXd& w) const;

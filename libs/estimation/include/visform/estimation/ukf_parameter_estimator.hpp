@@ -42,6 +42,8 @@ class UkfParameterEstimator {
   const Eigen::MatrixXd& covariance() const { return P_; }
   const Eigen::VectorXd& innovation() const { return innovation_; }
   void setParameters(const Eigen::VectorXd& w, const Eigen::MatrixXd& P);
+  void setProcessNoise(const Eigen::MatrixXd& Rv);  // the fixed R_v (nw x nw, or empty)
+  void setMeasurementNoise(const Eigen::MatrixXd& Rn);
 
  private:
   ParameterMapFn g_;
