@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "visform/core/angles.hpp"
 
@@ -36,10 +37,16 @@ UnicycleState unicycleDerivative(const UnicycleState& s, double F, double T,
 
 UnicycleState rk4Step(const UnicycleState& s, double F, double T, double dt,
                       const SpeedLimits& limits) {
-  const UnicycleState k1 = unicycleDerivative(s, F, T, limits);
-  const UnicycleState k2 = unicycleDerivative(axpy(s, dt / 2, k1), F, T, limits);
-  const UnicycleState k3 = unicycleDerivative(axpy(s, dt / 2, k2), F, T, limits);
-  const UnicycleState k4 = unicycleDerivative(axpy(s, dt, k3), F, T, limits);
+  // Inputs clipped once, at the start of the step: a stage that reaches a limit
+  // exactly must not switch the input off inside the step (the final clamp
+  // handles any overshoot).
+  const SpeedLimits open{std::numeric_limits<double>::infinity(),
+                         std::numeric_limits<double>::infinity()};
+  const double f = clipAtLimit(F, s.v, limits.vmax), t = clipAtLimit(T, s.w, limits.wmax);
+  const UnicycleState k1 = unicycleDerivative(s, f, t, open);
+  const UnicycleState k2 = unicycleDerivative(axpy(s, dt / 2, k1), f, t, open);
+  const UnicycleState k3 = unicycleDerivative(axpy(s, dt / 2, k2), f, t, open);
+  const UnicycleState k4 = unicycleDerivative(axpy(s, dt, k3), f, t, open);
   UnicycleState n = s;
   n.x += dt / 6 * (k1.x + 2 * k2.x + 2 * k3.x + k4.x);
   n.y += dt / 6 * (k1.y + 2 * k2.y + 2 * k3.y + k4.y);

@@ -30,13 +30,17 @@ struct LawConfig {
   double k1 = 5.0, k2 = 5.0;        // K = diag(k1, k2)      (eq 5.38)
   double beta1 = 5.0, beta2 = 5.0;  // beta = diag(b1, b2)   (eq 5.40–5.43)
   RobustSwitch robust_switch = RobustSwitch::Tanh;
-  double eps0 = 0.05;               // tanh width of eq 5.43
+  double eps0 = 0.2;                // tanh width of eq 5.43
   double hgo_eps = 0.01;            // HGO epsilon (eq 3.18, 5.44)
   std::vector<double> hgo_alpha = {2.0, 1.0};  // Hurwitz coefficients of the HGO
   double hgo_saturation = 10.0;     // bound on estimated rates (against peaking)
   double kz = 30.0;                 // backstepping gain on omega for d = 0 (not in the thesis)
   double vmin = 0.05;               // d = 0: |v| kept above this (Remark 5.1.4) [m/s]
   double ell_min = 0.3;             // below this the law stops (collision guard) [m]
+  // Added by libs/control:
+  double backstep_eps = 0.05;       // d = 0: epsilon of the extended HGO for omega_d' (eq 5.55)
+  double sin_delta_min = 0.15;      // 2lf: |sin delta_k| below this is singular (Remark 5.1.5)
+  double safe_decel = 1.0;          // deceleration of the safe modes (leader lost, ...) [m/s^2]
 };
 
 }  // namespace visform::control

@@ -29,7 +29,8 @@ struct UnicycleState {
 UnicycleState unicycleDerivative(const UnicycleState& s, double F, double T,
                                  const SpeedLimits& limits);
 
-// One classical RK4 step of length dt with F and T held; v and w are then
+// One classical RK4 step of length dt with F and T held (each set to zero if
+// the step starts at that velocity's limit pushing outward); v and w are then
 // clamped to their limits and theta wrapped.
 UnicycleState rk4Step(const UnicycleState& s, double F, double T, double dt,
                       const SpeedLimits& limits);

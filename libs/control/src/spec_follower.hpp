@@ -1,0 +1,62 @@
+#pragma once
+// The follower controller behind makeFollowerController: one class for
+// leader–follower and two-leader–follower specs, d = 0 (backstepping on omega,
+// §5.4) and d != 0 (direct, eq 5.16 / 5.27), and the three laws PSFB, RSFB, OFB
+// (they differ in ubar and in where the rates come from). Private to libs/control.
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "visform/control/backstepping.hpp"
+#include "visform/control/follower.hpp"
+#include "visform/control/formation_law.hpp"
+#include "visform/control/relative_estimator.hpp"
+#include "visform/model/first_order.hpp"
+#include "visform/model/polar_state.hpp"
+
+namespace visform::control {
+
+class SpecFollower final : public FollowerController {
+ public:
+  SpecFollower(const LawConfig& cfg, const RobotLimits& self, const FollowerSpec& spec);
+
+  Command step(const FollowerSample& sample, double dt) override;
+  Eigen::Vector2d errors() const override { return errors_; }
+
+ private:
+  // What the law knows about one leader at this period.
+  struct LeaderState {
+    model::LeaderFollowerState x;
+    model::PolarRates rates;
+    Eigen::Vector2d u = Eigen::Vector2d::Zero();   // leader velocity (PSFB: exact or reconstructed)
+    Eigen::Vector2d du = Eigen::Vector2d::Zero();  // leader acceleration (PSFB: exact or 0)
+  };
+
+  int leaderCount() const { return spec_.mode_leaders == 2 ? 2 : 1; }
+  LeaderState leaderState(int i, const LeaderView& view, const Eigen::Vector2d& u_k) const;
+  Eigen::Vector2d specErrors(const std::array<LeaderState, 2>& ls) const;
+  Command lawCommand(const std::array<LeaderState, 2>& ls, const Eigen::Vector2d& u_k, double dt);
+
+  // Safe modes. slowDown: decelerate at safe_decel and stop turning; stop: brake now.
+  Command slowDown(const Eigen::Vector2d& u_k, double dt, std::string status);
+  Command stop(const Eigen::Vector2d& u_k, double dt, std::string status);
+  // Saturates (F, T) and fills the consistent velocity command.
+  // Records them as the input applied over the next period.
+  Command finish(double F, double T, const Eigen::Vector2d& u_k, double dt, std::string status);
+  // Known part of (ell'', alpha'', theta'') of leader i over the last period (HGO model).
+  Eigen::Vector3d modelAccel(int i) const;
+
+  LawConfig cfg_;
+  RobotLimits self_;
+  FollowerSpec spec_;
+  std::array<RelativeEstimator, 2> est_;
+  Backstepping backstep_;
+  Eigen::Vector2d errors_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d last_accel_ = Eigen::Vector2d::Zero();  // last commanded (F, T)
+  Eigen::Vector2d last_uk_ = Eigen::Vector2d::Zero();     // own (v, w) at the last period
+};
+
+}  // namespace visform::control
