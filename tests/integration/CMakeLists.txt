@@ -30,3 +30,4 @@ function(visform_integration_test name script)
 endfunction()
 
 visform_integration_test(dds_audit dds_audit_test.py DOMAIN 61 TIMEOUT 60)
+visform_integration_test(swarm_standin swarm_standin_test.py DOMAIN 62 TIMEOUT 300)

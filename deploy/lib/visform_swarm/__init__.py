@@ -1,0 +1,1 @@
+"""The visform swarm launcher (deploy/swarm)."""

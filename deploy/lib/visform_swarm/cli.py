@@ -1,0 +1,186 @@
+"""Command line of deploy/swarm: up, status, down, kill."""
+import argparse
+import json
+import os
+import signal
+import sys
+import time
+
+from . import run, scenario
+from . import state as statefile
+from .errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE, UsageError
+from .procs import utc_now
+
+
+def positive(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number")
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"'{text}' must be > 0")
+    return v
+
+
+def domain(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not an integer")
+    if not 0 <= v <= 232:
+        raise argparse.ArgumentTypeError(f"domain {v} is outside [0, 232]")
+    return v
+
+
+def default_domain():
+    env = os.environ.get("VISFORM_DOMAIN", "")
+    try:
+        return domain(env) if env else 42
+    except argparse.ArgumentTypeError as e:
+        raise UsageError(f"VISFORM_DOMAIN: {e}")
+
+
+def parser():
+    p = argparse.ArgumentParser(prog="swarm", description="Start, watch and stop a visform experiment.")
+    p.add_argument("--state", default=statefile.default_path(),
+                   help="state file of the running swarm (default: $VISFORM_SWARM_STATE or %(default)s)")
+    sub = p.add_subparsers(dest="command", metavar="{up,status,down,kill}")
+    sub.required = True
+
+    up = sub.add_parser("up", help="run a scenario",
+                        description="Start the audit, every robot's services and the world; show progress; "
+                                    "stop everything when the world ends (or on Ctrl-C); write the run folder "
+                                    "(logs/, processes.json, audit.json, the world's outputs and plots).")
+    up.add_argument("scenario", help="scenario YAML file")
+    up.add_argument("--out", help="run folder (default runs/<scenario>-<UTC time>/)")
+    up.add_argument("--mode", choices=["lockstep", "realtime"], help="default: the scenario's world.mode")
+    up.add_argument("--measure", choices=["vision", "oracle"], default="vision",
+                    help="vision: vision services measure from frames; oracle: the world publishes exact "
+                         "observations and no vision process runs (default %(default)s)")
+    up.add_argument("--build", default=os.environ.get("VISFORM_BUILD_DIR", os.path.join(run.repo_root(), "build")),
+                    help="build folder with bin/ (default: $VISFORM_BUILD_DIR or %(default)s)")
+    up.add_argument("--domain", type=domain, help="DDS domain id (default: $VISFORM_DOMAIN or 42)")
+    up.add_argument("--grace", type=positive, default=5.0,
+                    help="seconds between SIGTERM and SIGKILL when stopping (default %(default)s)")
+    up.add_argument("--timeout", type=positive, help="stop the run after this many wall seconds")
+    up.add_argument("--no-audit", action="store_true", help="do not run the isolation audit")
+    up.add_argument("--no-plots", action="store_true", help="do not call scripts/plot_run")
+    up.add_argument("--dry-run", action="store_true", help="print the commands and exit")
+    up.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+
+    st = sub.add_parser("status", help="processes and sim time of the running swarm",
+                        description="Show the running swarm's processes (alive or not) and the world's sim time.")
+    st.add_argument("--json", action="store_true", help="print JSON")
+
+    dn = sub.add_parser("down", help="stop the running swarm",
+                        description="Ask the running launcher to stop everything cleanly (as Ctrl-C does); if "
+                                    "the launcher is gone, stop its processes directly.")
+    dn.add_argument("--wait", type=positive, default=60.0,
+                    help="seconds to wait for the launcher to finish (default %(default)s)")
+
+    kl = sub.add_parser("kill", help="kill -9 one process of the running swarm",
+                        description="Send SIGKILL to one process (e.g. robot2/vision, robot1/controller, world, "
+                                    "audit); the launcher records it in processes.json.")
+    kl.add_argument("process", help="<robot>/<service>, e.g. robot2/vision, or world, audit")
+    return p
+
+
+def load_running(path):
+    s = statefile.read(path)
+    if s is None:
+        raise UsageError(f"no swarm is running (no state file {path})")
+    return s
+
+
+def cmd_status(args):
+    s = load_running(args.state)
+    launcher = statefile.pid_alive(s.get("launcher_pid"))
+    procs = [dict(p, alive=statefile.pid_alive(p.get("pid"))) for p in s.get("processes", [])]
+    world = run.read_json(os.path.join(s["run_dir"], "status.json"))
+    if args.json:
+        print(json.dumps({"launcher_pid": s.get("launcher_pid"), "launcher_alive": launcher,
+                          "run_dir": s["run_dir"], "scenario": s.get("scenario"), "processes": procs,
+                          "world_status": world}, indent=2))
+        return EXIT_OK
+    print(f"swarm {s.get('scenario')}  run {s['run_dir']}  launcher {s.get('launcher_pid')} "
+          f"{'alive' if launcher else 'GONE'}  domain {s.get('domain')}")
+    if world:
+        print(f"world: {world.get('state')}  t={float(world.get('t', 0)):.2f}/{float(world.get('duration', 0)):.1f} s"
+              f"  x{float(world.get('rtf', 0)):.2f} real time  alive robots {world.get('alive')}"
+              f"  dead {world.get('dead')}")
+    for p in procs:
+        print(f"  {p['name']:<22} pid {p.get('pid')!s:>7}  {'alive' if p['alive'] else 'dead'}")
+    return EXIT_OK
+
+
+def cmd_down(args):
+    s = load_running(args.state)
+    pid = s.get("launcher_pid")
+    if statefile.pid_alive(pid):
+        os.kill(pid, signal.SIGTERM)
+        deadline = time.monotonic() + args.wait
+        while statefile.pid_alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        if statefile.pid_alive(pid):
+            print(f"swarm: launcher {pid} still running after {args.wait:g} s", file=sys.stderr)
+            return EXIT_FAILED
+        print(f"swarm: stopped (run folder {s['run_dir']})")
+        return EXIT_OK
+    # The launcher died: stop what it left behind, group by group.
+    for p in s.get("processes", []):
+        if statefile.pid_alive(p.get("pid")):
+            for sig in (signal.SIGTERM, signal.SIGKILL):
+                try:
+                    os.killpg(p["pid"], sig)
+                except (ProcessLookupError, PermissionError):
+                    break
+                time.sleep(1.0 if sig == signal.SIGTERM else 0)
+                if not statefile.pid_alive(p["pid"]):
+                    break
+    try:
+        os.remove(args.state)
+    except FileNotFoundError:
+        pass
+    print(f"swarm: launcher was gone; stopped its leftover processes (run folder {s['run_dir']})")
+    return EXIT_OK
+
+
+def cmd_kill(args):
+    s = load_running(args.state)
+    match = [p for p in s.get("processes", []) if p["name"] == args.process]
+    if not match:
+        names = ", ".join(p["name"] for p in s.get("processes", []))
+        raise UsageError(f"no process '{args.process}' in the running swarm (has: {names})")
+    p = match[0]
+    if not statefile.pid_alive(p.get("pid")):
+        print(f"swarm: {p['name']} (pid {p.get('pid')}) is not running", file=sys.stderr)
+        return EXIT_FAILED
+    with open(os.path.join(s["run_dir"], "kills.jsonl"), "a") as f:
+        f.write(json.dumps({"name": p["name"], "pid": p["pid"], "time_utc": utc_now(), "by": "swarm kill"}) + "\n")
+    try:
+        os.killpg(p["pid"], signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    print(f"swarm: killed {p['name']} (pid {p['pid']}) with SIGKILL")
+    return EXIT_OK
+
+
+def cmd_up(args):
+    if not os.path.isdir(os.path.join(args.build, "bin")):
+        raise UsageError(f"build folder '{args.build}' has no bin/ (build first, or pass --build DIR)")
+    info = scenario.load(args.scenario, args.build)
+    opt = run.Options(scenario=args.scenario, out=args.out, mode=args.mode, measure=args.measure,
+                      build=os.path.abspath(args.build),
+                      domain=args.domain if args.domain is not None else default_domain(),
+                      grace=args.grace, timeout=args.timeout, audit=not args.no_audit, state_path=args.state,
+                      plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet)
+    return run.up(info, opt)
+
+
+def main(argv):
+    args = parser().parse_args(argv)  # bad usage: argparse prints it and exits 2
+    try:
+        return {"up": cmd_up, "status": cmd_status, "down": cmd_down, "kill": cmd_kill}[args.command](args)
+    except UsageError as e:
+        print(f"swarm: {e}", file=sys.stderr)
+        return EXIT_USAGE

@@ -1,0 +1,123 @@
+"""Child processes, each in its own process group with one log file.
+
+A child's whole group is signalled, so nothing it forks outlives the run.
+"""
+import datetime
+import os
+import signal
+import subprocess
+import time
+
+
+def utc_now():
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
+
+
+class Child:
+    """One process of the swarm: `name` is e.g. "world", "audit", "robot2/vision"."""
+
+    def __init__(self, name, role, command, log_path, env):
+        self.name = name
+        self.role = role  # "audit" | "world" | "service"
+        self.command = [str(c) for c in command]
+        self.log_path = log_path
+        self.env = env
+        self.proc = None
+        self.start_utc = None
+        self.end_utc = None
+        self.returncode = None
+        self.stopped_by = None  # None | "launcher SIGTERM" | "launcher SIGKILL" | "swarm kill"
+
+    def start(self):
+        log = open(self.log_path, "wb")
+        try:
+            self.proc = subprocess.Popen(self.command, stdin=subprocess.DEVNULL, stdout=log,
+                                         stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
+        finally:
+            log.close()  # the child holds its own descriptor
+        self.start_utc = utc_now()
+
+    @property
+    def pid(self):
+        return self.proc.pid if self.proc else None
+
+    def alive(self):
+        return self.proc is not None and self.poll() is None
+
+    def poll(self):
+        """The exit code (negative: killed by that signal), None while running."""
+        if self.proc is None:
+            return None
+        if self.returncode is None:
+            rc = self.proc.poll()
+            if rc is not None:
+                self.returncode = rc
+                self.end_utc = utc_now()
+        return self.returncode
+
+    def signal_group(self, sig):
+        if self.proc is None or self.poll() is not None and not _group_alive(self.proc.pid):
+            return
+        try:
+            os.killpg(self.proc.pid, sig)
+        except (ProcessLookupError, PermissionError):
+            pass
+
+    def wait(self, timeout):
+        """True when the child ended within `timeout` seconds."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.poll() is not None:
+                return True
+            time.sleep(0.05)
+        return self.poll() is not None
+
+    def to_json(self):
+        rc = self.returncode
+        return {
+            "name": self.name,
+            "role": self.role,
+            "command": self.command,
+            "pid": self.pid,
+            "log": self.log_path,
+            "start_utc": self.start_utc,
+            "end_utc": self.end_utc,
+            "running": self.proc is not None and rc is None,
+            "exit_code": rc if rc is not None and rc >= 0 else None,
+            "signal": signal.Signals(-rc).name if rc is not None and rc < 0 else None,
+            "stopped_by": self.stopped_by,
+        }
+
+
+def _group_alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except (ProcessLookupError, PermissionError):
+        return False
+
+
+def stop_all(children, grace, log=print):
+    """SIGTERM every live child's group, SIGKILL what is left after `grace` s.
+
+    Returns the names of the children that needed SIGKILL.
+    """
+    live = [c for c in children if c.proc is not None and (c.poll() is None or _group_alive(c.pid))]
+    for c in live:
+        if c.poll() is None:
+            c.stopped_by = c.stopped_by or "launcher SIGTERM"
+        c.signal_group(signal.SIGTERM)
+    deadline = time.monotonic() + grace
+    while time.monotonic() < deadline and any(c.poll() is None or _group_alive(c.pid) for c in live):
+        time.sleep(0.05)
+    killed = []
+    for c in live:
+        if c.poll() is None or _group_alive(c.pid):
+            log(f"{c.name} did not stop within {grace:g} s: SIGKILL")
+            if c.poll() is None:
+                c.stopped_by = "launcher SIGKILL"
+            c.signal_group(signal.SIGKILL)
+            killed.append(c.name)
+    for c in live:
+        c.wait(5.0)
+    return killed

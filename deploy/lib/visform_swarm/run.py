@@ -1,0 +1,308 @@
+"""`swarm up`: start the audit, every robot's services and the world; watch
+them; stop everything cleanly; write the run folder."""
+import datetime
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+from . import state as statefile
+from .errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
+from .procs import Child, stop_all, utc_now
+
+POLL_S = 0.2
+
+
+class Options:
+    def __init__(self, scenario, out, mode, measure, build, domain, grace, timeout, audit, state_path,
+                 plots, dry_run, quiet):
+        self.scenario = scenario
+        self.out = out
+        self.mode = mode
+        self.measure = measure
+        self.build = build
+        self.domain = domain
+        self.grace = grace
+        self.timeout = timeout
+        self.audit = audit
+        self.state_path = state_path
+        self.plots = plots
+        self.dry_run = dry_run
+        self.quiet = quiet
+
+
+def repo_root():
+    return os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__)))))
+
+
+def default_run_dir(name):
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    base = os.path.join("runs", f"{name}-{stamp}")
+    path, n = base, 1
+    while os.path.exists(path):
+        n += 1
+        path = f"{base}-{n}"
+    return path
+
+
+def plan(info, opt, run_dir):
+    """The children to start, in start order: audit, services, world."""
+    bin_dir = os.path.join(opt.build, "bin")
+    env = dict(os.environ, VISFORM_DOMAIN=str(opt.domain))
+    logs = os.path.join(run_dir, "logs")
+    mode = ["--mode", opt.mode] if opt.mode else []
+    children = []
+    if opt.audit:
+        children.append(Child("audit", "audit", [os.path.join(bin_dir, "visform-audit"), "--out",
+                                                  os.path.join(run_dir, "audit.json")],
+                              os.path.join(logs, "audit.log"), env))
+    services = ["controller"] if opt.measure == "oracle" else ["vision", "controller"]
+    for k in info.robots:
+        for s in services:
+            children.append(Child(f"robot{k}/{s}", "service",
+                                  [os.path.join(bin_dir, f"visform-{s}"), "--robot", str(k), info.path] + mode,
+                                  os.path.join(logs, f"robot{k}-{s}.log"), env))
+    children.append(Child("world", "world",
+                          [os.path.join(bin_dir, "visform-world"), info.path, "--out", run_dir,
+                           "--measure", opt.measure] + mode,
+                          os.path.join(logs, "world.log"), env))
+    missing = sorted({c.command[0] for c in children if not os.access(c.command[0], os.X_OK)})
+    if missing and not opt.dry_run:
+        raise UsageError("not built: " + ", ".join(missing) + f" (cmake --build {opt.build} --target "
+                         + " ".join(os.path.basename(m) for m in missing) + ", or pass --build DIR)")
+    return children
+
+
+class Swarm:
+    def __init__(self, info, opt, run_dir, children):
+        self.info = info
+        self.opt = opt
+        self.run_dir = run_dir
+        self.children = children
+        self.stop_signal = None
+        self.started_utc = utc_now()
+        self.last_progress = ""
+
+    # --- files --------------------------------------------------------------
+    def kills(self):
+        """Requests recorded by `swarm kill` (name -> time)."""
+        out = {}
+        try:
+            with open(os.path.join(self.run_dir, "kills.jsonl")) as f:
+                for line in f:
+                    try:
+                        k = json.loads(line)
+                        out[k["name"]] = k["time_utc"]
+                    except (ValueError, KeyError):
+                        pass
+        except FileNotFoundError:
+            pass
+        return out
+
+    def write_processes(self, extra=None):
+        kills = self.kills()
+        procs = []
+        for c in self.children:
+            c.poll()
+            j = c.to_json()
+            if c.name in kills:
+                j["stopped_by"] = "swarm kill"
+                j["kill_utc"] = kills[c.name]
+            procs.append(j)
+        data = {"scenario": self.info.name, "scenario_path": self.info.path, "run_dir": os.path.abspath(self.run_dir),
+                "domain": self.opt.domain, "mode": self.opt.mode or self.info.mode, "measure": self.opt.measure,
+                "launcher_pid": os.getpid(), "started_utc": self.started_utc, "processes": procs}
+        if extra:
+            data.update(extra)
+        statefile.write(os.path.join(self.run_dir, "processes.json"), data)
+
+    def write_state(self):
+        statefile.write(self.opt.state_path, {
+            "launcher_pid": os.getpid(), "run_dir": os.path.abspath(self.run_dir), "scenario": self.info.name,
+            "started_utc": self.started_utc, "domain": self.opt.domain,
+            "processes": [{"name": c.name, "pid": c.pid, "log": c.log_path} for c in self.children]})
+
+    def world_status(self):
+        try:
+            with open(os.path.join(self.run_dir, "status.json")) as f:
+                return json.load(f)
+        except (OSError, ValueError):
+            return None
+
+    # --- progress -------------------------------------------------------------
+    def say(self, msg):
+        if self.last_progress and sys.stdout.isatty():
+            sys.stdout.write("\n")
+            self.last_progress = ""
+        print(f"swarm: {msg}", flush=True)
+
+    def progress(self):
+        if self.opt.quiet:
+            return
+        s = self.world_status()
+        alive = sum(1 for c in self.children if c.poll() is None)
+        if s:
+            line = (f"t={float(s.get('t', 0)):7.2f}/{float(s.get('duration', self.info.duration)):.1f} s  "
+                    f"x{float(s.get('rtf', 0)):.2f} real time  {s.get('state', '?')}  "
+                    f"processes {alive}/{len(self.children)}")
+            if s.get("dead"):
+                line += f"  dead robots {s['dead']}"
+        else:
+            line = f"starting ...  processes {alive}/{len(self.children)}"
+        if line == self.last_progress:
+            return
+        if sys.stdout.isatty():
+            sys.stdout.write("\r" + line.ljust(79))
+            sys.stdout.flush()
+            self.last_progress = line
+        else:
+            print(line, flush=True)
+            self.last_progress = line
+
+    # --- the run ----------------------------------------------------------------
+    def on_signal(self, sig, _frame):
+        if self.stop_signal is None:
+            self.stop_signal = sig
+        else:  # a second Ctrl-C: no more grace
+            self.opt.grace = 0.5
+
+    def start(self):
+        for c in self.children:
+            c.start()
+        self.write_state()
+        self.write_processes()
+        self.say(f"{len(self.children)} processes up (domain {self.opt.domain}), run folder {self.run_dir}")
+
+    def watch(self):
+        known_dead = set()
+        t0 = time.monotonic()
+        next_progress = 0.0
+        world = next(c for c in self.children if c.role == "world")
+        while True:
+            changed = False
+            for c in self.children:
+                if c.poll() is not None and c.name not in known_dead:
+                    known_dead.add(c.name)
+                    changed = True
+                    if c is not world:
+                        self.say(f"{c.name} ended: {describe(c)}")
+            if changed:
+                self.write_processes()
+            if world.poll() is not None:
+                return "world ended: " + describe(world)
+            if self.stop_signal is not None:
+                return f"stopping on {signal.Signals(self.stop_signal).name}"
+            if self.opt.timeout and time.monotonic() - t0 > self.opt.timeout:
+                return f"stopping: --timeout {self.opt.timeout:g} s reached"
+            now = time.monotonic()
+            if now >= next_progress:
+                self.progress()
+                next_progress = now + (1.0 if sys.stdout.isatty() else 5.0)
+            time.sleep(POLL_S)
+
+    def stop(self):
+        """World first (it writes its outputs), then services, audit last."""
+        killed = []
+        for role in ("world", "service", "audit"):
+            group = [c for c in self.children if c.role == role]
+            killed += stop_all(group, self.opt.grace, log=self.say)
+        return killed
+
+
+def describe(c):
+    rc = c.poll()
+    if rc is None:
+        return "running"
+    if rc < 0:
+        return f"killed by {signal.Signals(-rc).name}"
+    return f"exit code {rc}"
+
+
+def clean_shm(say):
+    tool = shutil.which("fastdds")
+    if not tool:
+        return
+    try:
+        subprocess.run([tool, "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=30)
+        say("cleaned stale shared-memory segments (fastdds shm clean)")
+    except subprocess.TimeoutExpired:
+        say("fastdds shm clean did not finish within 30 s")
+
+
+def post_process(run_dir, say):
+    script = os.path.join(repo_root(), "scripts", "plot_run")
+    if not os.access(script, os.X_OK) or not os.path.exists(os.path.join(run_dir, "summary.json")):
+        return
+    with open(os.path.join(run_dir, "logs", "plot_run.log"), "wb") as log:
+        try:
+            rc = subprocess.run([script, run_dir], stdout=log, stderr=subprocess.STDOUT, timeout=300).returncode
+        except subprocess.TimeoutExpired:
+            rc = "timeout"
+    if rc != 0:
+        say(f"scripts/plot_run failed ({rc}), see logs/plot_run.log")
+
+
+def up(info, opt):
+    run_dir = opt.out or default_run_dir(info.name)
+    old = statefile.read(opt.state_path)
+    if old and statefile.pid_alive(old.get("launcher_pid")):
+        raise UsageError(f"a swarm is already running (launcher pid {old['launcher_pid']}, run {old['run_dir']}); "
+                         f"'swarm down' first, or use --state FILE for a second one")
+    if opt.dry_run:
+        for c in plan(info, opt, run_dir):
+            built = "" if os.access(c.command[0], os.X_OK) else "   (NOT BUILT)"
+            print(f"{c.name}: {' '.join(c.command)}  > {c.log_path}{built}")
+        return EXIT_OK
+    children = plan(info, opt, run_dir)
+    os.makedirs(os.path.join(run_dir, "logs"), exist_ok=True)
+    if not os.path.exists(os.path.join(run_dir, "scenario.yaml")):
+        shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
+    swarm = Swarm(info, opt, run_dir, children)
+    old_handlers = {s: signal.signal(s, swarm.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        try:
+            swarm.start()
+            reason = swarm.watch()
+        except BaseException:
+            swarm.stop()
+            raise
+        swarm.say(reason)
+        killed = swarm.stop()
+        if killed or any((c.returncode or 0) == -signal.SIGKILL for c in children):
+            clean_shm(swarm.say)
+    finally:
+        for s, h in old_handlers.items():
+            signal.signal(s, h)
+        statefile.remove(opt.state_path, os.getpid())
+    world = next(c for c in children if c.role == "world")
+    audit = read_json(os.path.join(run_dir, "audit.json")) if opt.audit else None
+    result = {"ended_utc": utc_now(), "end_reason": reason,
+              "world_exit_code": world.returncode, "audit_clean": audit.get("clean") if audit else None}
+    swarm.write_processes(result)
+    if swarm.stop_signal is None and opt.plots:
+        post_process(run_dir, swarm.say)
+    failed = world.returncode != 0 or (opt.audit and not (audit and audit.get("clean")))
+    if opt.audit:
+        if audit is None:
+            swarm.say("audit.json missing: the audit did not report")
+        elif not audit.get("clean"):
+            for v in audit.get("violations", []):
+                swarm.say(f"ISOLATION VIOLATION {v.get('participant')} {v.get('kind')} on {v.get('topic')}: "
+                          f"{v.get('reason')}")
+    swarm.say(f"{'interrupted' if swarm.stop_signal else 'FAILED' if failed else 'done'}: world {describe(world)}"
+              + (f", audit {'clean' if audit and audit.get('clean') else 'NOT clean'}" if opt.audit else "")
+              + f"; run folder {run_dir}")
+    if swarm.stop_signal is not None:
+        return EXIT_INTERRUPTED
+    return EXIT_FAILED if failed else EXIT_OK
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None

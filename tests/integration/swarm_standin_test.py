@@ -1,0 +1,247 @@
+#!/usr/bin/env python3
+"""deploy/swarm with stand-in world and services (the real audit and real DDS
+participants, a fake world): a normal run, `swarm status` and `swarm kill`
+during a run, a kill -9 of the world, Ctrl-C, SIGKILL escalation for a
+process that ignores SIGTERM, `swarm down`, and bad usage. Every step is
+bounded; no process may outlive its run.
+"""
+import json
+import os
+import signal
+import stat
+import subprocess
+import sys
+import tempfile
+import time
+
+SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
+SWARM = os.path.join(SRC, "deploy", "swarm")
+SCENARIO = os.path.join(SRC, "deploy", "scenarios", "demo.yaml")  # robots 1, 2, 3
+PROBE = os.path.join(BIN, "tests", "visform-dds-probe")
+
+FAKE_WORLD = r'''#!/usr/bin/env python3
+# Stand-in visform-world: <scenario> --out DIR ...; "runs" STANDIN_WORLD_S seconds
+# of sim time at 10x, writing status.json like the real world; SIGTERM ends it.
+import json, os, signal, sys, time
+out = sys.argv[sys.argv.index("--out") + 1]
+duration = float(os.environ.get("STANDIN_WORLD_S", "2"))
+stop = []
+signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
+def status(state, t):
+    with open(os.path.join(out, "status.json.tmp"), "w") as f:
+        json.dump({"state": state, "t": t, "duration": duration, "rtf": 10.0, "alive": [1, 2, 3], "dead": []}, f)
+    os.replace(os.path.join(out, "status.json.tmp"), os.path.join(out, "status.json"))
+t0 = time.monotonic()
+print("stand-in world", sys.argv[1:], flush=True)
+while not stop and time.monotonic() - t0 < duration / 10 + 1.5:
+    status("running", max(0.0, (time.monotonic() - t0 - 1.5) * 10))
+    time.sleep(0.1)
+status("interrupted" if stop else "done", duration)
+with open(os.path.join(out, "summary.json"), "w") as f:
+    json.dump({"scenario": "standin", "interrupted": bool(stop)}, f)
+sys.exit(0)
+'''
+
+FAKE_SERVICE = '''#!/bin/sh
+# Stand-in visform-{svc}: --robot K <scenario> [...]: a real DDS participant
+# robotK/{svc} with the service's own topics, up until SIGTERM.
+K="$2"
+IGN=""
+[ "$STANDIN_IGNORE_TERM" = "robot$K/{svc}" ] && IGN="--ignore-term"
+exec {probe} --name "robot$K/{svc}" --partition "robot$K" --read "rt/robot$K/{read}" --write "rt/robot$K/{write}" --read rt/clock --duration 600 $IGN
+'''
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what, flush=True)
+    if not cond:
+        failures.append(what)
+
+
+def make_build(tmp):
+    b = os.path.join(tmp, "build")
+    os.makedirs(os.path.join(b, "bin"))
+    for name in ("visform-audit", "visform-scenario-info"):
+        os.symlink(os.path.join(BIN, "bin", name), os.path.join(b, "bin", name))
+    files = {"visform-world": FAKE_WORLD,
+             "visform-vision": FAKE_SERVICE.format(svc="vision", probe=PROBE, read="camera/image_raw",
+                                                   write="observations"),
+             "visform-controller": FAKE_SERVICE.format(svc="controller", probe=PROBE, read="observations",
+                                                       write="cmd_vel")}
+    for name, text in files.items():
+        p = os.path.join(b, "bin", name)
+        with open(p, "w") as f:
+            f.write(text)
+        os.chmod(p, os.stat(p).st_mode | stat.S_IEXEC)
+    return b
+
+
+class Run:
+    def __init__(self, tmp, build, label, extra=(), env=None):
+        self.out = os.path.join(tmp, label)
+        self.state = os.path.join(tmp, f"{label}.state.json")
+        self.env = dict(os.environ, VISFORM_SWARM_STATE=self.state, **(env or {}))
+        self.proc = subprocess.Popen([SWARM, "up", SCENARIO, "--build", build, "--out", self.out, "--no-plots"]
+                                     + list(extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                     env=self.env)
+
+    def swarm(self, *args):
+        return subprocess.run([SWARM] + list(args), capture_output=True, text=True, env=self.env, timeout=90)
+
+    def wait_state(self, timeout=20):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if os.path.exists(self.state):
+                return True
+            time.sleep(0.1)
+        return False
+
+    def finish(self, timeout=90):
+        try:
+            log, _ = self.proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            log, _ = self.proc.communicate()
+            check(False, f"launcher finished within {timeout} s")
+        print(log)
+        return self.proc.returncode
+
+    def processes(self):
+        with open(os.path.join(self.out, "processes.json")) as f:
+            return json.load(f)
+
+    def no_orphans(self, label):
+        left = [p for p in self.processes()["processes"] if alive(p["pid"])]
+        check(not left, f"{label}: no process outlives the run (left: {[p['name'] for p in left]})")
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as f:
+        return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def by_name(procs):
+    return {p["name"]: p for p in procs["processes"]}
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        build = make_build(tmp)
+
+        # 1. A normal run.
+        r = Run(tmp, build, "normal", env={"STANDIN_WORLD_S": "10"})
+        rc = r.finish()
+        check(rc == 0, f"normal run exits 0 (got {rc})")
+        p = r.processes()
+        names = sorted(by_name(p))
+        check(names == sorted(["audit", "world"] + [f"robot{k}/{s}" for k in (1, 2, 3)
+                                                    for s in ("vision", "controller")]),
+              f"processes.json lists audit, world and 6 services: {names}")
+        services = [x for x in p["processes"] if x["role"] == "service"]
+        check(all(x["exit_code"] == 0 and x["stopped_by"] == "launcher SIGTERM" and x["end_utc"] for x in services),
+              "services were stopped with SIGTERM and exited 0")
+        check(by_name(p)["world"]["exit_code"] == 0 and by_name(p)["world"]["stopped_by"] is None,
+              "world ended by itself with 0")
+        with open(os.path.join(r.out, "audit.json")) as f:
+            audit = json.load(f)
+        seen = {x["name"] for x in audit["participants"]}
+        check(audit["clean"] and {f"robot{k}/{s}" for k in (1, 2, 3) for s in ("vision", "controller")} <= seen,
+              f"audit.json is clean and saw every service ({sorted(seen)})")
+        check(all(os.path.getsize(os.path.join(r.out, "logs", f)) >= 0 for f in
+                  ["audit.log", "world.log", "robot1-vision.log", "robot3-controller.log"]), "one log per process")
+        check(os.path.exists(os.path.join(r.out, "scenario.yaml")), "scenario.yaml copied into the run folder")
+        check(not os.path.exists(r.state), "state file removed after the run")
+        check(p["audit_clean"] is True and p["world_exit_code"] == 0, "processes.json records the outcome")
+        r.no_orphans("normal")
+
+        # 2. status and kill during a run; the others carry on.
+        r = Run(tmp, build, "kill", env={"STANDIN_WORLD_S": "60"})
+        check(r.wait_state(), "state file appears")
+        time.sleep(1.0)
+        st = r.swarm("status")
+        check(st.returncode == 0 and "robot2/controller" in st.stdout and "alive" in st.stdout,
+              f"swarm status lists live processes:\n{st.stdout}{st.stderr}")
+        stj = r.swarm("status", "--json")
+        check(stj.returncode == 0 and json.loads(stj.stdout)["launcher_alive"], "swarm status --json")
+        k = r.swarm("kill", "robot2/controller")
+        check(k.returncode == 0, f"swarm kill robot2/controller: {k.stdout}{k.stderr}")
+        bad = r.swarm("kill", "robot9/vision")
+        check(bad.returncode == 2 and "robot9/vision" in bad.stderr, f"kill of an unknown process is exit 2: {bad.stderr}")
+        time.sleep(1.0)
+        check(r.proc.poll() is None, "launcher still running after one service was killed")
+        world_kill = r.swarm("kill", "world")
+        check(world_kill.returncode == 0, "swarm kill world")
+        rc = r.finish(timeout=60)
+        check(rc == 1, f"a killed world fails the run: exit 1 (got {rc})")
+        procs = by_name(r.processes())
+        check(procs["robot2/controller"]["signal"] == "SIGKILL" and procs["robot2/controller"]["stopped_by"] == "swarm kill",
+              f"processes.json records the kill: {procs['robot2/controller']}")
+        check(procs["world"]["signal"] == "SIGKILL", "world recorded as SIGKILLed")
+        check(procs["robot1/vision"]["exit_code"] == 0, "other services stopped cleanly after the world died")
+        r.no_orphans("kill")
+
+        # 3. Ctrl-C (SIGINT to the launcher) ends every process cleanly.
+        r = Run(tmp, build, "sigint", env={"STANDIN_WORLD_S": "60"})
+        check(r.wait_state(), "state file appears")
+        time.sleep(1.5)
+        t0 = time.monotonic()
+        r.proc.send_signal(signal.SIGINT)
+        rc = r.finish(timeout=60)
+        check(rc == 130, f"interrupted run exits 130 (got {rc})")
+        check(time.monotonic() - t0 < 15, "stops within the grace period")
+        procs = by_name(r.processes())
+        check(all(x["exit_code"] == 0 for x in procs.values()), "every process exited 0 after SIGTERM")
+        with open(os.path.join(r.out, "status.json")) as f:
+            check(json.load(f)["state"] == "interrupted", "world was told to stop (status interrupted)")
+        r.no_orphans("sigint")
+
+        # 4. A process that ignores SIGTERM gets SIGKILL after --grace.
+        r = Run(tmp, build, "stubborn", extra=["--grace", "1"],
+                env={"STANDIN_WORLD_S": "10", "STANDIN_IGNORE_TERM": "robot3/vision"})
+        rc = r.finish()
+        procs = by_name(r.processes())
+        check(procs["robot3/vision"]["signal"] == "SIGKILL" and procs["robot3/vision"]["stopped_by"] == "launcher SIGKILL",
+              f"stubborn process SIGKILLed: {procs['robot3/vision']}")
+        check(rc == 0, f"the run itself still succeeded (got {rc})")
+        r.no_orphans("stubborn")
+
+        # 5. swarm down.
+        r = Run(tmp, build, "down", env={"STANDIN_WORLD_S": "60"})
+        check(r.wait_state(), "state file appears")
+        time.sleep(1.0)
+        second = r.swarm("up", SCENARIO, "--build", build, "--out", os.path.join(tmp, "second"))
+        check(second.returncode == 2 and "already running" in second.stderr,
+              f"a second swarm on the same state file is refused: {second.stderr}")
+        d = r.swarm("down")
+        check(d.returncode == 0, f"swarm down: {d.stdout}{d.stderr}")
+        rc = r.finish(timeout=30)
+        check(rc == 130, f"launcher stopped by swarm down exits 130 (got {rc})")
+        r.no_orphans("down")
+        check(r.swarm("status").returncode == 2, "status with no swarm is exit 2")
+
+        # 6. Bad usage.
+        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "usage.json"))
+        for args, what in [(["up", "/nonexistent.yaml", "--build", build], "missing scenario"),
+                           (["up", SCENARIO, "--build", build, "--mode", "fast"], "bad --mode"),
+                           (["up", SCENARIO, "--build", os.path.join(tmp, "nobuild")], "missing build folder"),
+                           (["up", os.path.join(SRC, "CMakeLists.txt"), "--build", build], "not a scenario"),
+                           (["frobnicate"], "unknown command")]:
+            u = subprocess.run([SWARM] + args, capture_output=True, text=True, env=env, timeout=60)
+            check(u.returncode == 2 and u.stderr.strip(), f"{what}: exit 2 with a message ({u.stderr.strip()[:120]})")
+        for sub in ("up", "status", "down", "kill"):
+            h = subprocess.run([SWARM, sub, "--help"], capture_output=True, text=True, timeout=30)
+            check(h.returncode == 0 and "usage" in h.stdout, f"swarm {sub} --help")
+
+    print("PASSED" if not failures else f"FAILED: {len(failures)} checks: {failures}")
+    return 0 if not failures else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
