@@ -1,0 +1,65 @@
+#pragma once
+// Contour extraction and selection (§4.2.4): external contours of the dark
+// regions (Suzuki–Abe, cv::findContours), kept when they have four strong
+// corners; corners refined to sub-pixel accuracy on the grey image.
+
+#include <array>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace visform::vision {
+
+// A candidate marker outline: corners in image order top-left, top-right,
+// bottom-right, bottom-left (pixel centres at integer coordinates).
+struct Quad {
+  std::array<cv::Point2f, 4> corners;
+  double area = 0.0;  // px^2
+};
+
+struct QuadConfig {
+  double minPerimeter = 28.0;     // px; smaller outlines cannot carry a readable code
+  double maxAreaFraction = 0.6;   // of the image
+  double polyEpsilon = 0.03;      // approxPolyDP tolerance as a fraction of the perimeter
+  double minPolyEpsilon = 1.0;    // px
+  double minCornerAngleDeg = 30;  // interior angles in [min, 180 - min]
+  double minSideRatio = 0.12;     // shortest side / longest side (grazing views fail this)
+  double minSidePx = 5.0;         // shortest side in pixels
+  double borderMarginPx = 1.0;    // corners this close to the image edge: cut off, rejected
+  // Sub-pixel corners: each side's edge located along its normal at the
+  // black/white mid level, a line fitted per side, corners = intersections
+  // (cornerSubPix when an edge cannot be fitted).
+  bool refineCorners = true;
+};
+
+class QuadDetector {
+ public:
+  explicit QuadDetector(const QuadConfig& config = {});
+
+  // Quads in `binary` (255 = dark); `gray` is used for sub-pixel refinement.
+  // The returned vector is reused by the next call.
+  const std::vector<Quad>& detect(const cv::Mat& binary, const cv::Mat& gray);
+
+  const QuadConfig& config() const { return config_; }
+  int contourCount() const { return contourCount_; }
+
+ private:
+  QuadConfig config_;
+  std::vector<std::vector<cv::Point>> contours_;
+  std::vector<cv::Vec4i> hierarchy_;
+  std::vector<cv::Point> poly_;
+  std::vector<cv::Point2f> refine_;
+  std::vector<Quad> quads_;
+  int contourCount_ = 0;
+};
+
+// Refines a quad's corners on `gray` by edge-line fitting; false (quad
+// unchanged) when a side has no clear edge.
+bool refineByEdges(const cv::Mat& gray, Quad& q);
+
+// Sorts four corners into top-left, top-right, bottom-right, bottom-left by
+// their angle about the centroid (image y down; cameras do not roll, so the
+// marker's top edge is the upper one).
+std::array<cv::Point2f, 4> orderCorners(const std::array<cv::Point2f, 4>& c);
+
+}  // namespace visform::vision
