@@ -1,0 +1,435 @@
+#include "visform/render/renderer.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "egl_context.hpp"
+#include "floor_texture.hpp"
+#include "marker_textures.hpp"
+#include "scene_mesh.hpp"
+#include "sensor_effects.hpp"
+#include "shaders.hpp"
+#include "visform/core/error.hpp"
+#include "visform/markers/codebook.hpp"
+#include "visform/markers/face_image.hpp"
+
+#ifndef GL_TEXTURE_MAX_ANISOTROPY_EXT
+#define GL_TEXTURE_MAX_ANISOTROPY_EXT 0x84FE
+#define GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT 0x84FF
+#endif
+
+namespace visform::render {
+
+namespace {
+
+constexpr float kInkBlack = 0.05F;  // matte black ink reflects ~5 % of what white paper does
+
+GLuint compile(GLenum type, const char* src) {
+  const GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw core::Error(std::string("renderer: shader compilation failed: ") + log);
+  }
+  return s;
+}
+
+// Mipmapped, linearly filtered: distant markers average to grey instead of
+// aliasing. `minFilter` GL_LINEAR_MIPMAP_NEAREST is cheaper on llvmpipe.
+GLuint uploadTexture(const cv::Mat& mono, float anisotropy, GLint wrap, GLint minFilter) {
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const cv::Mat img = mono.isContinuous() ? mono : mono.clone();
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, img.cols, img.rows, 0, GL_RED, GL_UNSIGNED_BYTE, img.data);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minFilter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+  if (anisotropy > 1.0F) glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, anisotropy);
+  return tex;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  RendererConfig config;
+  detail::EglContext egl;
+  struct Program {
+    GLuint id = 0;
+    std::map<std::string, GLint> uniforms;
+  };
+  std::map<int, Program> programs;  // by ShaderVariant::key()
+  Program* current = nullptr;
+  GLuint vao = 0;
+  GLuint vbo = 0;
+  GLuint bgVbo = 0;
+  GLuint msFbo = 0, msColour = 0, msDepth = 0;     // multisampled target (or the only one)
+  GLuint outFbo = 0, outColour = 0, outDepth = 0;  // resolved target for readback
+  bool multisample = false;
+  float anisotropy = 1.0F;
+  GLuint floorTex = 0;
+  std::map<markers::Family, std::unique_ptr<detail::MarkerTextures>> markerTex;
+  CameraSpec lastCamera;
+  bool hasLast = false;
+
+  explicit Impl(const RendererConfig& c) : config(c) {
+    if (c.width <= 0 || c.height <= 0) {
+      throw core::InputError("RendererConfig: width and height must be positive");
+    }
+    egl.makeCurrent();
+    try {
+      init();
+    } catch (...) {
+      egl.release();
+      throw;
+    }
+    egl.release();
+  }
+
+  ~Impl() {
+    try {
+      egl.makeCurrent();
+    } catch (const core::Error&) {
+      return;  // context lost: nothing we can free
+    }
+    markerTex.clear();
+    glDeleteTextures(1, &floorTex);
+    const GLuint fbos[] = {msFbo, outFbo};
+    glDeleteFramebuffers(2, fbos);
+    const GLuint rbs[] = {msColour, msDepth, outColour, outDepth};
+    glDeleteRenderbuffers(4, rbs);
+    glDeleteBuffers(1, &vbo);
+    glDeleteBuffers(1, &bgVbo);
+    glDeleteVertexArrays(1, &vao);
+    for (auto& [key, prog] : programs) glDeleteProgram(prog.id);
+    egl.release();
+  }
+
+  GLint uniform(const char* name) {
+    auto it = current->uniforms.find(name);
+    if (it != current->uniforms.end()) return it->second;
+    const GLint loc = glGetUniformLocation(current->id, name);
+    current->uniforms.emplace(name, loc);
+    return loc;
+  }
+
+  // Compiles a variant the first time it is used, then makes it current.
+  void use(const detail::ShaderVariant& v) {
+    auto it = programs.find(v.key());
+    if (it == programs.end()) {
+      const std::string vsSrc = detail::shaderSource(detail::kVertexShader, v);
+      const std::string fsSrc = detail::shaderSource(detail::kFragmentShader, v);
+      const GLuint vs = compile(GL_VERTEX_SHADER, vsSrc.c_str());
+      const GLuint fs = compile(GL_FRAGMENT_SHADER, fsSrc.c_str());
+      Program p;
+      p.id = glCreateProgram();
+      glAttachShader(p.id, vs);
+      glAttachShader(p.id, fs);
+      glLinkProgram(p.id);
+      glDeleteShader(vs);
+      glDeleteShader(fs);
+      GLint ok = 0;
+      glGetProgramiv(p.id, GL_LINK_STATUS, &ok);
+      if (ok != GL_TRUE) throw core::Error("renderer: shader program link failed");
+      it = programs.emplace(v.key(), std::move(p)).first;
+    }
+    current = &it->second;
+    glUseProgram(current->id);
+  }
+
+  void init() {
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glGenBuffers(1, &vbo);
+    glGenBuffers(1, &bgVbo);
+    const float bg[] = {-1, -1, 0, 3, -1, 0, -1, 3, 0};  // one triangle covering the screen
+    glBindBuffer(GL_ARRAY_BUFFER, bgVbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof bg, bg, GL_STATIC_DRAW);
+
+    GLint maxSamples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+    const int samples = std::min(config.samples, static_cast<int>(maxSamples));
+    multisample = samples > 1;
+    auto makeTarget = [&](GLuint& fbo, GLuint& colour, GLuint& depth, int s) {
+      glGenFramebuffers(1, &fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+      glGenRenderbuffers(1, &colour);
+      glBindRenderbuffer(GL_RENDERBUFFER, colour);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, config.width, config.height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+      glGenRenderbuffers(1, &depth);
+      glBindRenderbuffer(GL_RENDERBUFFER, depth);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT24, config.width,
+                                       config.height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        throw core::Error("renderer: framebuffer incomplete (" + std::to_string(config.width) +
+                          "x" + std::to_string(config.height) + ", " + std::to_string(s) +
+                          " samples)");
+      }
+    };
+    makeTarget(outFbo, outColour, outDepth, 0);
+    if (multisample) makeTarget(msFbo, msColour, msDepth, samples);
+
+    GLfloat maxAniso = 1.0F;
+    const char* ext = nullptr;
+    GLint n = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+    for (GLint i = 0; i < n; ++i) {
+      ext = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+      if (std::string(ext) == "GL_EXT_texture_filter_anisotropic" ||
+          std::string(ext) == "GL_ARB_texture_filter_anisotropic") {
+        glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &maxAniso);
+        break;
+      }
+    }
+    anisotropy = std::min(static_cast<float>(config.anisotropy), maxAniso);
+    floorTex = uploadTexture(floorTexture(detail::kFloorTilesPerTexture), anisotropy, GL_REPEAT,
+                             GL_LINEAR_MIPMAP_NEAREST);
+
+    // The effect-free variants now, so shader errors surface here and the
+    // first frame is not slow; effect variants compile on first use.
+    for (bool mono : {true, false}) {
+      for (int kind : {detail::kKindPlain, detail::kKindFloor, detail::kKindMarker}) {
+        use(detail::ShaderVariant{kind, false, false, mono});
+      }
+    }
+    if (glGetError() != GL_NO_ERROR) throw core::Error("renderer: OpenGL error during setup");
+  }
+
+  detail::MarkerTextures& texturesOf(markers::Family family) {
+    auto& slot = markerTex[family];
+    if (!slot) slot = std::make_unique<detail::MarkerTextures>(family, config.markerPxPerCell);
+    return *slot;
+  }
+
+  void bindVertexLayout(GLuint buffer, bool full) {
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    if (!full) {
+      glEnableVertexAttribArray(0);
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+      for (GLuint a = 1; a < 3; ++a) glDisableVertexAttribArray(a);
+      glVertexAttrib3f(1, 0.0F, 0.0F, 0.0F);
+      return;
+    }
+    const auto stride = static_cast<GLsizei>(sizeof(detail::Vertex));
+    auto offset = [](std::size_t o) { return reinterpret_cast<const void*>(o); };
+    for (GLuint a = 0; a < 3; ++a) glEnableVertexAttribArray(a);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, offset(offsetof(detail::Vertex, pos)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, offset(offsetof(detail::Vertex, uv)));
+    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
+                          offset(offsetof(detail::Vertex, colour)));
+  }
+
+  cv::Mat draw(const Scene& scene, const CameraSpec& cam, const Effects& fx) {
+    const Eigen::Vector3d origin = cam.worldFromCamera.translation();
+    const detail::Mesh mesh = detail::buildMesh(
+        scene, cam, origin,
+        [this](const detail::MarkerKey& k) { return texturesOf(k.family).layerOf(k); });
+
+    // View: camera from (world − origin), i.e. only the rotation part.
+    Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+    view.topLeftCorner<3, 3>() = cam.worldFromCamera.linear().transpose();
+    const Eigen::Matrix4f viewProj =
+        (glProjection(cam.intrinsics, config.width, config.height, cam.nearClip, cam.farClip) *
+         view)
+            .cast<float>();
+
+    glBindFramebuffer(GL_FRAMEBUFFER, multisample ? msFbo : outFbo);
+    glViewport(0, 0, config.width, config.height);
+    glBindVertexArray(vao);
+    glActiveTexture(GL_TEXTURE0);
+
+    const bool fog = fx.fogDensity > 0.0;
+    const bool gradient = fx.gradient.x() != 0.0 || fx.gradient.y() != 0.0;
+    const bool lighting = fx.gain != 1.0 || fx.offset != 0.0 || gradient;
+    const bool mono = cam.format == PixelFormat::Mono8;
+    auto useVariant = [&](int kind) {
+      use(detail::ShaderVariant{kind, fog, lighting, mono});
+      glUniformMatrix4fv(uniform("uViewProj"), 1, GL_FALSE, viewProj.data());
+      if (fog) {
+        glUniform1f(uniform("uFogDensity"), static_cast<float>(fx.fogDensity));
+        glUniform1f(uniform("uFogGrey"), static_cast<float>(fx.fogGrey));
+      }
+      if (lighting) {
+        glUniform1f(uniform("uGain"), static_cast<float>(fx.gain));
+        glUniform1f(uniform("uOffset"), static_cast<float>(fx.offset / 255.0));
+        glUniform2f(uniform("uGradient"), static_cast<float>(fx.gradient.x() / 255.0),
+                    static_cast<float>(fx.gradient.y() / 255.0));
+        glUniform2f(uniform("uCentre"), 0.5F * (config.width - 1), 0.5F * (config.height - 1));
+      }
+      if (kind == detail::kKindFloor || kind == detail::kKindMarker)
+        glUniform1i(uniform("uTex"), 0);
+      if (kind == detail::kKindMarker) glUniform1f(uniform("uInkBlack"), kInkBlack);
+    };
+
+    // Background: a clear to its final colour (fog at infinite distance leaves
+    // fogGrey; gain and offset applied here), or with a gradient a full-screen
+    // pass through the shader, which costs a frame's worth of fragments.
+    Eigen::Vector3d bg = fog ? Eigen::Vector3d::Constant(fx.fogGrey) : scene.background;
+    bg = (fx.gain * bg).array() + fx.offset / 255.0;
+    if (mono) bg = Eigen::Vector3d::Constant(bg.y());
+    bg = bg.cwiseMax(0.0).cwiseMin(1.0);
+    glClearColor(static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z()),
+                 1.0F);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (gradient) {
+      glDisable(GL_DEPTH_TEST);
+      glDepthMask(GL_FALSE);
+      useVariant(detail::kKindBackground);
+      bindVertexLayout(bgVbo, false);
+      glVertexAttrib3f(2, static_cast<float>(scene.background.x()),
+                       static_cast<float>(scene.background.y()),
+                       static_cast<float>(scene.background.z()));
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_CULL_FACE);
+    if (!mesh.vertices.empty()) {
+      glBindBuffer(GL_ARRAY_BUFFER, vbo);
+      glBufferData(GL_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(detail::Vertex)),
+                   mesh.vertices.data(), GL_STREAM_DRAW);
+      bindVertexLayout(vbo, true);
+      int kind = -1;
+      for (const detail::Draw& d : mesh.draws) {
+        if (d.count == 0) continue;
+        const int want = d.kind == detail::DrawKind::Plain   ? detail::kKindPlain
+                         : d.kind == detail::DrawKind::Floor ? detail::kKindFloor
+                                                             : detail::kKindMarker;
+        if (want != kind) {
+          useVariant(want);
+          kind = want;
+        }
+        if (d.kind == detail::DrawKind::Floor) {
+          glBindTexture(GL_TEXTURE_2D, floorTex);
+        } else if (d.kind == detail::DrawKind::Marker) {
+          glBindTexture(GL_TEXTURE_2D_ARRAY, texturesOf(d.family).texture());
+          // The marker lies on its panel's plane: pull it forward in depth.
+          glEnable(GL_POLYGON_OFFSET_FILL);
+          glPolygonOffset(-1.0F, -4.0F);
+        }
+        glDrawArrays(GL_TRIANGLES, d.first, d.count);
+        glDisable(GL_POLYGON_OFFSET_FILL);
+      }
+    }
+
+    if (multisample) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, msFbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, outFbo);
+      glBlitFramebuffer(0, 0, config.width, config.height, 0, 0, config.width, config.height,
+                        GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, outFbo);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    cv::Mat out;
+    if (cam.format == PixelFormat::Mono8) {
+      out.create(config.height, config.width, CV_8UC1);
+      glReadPixels(0, 0, config.width, config.height, GL_RED, GL_UNSIGNED_BYTE, out.data);
+    } else {
+      out.create(config.height, config.width, CV_8UC3);
+      glReadPixels(0, 0, config.width, config.height, GL_RGB, GL_UNSIGNED_BYTE, out.data);
+    }
+    const GLenum err = glGetError();
+    if (err != GL_NO_ERROR) {
+      throw core::Error("renderer: OpenGL error 0x" + std::to_string(err) + " while rendering");
+    }
+    lastCamera = cam;
+    hasLast = true;
+    return out;
+  }
+
+  cv::Mat depth() {
+    if (!hasLast) throw core::Error("Renderer::lastDepth: nothing rendered yet");
+    if (multisample) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, msFbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, outFbo);
+      glBlitFramebuffer(0, 0, config.width, config.height, 0, 0, config.width, config.height,
+                        GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, outFbo);
+    cv::Mat d(config.height, config.width, CV_32FC1);
+    glReadPixels(0, 0, config.width, config.height, GL_DEPTH_COMPONENT, GL_FLOAT, d.data);
+    const double n = lastCamera.nearClip;
+    const double f = lastCamera.farClip;
+    for (int y = 0; y < d.rows; ++y) {
+      float* row = d.ptr<float>(y);
+      for (int x = 0; x < d.cols; ++x) {
+        if (row[x] >= 1.0F) {
+          row[x] = std::numeric_limits<float>::infinity();
+        } else {
+          const double ndc = 2.0 * row[x] - 1.0;  // inverse of glProjection's depth row
+          row[x] = static_cast<float>(2.0 * f * n / ((f + n) - ndc * (f - n)));
+        }
+      }
+    }
+    return d;
+  }
+};
+
+Renderer::Renderer(const RendererConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+const RendererConfig& Renderer::config() const { return impl_->config; }
+
+std::string Renderer::glRenderer() const {
+  impl_->egl.makeCurrent();
+  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  std::string out = s != nullptr ? s : "unknown";
+  impl_->egl.release();
+  return out;
+}
+
+cv::Mat Renderer::render(const Scene& scene, const CameraSpec& camera) {
+  core::Rng unused(0);
+  return render(scene, camera, Effects{}, unused);
+}
+
+cv::Mat Renderer::render(const Scene& scene, const CameraSpec& camera, const Effects& effects,
+                         core::Rng& rng) {
+  impl_->egl.makeCurrent();
+  cv::Mat img;
+  try {
+    img = impl_->draw(scene, camera, effects);
+  } catch (...) {
+    impl_->egl.release();
+    throw;
+  }
+  impl_->egl.release();
+  applySensorEffects(img, effects, rng);
+  return img;
+}
+
+cv::Mat Renderer::lastDepth() {
+  impl_->egl.makeCurrent();
+  cv::Mat d;
+  try {
+    d = impl_->depth();
+  } catch (...) {
+    impl_->egl.release();
+    throw;
+  }
+  impl_->egl.release();
+  return d;
+}
+
+}  // namespace visform::render

@@ -1,0 +1,102 @@
+#pragma once
+// GLSL 3.30 core shaders of the renderer, compiled in variants: KIND selects
+// what is drawn (plain colour, floor texture, marker texture, background) and
+// FOG / LIGHTING / MONO switch on only what a frame needs, because on
+// llvmpipe the fragment shader is most of a frame's cost. Shading (Lambert)
+// is folded into the vertex colours on the CPU.
+
+#include <string>
+
+namespace visform::render::detail {
+
+enum ShaderKind { kKindPlain = 0, kKindFloor = 1, kKindMarker = 2, kKindBackground = 3 };
+
+struct ShaderVariant {
+  int kind = kKindPlain;
+  bool fog = false;
+  bool lighting = false;
+  bool mono = false;
+  int key() const { return kind | (fog ? 4 : 0) | (lighting ? 8 : 0) | (mono ? 16 : 0); }
+};
+
+inline constexpr const char* kVertexShader = R"(
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec3 aUv;   // u, v, texture array layer
+layout(location = 2) in vec3 aColour;
+uniform mat4 uViewProj;   // clip from (world - camera origin)
+out vec3 vUv;
+out vec3 vColour;
+#ifdef FOG
+out float vDistance;
+#endif
+void main() {
+  vUv = aUv;
+  vColour = aColour;
+#if KIND == 3
+  gl_Position = vec4(aPos.xy, 1.0, 1.0);   // aPos already in NDC
+#ifdef FOG
+  vDistance = 1.0e30;
+#endif
+#else
+  gl_Position = uViewProj * vec4(aPos, 1.0);
+#ifdef FOG
+  vDistance = length(aPos);  // positions are relative to the camera
+#endif
+#endif
+}
+)";
+
+// Effects (effects.hpp): fog I = f·I + (1 − f)·fogGrey, f = exp(−density·distance);
+// lighting I = gain·I + offset + gradient·(pixel − centre).
+inline constexpr const char* kFragmentShader = R"(
+in vec3 vUv;
+in vec3 vColour;
+#ifdef FOG
+in float vDistance;
+uniform float uFogDensity;
+uniform float uFogGrey;
+#endif
+#ifdef LIGHTING
+uniform float uGain;
+uniform float uOffset;       // [0,1] units
+uniform vec2 uGradient;      // [0,1] units per pixel
+uniform vec2 uCentre;        // image centre in pixel coordinates
+#endif
+#if KIND == 1
+uniform sampler2D uTex;
+#endif
+#if KIND == 2
+uniform sampler2DArray uTex;
+uniform float uInkBlack;     // reflectance of black ink relative to the panel white
+#endif
+out vec4 fragColour;
+void main() {
+  vec3 c = vColour;
+#if KIND == 1
+  c *= texture(uTex, vUv.xy).r;
+#elif KIND == 2
+  c *= mix(uInkBlack, 1.0, texture(uTex, vUv).r);
+#endif
+#ifdef FOG
+  c = mix(vec3(uFogGrey), c, exp(-uFogDensity * vDistance));
+#endif
+#ifdef LIGHTING
+  c = uGain * c + vec3(uOffset + dot(uGradient, gl_FragCoord.xy - vec2(0.5) - uCentre));
+#endif
+#ifdef MONO
+  fragColour = vec4(c.ggg, 1.0);
+#else
+  fragColour = vec4(c, 1.0);
+#endif
+}
+)";
+
+inline std::string shaderSource(const char* body, const ShaderVariant& v) {
+  std::string s = "#version 330 core\n#define KIND " + std::to_string(v.kind) + "\n";
+  if (v.fog) s += "#define FOG 1\n";
+  if (v.lighting) s += "#define LIGHTING 1\n";
+  if (v.mono) s += "#define MONO 1\n";
+  return s + body;
+}
+
+}  // namespace visform::render::detail

@@ -1,0 +1,99 @@
+// visform-render-bench: cost of one synthetic camera frame (libs/render) for
+// scenes of 1, 3, 7 and 15 robots, mono8 and rgb8. Prints a table.
+//
+// Wall time depends on what else the machine runs; "cpu ms" (process CPU
+// time, llvmpipe's worker threads included, divided by frames) does not.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <vector>
+
+#include "visform/core/angles.hpp"
+#include "visform/core/error.hpp"
+#include "visform/render/renderer.hpp"
+
+namespace {
+
+using namespace visform;
+
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+// n robots in rows in front of a camera at the origin looking along +x,
+// turned so their rear faces point at it.
+render::Scene makeScene(int n) {
+  render::Scene s;
+  for (int i = 0; i < n; ++i) {
+    render::SceneRobot r;
+    r.id = i + 1;
+    const int row = i / 5;
+    const int col = i % 5;
+    r.pose = core::Pose2{1.2 + 0.9 * row, (col - 2) * 0.55 + 0.2 * row, 0.15 * (col - 2)};
+    s.robots.push_back(r);
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Cost per frame of the synthetic camera (libs/render), as a table."};
+  int frames = 200;
+  int width = 640;
+  int height = 480;
+  int samples = 4;
+  double hfovDeg = 60.0;
+  app.add_option("--frames", frames, "frames per row of the table")->check(CLI::PositiveNumber);
+  app.add_option("--width", width, "image width")->check(CLI::PositiveNumber);
+  app.add_option("--height", height, "image height")->check(CLI::PositiveNumber);
+  app.add_option("--samples", samples, "MSAA samples (0 = off)")->check(CLI::NonNegativeNumber);
+  app.add_option("--hfov", hfovDeg, "horizontal field of view, degrees")
+      ->check(CLI::Range(1.0, 170.0));
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    render::RendererConfig config;
+    config.width = width;
+    config.height = height;
+    config.samples = samples;
+    render::Renderer renderer(config);
+    std::printf("renderer: %s, %dx%d, MSAA %d, %d frames per row\n", renderer.glRenderer().c_str(),
+                width, height, samples, frames);
+    std::printf("%-7s %-6s %10s %10s %10s\n", "robots", "format", "median ms", "p99 ms", "cpu ms");
+    render::CameraSpec cam;
+    cam.intrinsics = render::Intrinsics::fromFov(width, height, core::deg2rad(hfovDeg));
+    cam.worldFromCamera = render::cameraWorldPose(core::Pose2{}, render::CameraMount{}, 0.0);
+    for (int n : {1, 3, 7, 15}) {
+      const render::Scene scene = makeScene(n);
+      for (render::PixelFormat fmt : {render::PixelFormat::Mono8, render::PixelFormat::Rgb8}) {
+        cam.format = fmt;
+        for (int i = 0; i < 10; ++i)
+          renderer.render(scene, cam);  // warm-up: textures, shader variants
+        std::vector<double> ms;
+        const double cpu0 = cpuMs();
+        for (int i = 0; i < frames; ++i) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const cv::Mat img = renderer.render(scene, cam);
+          const auto t1 = std::chrono::steady_clock::now();
+          ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        }
+        const double cpu = (cpuMs() - cpu0) / frames;
+        std::sort(ms.begin(), ms.end());
+        const double median = ms[ms.size() / 2];
+        const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+        std::printf("%-7d %-6s %10.2f %10.2f %10.2f\n", n,
+                    fmt == render::PixelFormat::Mono8 ? "mono8" : "rgb8", median, p99, cpu);
+      }
+    }
+  } catch (const visform::core::Error& e) {
+    std::fprintf(stderr, "visform-render-bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
