@@ -24,10 +24,13 @@ function(visform_integration_test name script)
     set(cmd ${script})
   endif()
   add_test(NAME ${name} COMMAND ${cmd} ${ARG_ARGS})
+  # Exit code 77 = skipped (e.g. a program it needs is not built yet).
   set_tests_properties(${name} PROPERTIES
-    LABELS integration TIMEOUT ${ARG_TIMEOUT}
+    LABELS integration TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77
     ENVIRONMENT "VISFORM_DOMAIN=${ARG_DOMAIN};VISFORM_SOURCE_DIR=${PROJECT_SOURCE_DIR};VISFORM_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 
 visform_integration_test(dds_audit dds_audit_test.py DOMAIN 61 TIMEOUT 60)
+visform_integration_test(dds_lease dds_lease_test.py DOMAIN 64 TIMEOUT 60)
 visform_integration_test(swarm_standin swarm_standin_test.py DOMAIN 62 TIMEOUT 300)
+visform_integration_test(swarm_real swarm_real_test.py DOMAIN 63 TIMEOUT 600)

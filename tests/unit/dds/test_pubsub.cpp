@@ -116,6 +116,35 @@ TEST(PubSub, FullRgbFrameArrives) {
   }
 }
 
+TEST(PubSub, FullRgbFramesOverUdpOnly) {
+  // The multi-host path: no shared memory, UDPv4 on 127.0.0.1, frames fragmented.
+  using ImageType = sensor_msgs::msg::dds_::Image_PubSubType;
+  auto udpOnly = [](ParticipantOptions o) {
+    o.domain = 157;
+    o.transport.sharedMemory = false;
+    return o;
+  };
+  Participant world(udpOnly(namedOptions("world", {"world"})));
+  Participant vision(udpOnly(options("vision", 5, 157)));
+  auto w = world.makeWriter<ImageType>(topics::image(5), qos::image(true), {topics::robotPartition(5)});
+  auto r = vision.makeReader<ImageType>(topics::image(5), qos::image(true));
+  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  sensor_msgs::msg::dds_::Image_ img;
+  img.width(640);
+  img.height(480);
+  img.encoding("rgb8");
+  img.data().resize(640u * 480u * 3u);
+  for (int frame = 0; frame < 5; ++frame) {
+    for (std::size_t i = 0; i < img.data().size(); i += 997) img.data()[i] = static_cast<std::uint8_t>(frame + i);
+    img.header().stamp(toTime(frame * 30'000'000LL));
+    ASSERT_TRUE(w.write(img));
+    auto got = r.waitForSample(milliseconds(3000));
+    ASSERT_TRUE(got.has_value()) << "frame " << frame;
+    EXPECT_EQ(got->data(), img.data());
+    EXPECT_EQ(toNanoseconds(got->header().stamp()), frame * 30'000'000LL);
+  }
+}
+
 TEST(PubSub, CameraInfoReachesLateJoiner) {
   using InfoType = sensor_msgs::msg::dds_::CameraInfo_PubSubType;
   Participant world([] {
