@@ -32,5 +32,6 @@ endfunction()
 
 visform_integration_test(dds_audit dds_audit_test.py DOMAIN 61 TIMEOUT 60)
 visform_integration_test(dds_lease dds_lease_test.py DOMAIN 64 TIMEOUT 60)
+visform_integration_test(dds_netns dds_netns_test.py DOMAIN 65 TIMEOUT 120)
 visform_integration_test(swarm_standin swarm_standin_test.py DOMAIN 62 TIMEOUT 300)
 visform_integration_test(swarm_real swarm_real_test.py DOMAIN 63 TIMEOUT 600)
