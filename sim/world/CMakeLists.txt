@@ -20,8 +20,19 @@ target_link_libraries(visform_world PRIVATE ${BULLET_LIBRARIES})
 # law_config.hpp (RobotLimits) is header-only; link the control library once it exists.
 target_include_directories(visform_world PUBLIC ${PROJECT_SOURCE_DIR}/libs/control/include)
 
-# Unit tests: the top-level list adds tests/unit/<lib> only for libs; until
-# `world` is added there, bring them in from here (the file guards itself).
-if(NOT "world" IN_LIST VISFORM_LIBS)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/unit/world ${CMAKE_CURRENT_BINARY_DIR}/unit_tests)
+
+# The world program: needs the scenario, metrics and DDS libraries (and the
+# renderer for --measure vision).
+if(TARGET visform::scenario AND TARGET visform::metrics AND TARGET visform::dds)
+  find_package(CLI11 REQUIRED)
+  set(_world_sources app/main.cpp app/world_app.cpp app/scenario_setup.cpp app/camera_stage.cpp)
+  set(_world_deps visform::world visform::scenario visform::metrics visform::dds CLI11::CLI11)
+  if(TARGET visform::render AND TARGET visform::markers)
+    list(APPEND _world_sources app/marker_setup.cpp)
+    list(APPEND _world_deps visform::render visform::markers)
+  endif()
+  visform_program(visform-world SOURCES ${_world_sources} DEPS ${_world_deps})
+  if(TARGET visform::render AND TARGET visform::markers)
+    target_compile_definitions(visform-world PRIVATE VISFORM_WORLD_HAS_RENDER)
+  endif()
 endif()

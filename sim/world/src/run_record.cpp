@@ -14,7 +14,7 @@ GroundTruthCsv::GroundTruthCsv(const std::string& path, const std::vector<int>& 
   if (!out_) throw core::Error("cannot write " + path);
   out_ << "t";
   for (int id : ids)
-    for (const char* c : {"x", "y", "theta", "v", "w", "alive"}) out_ << ',' << c << id;
+    for (const char* c : {"x", "y", "theta", "v", "w", "alive"}) out_ << ',' << c << '_' << id;
   out_ << '\n';
 }
 

@@ -24,10 +24,10 @@ void run(Physics& p, double seconds) {
 
 TEST(Physics, CommandedVelocitiesGiveTheRightCircle) {
   Physics p;
-  const int r = p.addRobot(BodyConfig{}, {1.0, -2.0, 0.3});
+  const int r = p.addRobot(BodyConfig{}, {1.0, -2.0, 0.3});  // k_v = k_w = 100
   const double v = 0.5, w = 1.0, R = v / w;
   p.setCommand(r, v, w);
-  run(p, 1.0);  // transient of the drive loop (time constant 1/k = 50 ms)
+  run(p, 1.0);  // transient of the drive loop (time constant 1/k = 10 ms)
   auto s = p.state(r);
   EXPECT_NEAR(s.v, v, 1e-6);
   EXPECT_NEAR(s.w, w, 1e-6);
@@ -52,17 +52,21 @@ TEST(Physics, CommandedVelocitiesGiveTheRightCircle) {
   for (const auto& q : pts) worst = std::max(worst, std::abs((q - centre).norm() - R));
   EXPECT_LT(worst, 1e-6) << "radius error over 8 s";
   // Heading advanced by w t exactly as the unicycle (eq 2.1) says.
+  BodyConfig slow;
+  slow.k_v = slow.k_w = 20.0;  // T = 20 (1 − w) ≤ Tmax = 20: never saturated
   Physics q;
-  q.addRobot(BodyConfig{}, {0, 0, 0});
+  q.addRobot(slow, {0, 0, 0});
   q.setCommand(0, v, w);
   run(q, 3.0);
   EXPECT_NEAR(q.state(0).pose.theta, core::wrapAngle(w * 3.0 - w / 20.0), 2e-3);  // lag 1/k_w
 }
 
 TEST(Physics, NoLateralDriftInFreeMotion) {
+  BodyConfig b;
+  b.k_v = b.k_w = 20.0;
   Physics p;
-  p.addRobot(BodyConfig{}, {0, 0, 0});
-  p.addRobot(BodyConfig{}, {0, 5, core::kPi / 4});
+  p.addRobot(b, {0, 0, 0});
+  p.addRobot(b, {0, 5, core::kPi / 4});
   p.setCommand(0, 1.2, 0.0);
   double worst_lat = 0.0, worst_y = 0.0;
   for (int i = 0; i < 4000; ++i) {
@@ -101,8 +105,10 @@ TEST(Physics, LimitsOnVelocityForceAndTorque) {
 }
 
 TEST(Physics, FirstOrderTrackingOfEq21) {
+  BodyConfig b;
+  b.k_v = 20.0;
   Physics p;
-  p.addRobot(BodyConfig{}, {0, 0, 0});
+  p.addRobot(b, {0, 0, 0});
   p.setCommand(0, 0.2, 0.0);  // F = k_v (0.2 − v) ≤ 4 N < Fmax: unsaturated
   run(p, 0.05);
   EXPECT_NEAR(p.state(0).v, 0.2 * (1 - std::exp(-20.0 * 0.05)), 2e-3);

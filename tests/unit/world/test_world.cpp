@@ -127,7 +127,7 @@ TEST(World, SameSetupGivesIdenticalGroundTruthFiles) {
   EXPECT_GT(a.size(), 10000u);
   EXPECT_EQ(a, b);
   EXPECT_EQ(a.substr(0, a.find('\n')),
-            "t,x1,y1,theta1,v1,w1,alive1,x2,y2,theta2,v2,w2,alive2,x3,y3,theta3,v3,w3,alive3");
+            "t,x_1,y_1,theta_1,v_1,w_1,alive_1,x_2,y_2,theta_2,v_2,w_2,alive_2,x_3,y_3,theta_3,v_3,w_3,alive_3");
 }
 
 TEST(World, OdometryNoiseHasTheConfiguredSpread) {

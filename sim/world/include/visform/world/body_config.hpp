@@ -16,8 +16,10 @@ struct BodyConfig {
   double inertia = 1.0;  // J of eq 2.1 [kg m^2]
   // Velocity tracking of the drive (eq 2.1 closed by a P loop):
   // F = m k_v (v_cmd − v), T = J k_w (w_cmd − w), then |F| ≤ Fmax, |T| ≤ Tmax.
-  double k_v = 20.0;  // [1/s]
-  double k_w = 20.0;  // [1/s]
+  // With k = 1 / (control period) a command v_cmd = v + F dt — what the laws
+  // of libs/control send for a force F — makes the body accelerate with F.
+  double k_v = 100.0;  // [1/s]
+  double k_w = 100.0;  // [1/s]
   control::RobotLimits limits;  // vmax, wmax, Fmax, Tmax (d is the camera's, unused here)
 };
 

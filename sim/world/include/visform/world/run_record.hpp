@@ -12,7 +12,8 @@ namespace visform::world {
 
 class GroundTruthCsv {
  public:
-  // Columns: t, then for each id: x<id>, y<id>, theta<id>, v<id>, w<id>, alive<id>.
+  // Columns: t, then for each id: x_<id>, y_<id>, theta_<id>, v_<id>, w_<id>, alive_<id>
+  // (the layout of metrics::writeTrajectoryCsv with alive columns).
   GroundTruthCsv(const std::string& path, const std::vector<int>& ids);
   void write(double t, const std::vector<RobotTruth>& robots);
   void flush() { out_.flush(); }

@@ -1,0 +1,55 @@
+#pragma once
+// The controller service's application class: robot k's DDS endpoints around
+// ControllerCore. One cmd_vel per odometry sample (= per world control tick).
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
+#include <visform/msg/ObservationsPubSubTypes.h>
+#include <visform/msg/OdometryPubSubTypes.h>
+#include <visform/msg/ServiceStatusPubSubTypes.h>
+
+#include "controller_core.hpp"
+#include "visform/dds/dds.hpp"
+
+namespace visform::controller {
+
+struct ControllerOptions {
+  int robot = 0;
+  bool lockstep = true;
+  // Lockstep: how long to wait for the observation of a camera tick before
+  // predicting without it (vision slow or dead) [wall s].
+  double observation_timeout = 1.0;
+  bool verbose = false;
+};
+
+class ControllerApp {
+ public:
+  ControllerApp(const scenario::Scenario& sc, ControllerOptions options, const dds::ShutdownSignal& shutdown);
+  int run();
+
+ private:
+  std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns, bool camera_tick);
+  void publishStatus(std::int64_t stamp_ns, const std::string& message);
+
+  const scenario::Scenario& sc_;
+  ControllerOptions opt_;
+  const dds::ShutdownSignal& shutdown_;
+  ControllerCore core_;
+  std::int64_t dt_ns_;
+  int ticks_per_frame_;
+  dds::Participant participant_;
+  dds::Reader<visform::msg::OdometryPubSubType> odom_;
+  dds::Reader<visform::msg::ObservationsPubSubType> observations_;
+  dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd_;
+  dds::Writer<visform::msg::ServiceStatusPubSubType> status_;
+  std::vector<visform::msg::Observations> pending_;  // observations not yet used (realtime / early)
+  std::uint64_t heartbeat_ = 0;
+  std::chrono::steady_clock::time_point next_status_;
+};
+
+}  // namespace visform::controller

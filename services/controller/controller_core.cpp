@@ -1,0 +1,136 @@
+#include "controller_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "visform/core/angles.hpp"
+#include "visform/core/error.hpp"
+
+namespace visform::controller {
+
+namespace {
+
+control::FollowerSpec followerSpec(const formation::Spec& s) {
+  control::FollowerSpec f;
+  f.mode_leaders = static_cast<int>(s.leaders.size());
+  f.ell_d = s.ell;
+  f.second_d = s.second;
+  return f;
+}
+
+}  // namespace
+
+ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
+    : robot_(sc.robot(robot)), dt_(sc.time.dt), pose_(robot_.pose) {
+  if (robot_.isLeader()) {
+    leader_ = std::make_unique<control::LeaderController>(*robot_.trajectory, robot_.limits);
+    mode_ = "leader";
+    return;
+  }
+  if (!robot_.follow) throw core::InputError(sc.path + ": robot" + std::to_string(robot) + ": no trajectory and no follow spec");
+  const formation::Spec& spec = *robot_.follow;
+  leaders_ = spec.leaders;
+  declared_fallback_ = spec.fallback;
+  law_ = control::makeFollowerController(robot_.law, robot_.limits, followerSpec(spec));
+  for (int id : leaders_) tracks_[id] = {};
+  if (declared_fallback_) tracks_[*declared_fallback_] = {};
+  mode_ = leaders_.size() == 2 ? "2lf" : "lf";
+}
+
+bool ControllerCore::visible(int id, double t) const {
+  const Track& tr = tracks_.at(id);
+  return t - tr.last_seen <= kLeaderLostAfter + 1e-9;
+}
+
+control::Command ControllerCore::step(double t, double v, double w, const std::optional<std::vector<Seen>>& frame) {
+  // Dead reckoning of the own pose from odometry (exact for constant v, w over dt).
+  const double th = pose_.theta;
+  if (std::abs(w) > 1e-9) {
+    pose_.x += v / w * (std::sin(th + w * dt_) - std::sin(th));
+    pose_.y -= v / w * (std::cos(th + w * dt_) - std::cos(th));
+  } else {
+    pose_.x += v * dt_ * std::cos(th);
+    pose_.y += v * dt_ * std::sin(th);
+  }
+  pose_.theta = core::wrapAngle(th + w * dt_);
+  if (leader_) return sanitize(leader_->step(t, pose_, v, w, dt_));
+  return sanitize(followerStep(t, v, w, frame));
+}
+
+control::Command ControllerCore::followerStep(double t, double v, double w,
+                                              const std::optional<std::vector<Seen>>& frame) {
+  if (frame) {
+    for (auto& [id, tr] : tracks_) {
+      auto it = std::find_if(frame->begin(), frame->end(), [&](const Seen& s) { return s.id == id; });
+      tr.view = {};
+      if (it != frame->end() && std::isfinite(it->ell) && std::isfinite(it->alpha) && std::isfinite(it->theta)) {
+        tr.view.valid = true;
+        tr.view.ell = it->ell;
+        tr.view.alpha = it->alpha;
+        tr.view.theta = it->theta;
+        tr.last_seen = t;
+      }
+    }
+  }
+  control::FollowerSample sample;
+  sample.t = t;
+  sample.fresh = frame.has_value();
+  sample.v = v;
+  sample.w = w;
+  for (std::size_t i = 0; i < leaders_.size() && i < 2; ++i) sample.leaders[i] = tracks_[leaders_[i]].view;
+  // The spec's law runs every tick so its observer stays in step with time.
+  const control::Command primary = law_->step(sample, dt_);
+
+  const bool all_visible = std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return visible(id, t); });
+  int alternative = -1;
+  if (!all_visible) {
+    if (declared_fallback_ && visible(*declared_fallback_, t)) {
+      alternative = *declared_fallback_;
+    } else if (leaders_.size() == 2) {
+      for (int id : leaders_)
+        if (visible(id, t)) alternative = id;  // Remark 5.1.5: keep the leader still in view
+    }
+  }
+  if (alternative < 0) {
+    fallback_.reset();
+    fallback_leader_ = -1;
+    mode_ = all_visible ? (leaders_.size() == 2 ? "2lf" : "lf") : "stopped";
+    return primary;  // the law itself slows down safely while a leader is not seen
+  }
+  if (!fallback_ || fallback_leader_ != alternative) {
+    // Hold the relative position the follower has now to its new leader.
+    const auto& view = tracks_[alternative].view;
+    control::FollowerSpec spec;
+    spec.mode_leaders = 1;
+    spec.ell_d = std::max(view.ell, robot_.law.ell_min + 0.1);
+    spec.second_d = view.alpha;
+    fallback_ = control::makeFollowerController(robot_.law, robot_.limits, spec);
+    fallback_leader_ = alternative;
+  }
+  control::FollowerSample fs = sample;
+  fs.leaders = {tracks_[alternative].view, control::LeaderView{}};
+  mode_ = "lf-fallback";
+  control::Command c = fallback_->step(fs, dt_);
+  c.status = "fallback to robot" + std::to_string(alternative) + (c.status == "ok" ? "" : ": " + c.status);
+  return c;
+}
+
+control::Command ControllerCore::sanitize(control::Command c) {
+  const auto& lim = robot_.limits;
+  if (!std::isfinite(c.v) || !std::isfinite(c.w)) {
+    ++corrections_;
+    c.v = 0.0;
+    c.w = 0.0;
+    c.status = "non-finite command replaced by a stop";
+    return c;
+  }
+  if (std::abs(c.v) > lim.vmax || std::abs(c.w) > lim.wmax) {
+    ++corrections_;
+    c.v = std::clamp(c.v, -lim.vmax, lim.vmax);
+    c.w = std::clamp(c.w, -lim.wmax, lim.wmax);
+    c.status += " (clamped)";
+  }
+  return c;
+}
+
+}  // namespace visform::controller

@@ -1,0 +1,72 @@
+#pragma once
+// The pure part of a robot's controller service: from the robot's own
+// odometry and its vision observations to a velocity command, once per
+// control tick. A formation leader (in-degree 0) tracks its reference
+// trajectory (control::LeaderController on dead-reckoned odometry); a follower
+// runs its law (control::makeFollowerController: PSFB, RSFB or OFB with the
+// sampled-data HGO inside), corrected on each new frame and predicting in
+// between (FollowerSample::fresh). No DDS here.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "visform/control/follower.hpp"
+#include "visform/control/leader.hpp"
+#include "visform/scenario/scenario.hpp"
+
+namespace visform::controller {
+
+// One robot seen in one frame (from visform::msg::RobotObservation).
+struct Seen {
+  int id = 0;
+  double ell = 0.0, alpha = 0.0, theta = 0.0;
+};
+
+class ControllerCore {
+ public:
+  ControllerCore(const scenario::Scenario& sc, int robot);
+
+  // One control tick at sim time t [s] with own odometry (v, w). `frame` is
+  // the frame taken at this tick (nullopt: no new frame, predict only).
+  control::Command step(double t, double v, double w, const std::optional<std::vector<Seen>>& frame);
+
+  bool isLeader() const { return leader_ != nullptr; }
+  // "leader", "lf", "2lf", "lf-fallback" (a two-leader follower that lost one
+  // leader, Remark 5.1.5), "stopped" (a follower with no leader in view).
+  const std::string& mode() const { return mode_; }
+  // Commands that had to be clamped or replaced (NaN) so far.
+  int corrections() const { return corrections_; }
+  const core::Pose2& deadReckoned() const { return pose_; }
+
+ private:
+  control::Command followerStep(double t, double v, double w, const std::optional<std::vector<Seen>>& frame);
+  control::Command sanitize(control::Command c);
+
+  const scenario::RobotConfig& robot_;
+  double dt_;
+  std::unique_ptr<control::LeaderController> leader_;
+  std::unique_ptr<control::FollowerController> law_;       // the scenario's spec
+  std::unique_ptr<control::FollowerController> fallback_;  // 2lf lost one leader: lf on the other
+  struct Track {
+    control::LeaderView view;  // from the last frame (valid = seen in it)
+    double last_seen = -1e300;  // [s]
+  };
+  bool visible(int id, double t) const;
+
+  std::vector<int> leaders_;            // i (and j) of the spec
+  std::optional<int> declared_fallback_;  // formation::Spec::fallback
+  int fallback_leader_ = -1;            // the robot fallback_ follows
+  std::map<int, Track> tracks_;         // leaders and the declared fallback
+  core::Pose2 pose_;  // dead-reckoned from odometry (leader waypoints)
+  std::string mode_;
+  int corrections_ = 0;
+};
+
+// After this long without seeing a leader a two-leader follower falls back
+// to its other leader [s] (≈ 10 frames at 30 ms).
+inline constexpr double kLeaderLostAfter = 0.3;
+
+}  // namespace visform::controller

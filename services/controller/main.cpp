@@ -1,0 +1,49 @@
+// visform-controller --robot K <scenario.yaml>
+//
+// Robot K's controller (DESIGN §1): its own odometry and vision observations
+// in, its cmd_vel out, one per world control tick. A formation leader runs its
+// reference trajectory; a follower its law (PSFB / RSFB / OFB) from the scenario.
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "controller_app.hpp"
+#include "visform/core/error.hpp"
+
+int main(int argc, char** argv) {
+  namespace core = visform::core;
+  namespace dds = visform::dds;
+  namespace scenario = visform::scenario;
+  CLI::App cli{"visform-controller: one robot's formation controller"};
+  int robot = -1;
+  std::string scenario_path, mode;
+  double obs_timeout = 1.0;
+  bool verbose = false;
+  cli.add_option("--robot", robot, "robot id K")->required();
+  cli.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  cli.add_option("--mode", mode, "lockstep or realtime (default: the scenario's world.mode)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  cli.add_option("--observation-timeout", obs_timeout, "lockstep: wall seconds to wait for a frame's observations")
+      ->check(CLI::PositiveNumber);
+  cli.add_flag("-v,--verbose", verbose, "print every change of the law's status");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    dds::ShutdownSignal shutdown;
+    const scenario::Scenario sc = scenario::loadScenario(scenario_path);
+    sc.robot(robot);  // unknown id: InputError naming it
+    visform::controller::ControllerOptions opt;
+    opt.robot = robot;
+    opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    opt.observation_timeout = obs_timeout;
+    opt.verbose = verbose;
+    visform::controller::ControllerApp app(sc, opt, shutdown);
+    return app.run();
+  } catch (const core::InputError& e) {
+    std::cerr << "visform-controller: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "visform-controller: error: " << e.what() << '\n';
+    return 1;
+  }
+}

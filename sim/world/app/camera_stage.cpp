@@ -1,0 +1,118 @@
+#include "camera_stage.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <string>
+
+#include "visform/core/angles.hpp"
+#include "visform/core/error.hpp"
+#include "visform/dds/time.hpp"
+
+#ifdef VISFORM_WORLD_HAS_RENDER
+#include "marker_setup.hpp"
+#include "visform/render/renderer.hpp"
+#endif
+
+namespace visform::world {
+
+#ifdef VISFORM_WORLD_HAS_RENDER
+struct CameraStage::Impl {
+  render::Renderer renderer;
+  render::Scene scene;
+  render::Intrinsics intrinsics;
+  render::Effects effects;
+  std::map<int, render::CameraMount> mounts;
+  core::Rng rng;
+
+  explicit Impl(const scenario::Scenario& sc)
+      : renderer(render::RendererConfig{sc.camera.width, sc.camera.height}),
+        intrinsics(render::Intrinsics::fromFov(sc.camera.width, sc.camera.height, core::deg2rad(sc.camera.hfov_deg))),
+        rng(core::Rng(sc.seed).fork(0xCA3E7A)) {
+    const markers::OctagonGeometry geometry = markerGeometry(sc);
+    const markers::Family family = markerFamily(sc);
+    for (const auto& r : sc.robots) {
+      render::SceneRobot sr;
+      sr.id = r.id;
+      sr.body.length = r.body.length;
+      sr.body.width = r.body.width;
+      sr.body.height = r.body.height;
+      sr.body.centreX = 0.0;  // the scenario's box is centred on the axle, as the physics hull
+      sr.markers = geometry;
+      sr.family = family;
+      scene.robots.push_back(sr);
+      mounts[r.id] = render::CameraMount{r.limits.d, sc.camera.mount_height, 0.0};
+    }
+    effects.fogDensity = sc.camera.fog;
+    effects.gain = sc.camera.gain;
+    effects.offset = sc.camera.offset;
+    effects.blurSigma = sc.camera.blur_sigma;
+    effects.noiseStddev = sc.camera.noise_sigma;
+  }
+};
+
+CameraStage::CameraStage(const scenario::Scenario& sc) : sc_(sc), impl_(std::make_unique<Impl>(sc)) {}
+
+sensor_msgs::msg::dds_::Image_ CameraStage::render(int id, const std::vector<RobotTruth>& truth,
+                                                   std::int64_t stamp_ns) {
+  auto& im = *impl_;
+  core::Pose2 self;
+  double pan = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    im.scene.robots[k].pose = truth[k].pose;
+    if (truth[k].id == id) {
+      self = truth[k].pose;
+      pan = truth[k].pan;
+    }
+  }
+  render::CameraSpec cam;
+  cam.intrinsics = im.intrinsics;
+  cam.worldFromCamera = render::cameraWorldPose(self, im.mounts.at(id), pan);
+  cam.format = sc_.camera.rgb ? render::PixelFormat::Rgb8 : render::PixelFormat::Mono8;
+  cam.hideRobot = id;
+  const cv::Mat img = im.renderer.render(im.scene, cam, im.effects, im.rng);
+  sensor_msgs::msg::dds_::Image_ msg;
+  msg.header().stamp(dds::toTime(stamp_ns));
+  msg.header().frame_id("robot" + std::to_string(id) + "/camera");
+  msg.height(static_cast<std::uint32_t>(img.rows));
+  msg.width(static_cast<std::uint32_t>(img.cols));
+  msg.encoding(sc_.camera.rgb ? "rgb8" : "mono8");
+  msg.is_bigendian(0);
+  const std::size_t step = static_cast<std::size_t>(img.cols) * img.elemSize();
+  msg.step(static_cast<std::uint32_t>(step));
+  msg.data().resize(step * static_cast<std::size_t>(img.rows));
+  for (int r = 0; r < img.rows; ++r)
+    std::memcpy(msg.data().data() + step * static_cast<std::size_t>(r), img.ptr(r), step);
+  return msg;
+}
+#else
+struct CameraStage::Impl {};
+
+CameraStage::CameraStage(const scenario::Scenario& sc) : sc_(sc) {
+  throw core::Error("world: this build has no renderer (libs/render); use --measure oracle");
+}
+
+sensor_msgs::msg::dds_::Image_ CameraStage::render(int, const std::vector<RobotTruth>&, std::int64_t) {
+  throw core::Error("world: no renderer");
+}
+#endif
+
+CameraStage::~CameraStage() = default;
+
+sensor_msgs::msg::dds_::CameraInfo_ CameraStage::info(int id) const {
+  const int w = sc_.camera.width, h = sc_.camera.height;
+  const double f = (w / 2.0) / std::tan(core::deg2rad(sc_.camera.hfov_deg) / 2.0);
+  const double cx = (w - 1) / 2.0, cy = (h - 1) / 2.0;
+  sensor_msgs::msg::dds_::CameraInfo_ msg;
+  msg.header().frame_id("robot" + std::to_string(id) + "/camera");
+  msg.height(static_cast<std::uint32_t>(h));
+  msg.width(static_cast<std::uint32_t>(w));
+  msg.distortion_model("plumb_bob");
+  msg.d({0, 0, 0, 0, 0});
+  msg.k({f, 0, cx, 0, f, cy, 0, 0, 1});
+  msg.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
+  msg.p({f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0});
+  return msg;
+}
+
+}  // namespace visform::world

@@ -1,0 +1,36 @@
+#pragma once
+// Every robot's camera (DESIGN §5, "World"): the pinhole model of
+// §4.3.1–4.3.2 at the scenario's resolution and field of view, mounted d ahead
+// of the axle at camera.mount_height on the pan joint; frames drawn by
+// libs/render.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+
+#include "visform/scenario/scenario.hpp"
+#include "visform/world/world.hpp"
+
+namespace visform::world {
+
+class CameraStage {
+ public:
+  // Throws core::Error when this build has no renderer (libs/render).
+  explicit CameraStage(const scenario::Scenario& sc);
+  ~CameraStage();
+
+  // Robot `id`'s frame of the scene `truth` (all robots, dead ones included).
+  sensor_msgs::msg::dds_::Image_ render(int id, const std::vector<RobotTruth>& truth, std::int64_t stamp_ns);
+  // K = [fx 0 cx; 0 fy cy; 0 0 1] of §4.3.1 with fx = fy = (width / 2) / tan(hfov / 2).
+  sensor_msgs::msg::dds_::CameraInfo_ info(int id) const;
+
+ private:
+  struct Impl;
+  const scenario::Scenario& sc_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace visform::world

@@ -1,0 +1,54 @@
+// visform-world <scenario.yaml> [--out DIR] [--mode lockstep|realtime] [--measure vision|oracle]
+//
+// The world of one experiment (DESIGN §1, §3): Bullet physics at 1 kHz, every
+// robot's camera, the sim clock, ground truth. Reads each robot's cmd_vel,
+// writes its frames (or, with --measure oracle, exact observations), odometry
+// and pan state, and a run folder: ground_truth.csv, events.json, world.log,
+// errors.csv, summary.json, run.json, status.json.
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "visform/core/error.hpp"
+#include "visform/dds/dds.hpp"
+#include "visform/scenario/scenario.hpp"
+#include "world_app.hpp"
+
+int main(int argc, char** argv) {
+  namespace core = visform::core;
+  namespace dds = visform::dds;
+  namespace scenario = visform::scenario;
+  CLI::App cli{"visform-world: physics, cameras, clock and ground truth of one experiment"};
+  std::string scenario_path, out_dir, mode, measure = "vision";
+  double timeout = -1.0, startup = 30.0;
+  cli.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  cli.add_option("--out", out_dir, "run folder (default runs/<scenario name>)");
+  cli.add_option("--mode", mode, "lockstep (default: the scenario's world.mode) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  cli.add_option("--measure", measure, "vision (render frames for the vision services) or oracle (exact observations)")
+      ->check(CLI::IsMember({"vision", "oracle"}));
+  cli.add_option("--command-timeout", timeout, "wall seconds before a silent robot is declared dead (default: scenario)");
+  cli.add_option("--startup-timeout", startup, "wall seconds to wait for the robots' services")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(cli, argc, argv);
+
+  try {
+    dds::ShutdownSignal shutdown;
+    const scenario::Scenario sc = scenario::loadScenario(scenario_path);
+    visform::world::WorldOptions opt;
+    opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
+    opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    opt.oracle = measure == "oracle";
+    opt.command_timeout = timeout > 0 ? timeout : sc.world.command_timeout;
+    opt.startup_timeout = startup;
+    visform::world::WorldApp app(sc, opt, shutdown);
+    return app.run();
+  } catch (const core::InputError& e) {
+    std::cerr << "visform-world: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "visform-world: error: " << e.what() << '\n';
+    return 1;
+  }
+}

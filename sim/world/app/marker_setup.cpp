@@ -1,0 +1,29 @@
+#include "marker_setup.hpp"
+
+#include "visform/core/error.hpp"
+
+namespace visform::world {
+
+markers::OctagonGeometry markerGeometry(const scenario::Scenario& sc) {
+  markers::OctagonGeometry g;
+  g.faceWidth = sc.markers.face_width;
+  g.faceHeight = sc.markers.face_height;
+  g.apothem = sc.markers.radius;
+  g.faceBottom = sc.markers.mount_height;
+  try {
+    g.validate();
+  } catch (const core::InputError& e) {
+    throw core::InputError(sc.path + ": markers: " + e.what());
+  }
+  return g;
+}
+
+markers::Family markerFamily(const scenario::Scenario& sc) {
+  const std::string& f = sc.markers.family;
+  if (f == "apriltag") return markers::Family::AprilTag36h11;
+  if (f == "aruco") return markers::Family::Aruco4x4_50;
+  if (f == "visform") return markers::Family::Visform;
+  return markers::parseFamily(f);
+}
+
+}  // namespace visform::world

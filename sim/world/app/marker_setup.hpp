@@ -1,0 +1,15 @@
+#pragma once
+// The scenario's marker section as libs/markers types. The world draws with
+// these and the vision service measures with the same ones.
+
+#include "visform/markers/family.hpp"
+#include "visform/markers/octagon_geometry.hpp"
+#include "visform/scenario/scenario.hpp"
+
+namespace visform::world {
+
+// Throws core::InputError naming the scenario field when the octagon is impossible.
+markers::OctagonGeometry markerGeometry(const scenario::Scenario& sc);
+markers::Family markerFamily(const scenario::Scenario& sc);
+
+}  // namespace visform::world

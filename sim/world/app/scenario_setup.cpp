@@ -1,0 +1,37 @@
+#include "scenario_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace visform::world {
+
+WorldSetup setupFromScenario(const scenario::Scenario& sc) {
+  WorldSetup s;
+  s.physics.dt = 1.0 / sc.world.physics_rate;
+  s.control_dt = sc.time.dt;
+  s.pan = sc.camera.pan;
+  s.pan_rate = sc.camera.pan_rate;
+  s.odom_noise = sc.world.odom_noise;
+  s.seed = sc.seed;
+  for (const auto& r : sc.robots) {
+    RobotSetup rs;
+    rs.id = r.id;
+    rs.pose = r.pose;
+    rs.v0 = r.speed;
+    rs.body.length = r.body.length;
+    rs.body.width = r.body.width;
+    rs.body.height = r.body.height;
+    rs.body.limits = r.limits;
+    rs.body.k_v = 1.0 / sc.time.dt;  // the laws' v = v_own + F dt then means force F
+    rs.body.k_w = 1.0 / sc.time.dt;
+    rs.camera_d = r.limits.d;
+    s.robots.push_back(rs);
+  }
+  return s;
+}
+
+int ticksPerFrame(const scenario::Scenario& sc) {
+  return std::max(1, static_cast<int>(std::lround(sc.camera.period / sc.time.dt)));
+}
+
+}  // namespace visform::world

@@ -1,0 +1,379 @@
+#include "world_app.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "scenario_setup.hpp"
+#include "visform/core/error.hpp"
+#include "visform/metrics/summary.hpp"
+#include "visform/world/oracle.hpp"
+
+namespace visform::world {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct WorldApp::RobotIo {
+  int id = 0;
+  std::vector<int> leaders;  // formation leaders of this robot (oracle observations)
+  dds::Writer<visform::msg::OdometryPubSubType> odom;
+  dds::Writer<visform::msg::PanPubSubType> pan;
+  dds::Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd;
+  dds::Reader<visform::msg::PanPubSubType> pan_cmd;
+  std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;  // oracle
+  std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;     // vision
+  std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
+  Clock::time_point last_command = Clock::now();
+  std::int64_t commands = 0;
+
+  RobotIo(dds::Participant& p, int robot, bool lockstep, bool oracle)
+      : id(robot),
+        odom(p.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(robot), dds::qos::odom(),
+                                                            {dds::topics::robotPartition(robot)})),
+        pan(p.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(robot), dds::qos::pan(),
+                                                      {dds::topics::robotPartition(robot)})),
+        cmd(p.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
+            dds::topics::cmdVel(robot), dds::qos::cmdVel(), {dds::topics::robotPartition(robot)})),
+        pan_cmd(p.makeReader<visform::msg::PanPubSubType>(dds::topics::panCommand(robot), dds::qos::pan(),
+                                                          {dds::topics::robotPartition(robot)})) {
+    const std::vector<std::string> part{dds::topics::robotPartition(robot)};
+    if (oracle) {
+      observations.emplace(p.makeWriter<visform::msg::ObservationsPubSubType>(dds::topics::observations(robot),
+                                                                              dds::qos::observations(), part));
+    } else {
+      image.emplace(p.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(robot),
+                                                                           dds::qos::image(lockstep), part));
+      info.emplace(p.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(dds::topics::cameraInfo(robot),
+                                                                               dds::qos::cameraInfo(), part));
+    }
+  }
+};
+
+namespace {
+
+std::vector<std::string> allPartitions(const scenario::Scenario& sc) {
+  std::vector<std::string> p{std::string(dds::topics::kWorldPartition)};
+  for (const auto& r : sc.robots) p.push_back(dds::topics::robotPartition(r.id));
+  return p;
+}
+
+std::string fmt(double x, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+}  // namespace
+
+WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options, const dds::ShutdownSignal& shutdown)
+    : sc_(sc),
+      opt_(std::move(options)),
+      shutdown_(shutdown),
+      world_(setupFromScenario(sc)),
+      ticks_per_frame_(ticksPerFrame(sc)),
+      dt_ns_(std::llround(sc.time.dt * 1e9)),
+      participant_(dds::Participant::named("world", allPartitions(sc))),
+      clock_(participant_.makeWriter<rosgraph_msgs::msg::dds_::Clock_PubSubType>(std::string(dds::topics::kClock),
+                                                                                 dds::qos::clock())),
+      ground_truth_(participant_.makeWriter<visform::msg::GroundTruthPubSubType>(
+          std::string(dds::topics::kGroundTruth), dds::qos::groundTruth(),
+          {std::string(dds::topics::kWorldPartition)})) {
+  fs::create_directories(opt_.out_dir);
+  log_file_.open(fs::path(opt_.out_dir) / "world.log");
+  if (!log_file_) throw core::Error("cannot write " + (fs::path(opt_.out_dir) / "world.log").string());
+  for (const auto& r : sc.robots) {
+    auto io = std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle);
+    io->leaders = sc.graph.leadersOf(r.id);
+    robots_.push_back(std::move(io));
+  }
+  if (!opt_.oracle) cameras_ = std::make_unique<CameraStage>(sc);
+  csv_ = std::make_unique<GroundTruthCsv>((fs::path(opt_.out_dir) / "ground_truth.csv").string(), world_.ids());
+  trajectory_.ids = world_.ids();
+
+  nlohmann::json run{{"scenario", sc.name},
+                     {"scenario_file", sc.path},
+                     {"seed", sc.seed},
+                     {"mode", opt_.lockstep ? "lockstep" : "realtime"},
+                     {"measure", opt_.oracle ? "oracle" : "vision"},
+                     {"dt", sc.time.dt},
+                     {"camera_period", sc.time.dt * ticks_per_frame_},
+                     {"physics_rate", sc.world.physics_rate},
+                     {"duration", sc.time.duration}};
+  if (opt_.oracle)
+    run["note"] = "ORACLE MEASUREMENTS: observations computed by the world from true poses, no vision in the loop";
+  std::ofstream(fs::path(opt_.out_dir) / "run.json") << run.dump(2) << '\n';
+  log("world: scenario " + sc.name + ", " + std::to_string(sc.robots.size()) + " robots, " +
+      (opt_.lockstep ? "lockstep" : "realtime") + ", measure " + (opt_.oracle ? "ORACLE" : "vision") +
+      ", domain " + std::to_string(participant_.domain()));
+}
+
+WorldApp::~WorldApp() = default;
+
+void WorldApp::log(const std::string& line) {
+  std::cout << line << std::endl;
+  log_file_ << line << '\n';
+  log_file_.flush();
+}
+
+void WorldApp::waitForServices() {
+  // A robot is ready when its controller reads odometry and writes cmd_vel
+  // (and, with vision, its vision service reads the camera).
+  const auto deadline = Clock::now() + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
+  for (auto& io : robots_) {
+    auto left = [&] {
+      return std::chrono::duration_cast<std::chrono::milliseconds>(
+          std::max(Clock::duration::zero(), deadline - Clock::now()));
+    };
+    bool ok = io->odom.waitForReaders(1, left()) && io->cmd.waitForWriters(1, left());
+    if (ok && io->image) ok = io->image->waitForReaders(1, left());
+    if (ok && io->image) ok = io->pan_cmd.waitForWriters(1, left());
+    if (!ok) {
+      log("world: robot" + std::to_string(io->id) + " services not up after " + fmt(opt_.startup_timeout, 1) + " s");
+      continue;
+    }
+    io->last_command = Clock::now();
+    if (shutdown_.requested()) return;
+  }
+  // Matched on our side does not mean the peer matched us: give discovery a beat.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  for (auto& io : robots_) io->last_command = Clock::now();
+}
+
+void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns, const std::vector<RobotTruth>& truth) {
+  auto find = [&](int id) -> const RobotTruth& {
+    return *std::find_if(truth.begin(), truth.end(), [&](const RobotTruth& t) { return t.id == id; });
+  };
+  const RobotTruth& self = find(io.id);
+  visform::msg::Observations msg;
+  msg.stamp(dds::toTime(stamp_ns));
+  msg.observer(static_cast<std::uint32_t>(io.id));
+  msg.frame_seq(static_cast<std::uint64_t>(frame_seq_));
+  for (int leader : io.leaders) {
+    const RobotTruth& l = find(leader);
+    if (!l.alive) continue;  // a dead leader's process is gone: treat as not seen
+    const OracleObservation o = oracleObservation(leader, l.pose, self.pose, world_.cameraOffset(io.id), self.pan);
+    visform::msg::RobotObservation r;
+    r.robot_id(static_cast<std::uint32_t>(leader));
+    r.ell(o.ell);
+    r.alpha(o.alpha);
+    r.theta(o.theta);
+    r.theta_t(o.theta_t);
+    r.theta_m(o.theta_m);
+    r.xc(o.xc);
+    r.yc(o.yc);
+    r.zc(o.zc);
+    r.covariance({0, 0, 0, 0, 0, 0, 0, 0, 0});
+    r.reprojection_error(0.0);
+    msg.robots().push_back(r);
+  }
+  io.observations->write(msg);
+}
+
+void WorldApp::recordTruth(std::int64_t stamp_ns) {
+  const auto truth = world_.truth();
+  const double t = static_cast<double>(stamp_ns) * 1e-9;
+  csv_->write(t, truth);
+  std::vector<metrics::RobotSample> row;
+  visform::msg::GroundTruth gt;
+  gt.stamp(dds::toTime(stamp_ns));
+  gt.tick(static_cast<std::uint64_t>(world_.tick()));
+  for (const auto& r : truth) {
+    row.push_back({r.pose.x, r.pose.y, r.pose.theta, r.v, r.w, r.alive});
+    visform::msg::RobotState s;
+    s.robot_id(static_cast<std::uint32_t>(r.id));
+    s.x(r.pose.x);
+    s.y(r.pose.y);
+    s.theta(r.pose.theta);
+    s.v(r.v);
+    s.omega(r.w);
+    s.pan(r.pan);
+    s.alive(r.alive);
+    gt.robots().push_back(s);
+  }
+  trajectory_.append(t, std::move(row));
+  ground_truth_.write(gt);
+}
+
+void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
+  const auto stamp = dds::toTime(stamp_ns);
+  const auto truth = world_.truth();
+  for (auto& io : robots_) {
+    if (!world_.alive(io->id)) continue;
+    const Odometry o = world_.odometry(io->id);
+    visform::msg::Odometry odom;
+    odom.stamp(stamp);
+    odom.v(o.v);
+    odom.omega(o.w);
+    io->odom.write(odom);
+    const RobotTruth self = world_.truth(io->id);
+    visform::msg::Pan pan;
+    pan.stamp(stamp);
+    pan.angle(self.pan);
+    pan.command(self.pan_command);
+    io->pan.write(pan);
+    if (!camera_tick) continue;
+    if (io->observations) {
+      publishObservations(*io, stamp_ns, truth);
+    } else {
+      io->image->write(cameras_->render(io->id, truth, stamp_ns));
+    }
+  }
+  if (camera_tick) ++frame_seq_;
+  rosgraph_msgs::msg::dds_::Clock_ clock;
+  clock.clock(stamp);
+  clock_.write(clock);
+}
+
+void WorldApp::applyCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistStamped_& cmd) {
+  const double v = cmd.twist().linear().x(), w = cmd.twist().angular().z();
+  if (!std::isfinite(v) || !std::isfinite(w))
+    log("world: robot" + std::to_string(io.id) + " sent a non-finite cmd_vel; braking");
+  world_.setCommand(io.id, v, w);
+  io.last_command = Clock::now();
+  ++io.commands;
+}
+
+void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
+  // Every live robot must answer this tick: cmd_vel stamped now, and with
+  // vision in the loop a pan command for each frame (so pan is deterministic).
+  const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
+  const bool need_pan = camera_tick && !opt_.oracle;
+  for (auto& io : robots_) {
+    if (!world_.alive(io->id)) continue;
+    const auto deadline = Clock::now() + timeout;
+    bool got_cmd = false, got_pan = !need_pan;
+    while (!(got_cmd && got_pan) && !shutdown_.requested()) {
+      while (auto m = io->pan_cmd.take())
+        if (dds::toNanoseconds(m->stamp()) == stamp_ns) {
+          world_.setPanCommand(io->id, m->command());
+          got_pan = true;
+        }
+      while (auto m = io->cmd.take())
+        if (dds::toNanoseconds(m->header().stamp()) == stamp_ns) {
+          applyCommand(*io, *m);
+          got_cmd = true;
+        }
+      if (got_cmd && got_pan) break;
+      const auto now = Clock::now();
+      if (now >= deadline) {
+        const std::string why = std::string("no ") + (got_cmd ? "pan command" : "cmd_vel") + " for t=" +
+                                fmt(static_cast<double>(stamp_ns) * 1e-9, 3) + " s within " +
+                                fmt(opt_.command_timeout, 1) + " s";
+        world_.kill(io->id, why);
+        break;
+      }
+      // Whichever arrives first wakes us; the other reader is polled right after.
+      if (!got_cmd) {
+        const auto wait = std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(5));
+        if (auto m = io->cmd.waitForSample(wait); m && dds::toNanoseconds(m->header().stamp()) == stamp_ns) {
+          applyCommand(*io, *m);
+          got_cmd = true;
+        }
+      } else {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    }
+  }
+}
+
+void WorldApp::gatherRealtime() {
+  const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
+  for (auto& io : robots_) {
+    if (!world_.alive(io->id)) continue;
+    if (auto m = io->pan_cmd.takeLatest()) world_.setPanCommand(io->id, m->command());
+    if (auto m = io->cmd.takeLatest()) applyCommand(*io, *m);
+    if (Clock::now() - io->last_command > timeout)
+      world_.kill(io->id, "no cmd_vel for " + fmt(opt_.command_timeout, 1) + " s (realtime)");
+  }
+}
+
+void WorldApp::drainEvents() {
+  for (auto& e : world_.takeEvents()) {
+    log("event " + describe(e));
+    events_.push_back(std::move(e));
+  }
+}
+
+void WorldApp::writeStatus(const std::string& state, double rtf) {
+  nlohmann::json alive = nlohmann::json::array(), dead = nlohmann::json::array();
+  for (int id : world_.ids()) (world_.alive(id) ? alive : dead).push_back(id);
+  nlohmann::json s{{"state", state},   {"t", world_.time()}, {"duration", sc_.time.duration},
+                   {"tick", world_.tick()}, {"rtf", rtf},   {"alive", alive},
+                   {"dead", dead},      {"events", events_.size()}};
+  const fs::path dir(opt_.out_dir);
+  {
+    std::ofstream f(dir / "status.json.tmp");
+    f << s.dump() << '\n';
+  }
+  fs::rename(dir / "status.json.tmp", dir / "status.json");  // readers never see half a file
+}
+
+void WorldApp::finish(bool interrupted) {
+  csv_->flush();
+  writeEventsJson((fs::path(opt_.out_dir) / "events.json").string(), events_);
+  const auto errors = metrics::computeErrors(sc_, trajectory_);
+  metrics::writeErrorsCsv((fs::path(opt_.out_dir) / "errors.csv").string(), trajectory_, errors);
+  const auto summary = metrics::summarize(sc_, trajectory_, errors);
+  nlohmann::json j = metrics::toJson(summary);
+  j["measure"] = opt_.oracle ? "oracle" : "vision";
+  j["mode"] = opt_.lockstep ? "lockstep" : "realtime";
+  j["world_events"] = events_.size();
+  if (interrupted) j["interrupted_at_s"] = world_.time();
+  std::ofstream(fs::path(opt_.out_dir) / "summary.json") << j.dump(2) << '\n';
+  log(metrics::formatTable(summary));
+}
+
+int WorldApp::run() {
+  log("world: waiting for the robots' services ...");
+  waitForServices();
+  if (cameras_)
+    for (auto& io : robots_) io->info->write(cameras_->info(io->id));
+  const std::int64_t last_tick = std::llround(sc_.time.duration / sc_.time.dt);
+  wall_start_ = Clock::now();
+  auto next_progress = wall_start_;
+  bool interrupted = false;
+  for (std::int64_t n = 0;; ++n) {
+    const std::int64_t stamp_ns = n * dt_ns_;
+    recordTruth(stamp_ns);
+    if (n >= last_tick) break;
+    if (shutdown_.requested()) {
+      interrupted = true;
+      break;
+    }
+    const bool camera_tick = n % ticks_per_frame_ == 0;
+    publishTick(stamp_ns, camera_tick);
+    if (opt_.lockstep) {
+      gatherLockstep(stamp_ns, camera_tick);
+    } else {
+      std::this_thread::sleep_until(wall_start_ + std::chrono::nanoseconds((n + 1) * dt_ns_));
+      gatherRealtime();
+    }
+    world_.advance();
+    drainEvents();
+    const auto now = Clock::now();
+    if (now >= next_progress) {
+      const double wall = std::chrono::duration<double>(now - wall_start_).count();
+      const double rtf = wall > 0 ? world_.time() / wall : 0.0;
+      log("world: t=" + fmt(world_.time(), 2) + " s / " + fmt(sc_.time.duration, 1) + " s, real-time factor " +
+          fmt(rtf, 2));
+      writeStatus("running", rtf);
+      next_progress = now + std::chrono::milliseconds(std::llround(opt_.progress_period * 1e3));
+    }
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - wall_start_).count();
+  const double rtf = wall > 0 ? world_.time() / wall : 0.0;
+  log("world: " + std::string(interrupted ? "interrupted" : "done") + " at t=" + fmt(world_.time(), 2) +
+      " s, wall " + fmt(wall, 2) + " s, real-time factor " + fmt(rtf, 2));
+  finish(interrupted);
+  writeStatus(interrupted ? "interrupted" : "done", rtf);
+  return 0;
+}
+
+}  // namespace visform::world

@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "controller_core.hpp"
+#include "visform/core/angles.hpp"
+#include "visform/world/oracle.hpp"
+#include "visform/world/world.hpp"
+
+using namespace visform;
+
+namespace {
+
+// Leader on a gentle circle, follower 2 behind-right (lf, alpha of eq 5.2 is
+// the bearing follower -> leader minus the leader heading), follower 3 on both (2lf).
+const char* kThree = R"(name: three
+seed: 3
+time: {dt: 0.01, duration: 3, measurement_period: 0.03}
+robots:
+  - id: 1
+    pose: [0, 0, 0]
+    speed: 0.3
+    trajectory: {type: circle, v: 0.3, w: 0.1}
+  - id: 2
+    pose: [-1.2, -0.9, 0]
+    follow: {leader: 1, ell: 1.2, alpha_deg: 45}
+  - id: 3
+    pose: [-1.3, 0.9, 0]
+    follow: {leaders: [1, 2], ell: [1.2, 1.4]}
+)";
+
+world::WorldSetup setupOf(const scenario::Scenario& sc) {
+  world::WorldSetup s;
+  s.control_dt = sc.time.dt;
+  s.seed = sc.seed;
+  for (const auto& r : sc.robots) {
+    world::RobotSetup rs;
+    rs.id = r.id;
+    rs.pose = r.pose;
+    rs.v0 = r.speed;
+    rs.body.limits = r.limits;
+    rs.camera_d = r.limits.d;
+    s.robots.push_back(rs);
+  }
+  return s;
+}
+
+// Closes each robot's controller core through the pure world with oracle
+// observations every 3rd tick, as the lockstep world does; `hide(t, observer,
+// seen)` can blind a camera. Returns the final spec errors |e| per follower.
+template <class Hide>
+std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hide hide,
+                                std::map<int, std::string>* modes = nullptr) {
+  world::World w(setupOf(sc));
+  std::map<int, controller::ControllerCore> cores;
+  for (const auto& r : sc.robots) cores.emplace(r.id, controller::ControllerCore(sc, r.id));
+  const int ticks = static_cast<int>(std::lround(seconds / sc.time.dt));
+  for (int n = 0; n < ticks; ++n) {
+    const double t = n * sc.time.dt;
+    const auto truth = w.truth();
+    for (auto& [id, core] : cores) {
+      std::optional<std::vector<controller::Seen>> frame;
+      if (n % 3 == 0) {
+        frame.emplace();
+        for (const auto& other : truth) {
+          if (other.id == id || hide(t, id, other.id)) continue;
+          const auto o = world::oracleObservation(other.id, other.pose, w.truth(id).pose, 0.0, 0.0);
+          frame->push_back({other.id, o.ell, o.alpha, o.theta});
+        }
+      }
+      const auto odo = w.odometry(id);
+      const control::Command c = core.step(t, odo.v, odo.w, frame);
+      EXPECT_TRUE(std::isfinite(c.v) && std::isfinite(c.w)) << "robot" << id << " t=" << t;
+      EXPECT_LE(std::abs(c.v), sc.robot(id).limits.vmax + 1e-12);
+      EXPECT_LE(std::abs(c.w), sc.robot(id).limits.wmax + 1e-12);
+      w.setCommand(id, c.v, c.w);
+      if (modes) (*modes)[id] = core.mode();
+    }
+    w.advance();
+  }
+  std::map<int, double> err;
+  const auto& p1 = w.truth(1).pose;
+  const auto& p2 = w.truth(2).pose;
+  const auto& p3 = w.truth(3).pose;
+  const auto o21 = world::oracleObservation(1, p1, p2, 0.0, 0.0);
+  err[2] = std::hypot(o21.ell - 1.2, core::angleDiff(o21.alpha, core::deg2rad(45)));
+  const auto o31 = world::oracleObservation(1, p1, p3, 0.0, 0.0);
+  const auto o32 = world::oracleObservation(2, p2, p3, 0.0, 0.0);
+  err[3] = std::hypot(o31.ell - 1.2, o32.ell - 1.4);
+  return err;
+}
+
+}  // namespace
+
+TEST(ControllerCore, LeaderTracksItsTrajectory) {
+  const auto sc = scenario::parseScenario(kThree);
+  controller::ControllerCore leader(sc, 1);
+  EXPECT_TRUE(leader.isLeader());
+  EXPECT_EQ(leader.mode(), "leader");
+  control::Command c;
+  for (int n = 0; n < 100; ++n) c = leader.step(n * 0.01, 0.3, 0.1, std::nullopt);
+  EXPECT_NEAR(c.v, 0.3, 1e-6);
+  EXPECT_NEAR(c.w, 0.1, 1e-6);
+  // Dead reckoning integrated the odometry: 1 s on the arc of radius 3.
+  EXPECT_NEAR(leader.deadReckoned().theta, 0.1, 1e-9);
+  EXPECT_NEAR(leader.deadReckoned().x, 3.0 * std::sin(0.1), 1e-9);
+}
+
+TEST(ControllerCore, FollowersConvergeThroughThePhysicsWithOracleFrames) {
+  const auto sc = scenario::parseScenario(kThree);
+  std::map<int, std::string> modes;
+  const auto err = closeLoop(sc, 8.0, [](double, int, int) { return false; }, &modes);
+  EXPECT_LT(err.at(2), 0.05) << "lf follower";
+  EXPECT_LT(err.at(3), 0.05) << "2lf follower";
+  EXPECT_EQ(modes.at(2), "lf");
+  EXPECT_EQ(modes.at(3), "2lf");
+}
+
+TEST(ControllerCore, TwoLeaderFollowerFallsBackWhenOneLeaderIsLost) {
+  const auto sc = scenario::parseScenario(kThree);
+  std::map<int, std::string> modes;
+  // From t = 4 s robot 3 no longer sees robot 2.
+  closeLoop(sc, 6.0, [](double t, int observer, int seen) { return t > 4.0 && observer == 3 && seen == 2; },
+            &modes);
+  EXPECT_EQ(modes.at(3), "lf-fallback");
+  EXPECT_EQ(modes.at(2), "lf");
+}
+
+TEST(ControllerCore, FollowerWithoutLeaderStopsSafely) {
+  const auto sc = scenario::parseScenario(kThree);
+  controller::ControllerCore f(sc, 2);
+  control::Command c;
+  double v = 0.3;
+  for (int n = 0; n < 300; ++n) {
+    std::optional<std::vector<controller::Seen>> frame;
+    if (n % 3 == 0) frame.emplace();  // frames arrive, but they are empty
+    c = f.step(n * 0.01, v, 0.0, frame);
+    ASSERT_TRUE(std::isfinite(c.v) && std::isfinite(c.w));
+    v = c.v;
+  }
+  EXPECT_EQ(f.mode(), "stopped");
+  EXPECT_NEAR(c.v, 0.0, 0.05);
+}
