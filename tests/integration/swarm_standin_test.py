@@ -162,7 +162,7 @@ def main():
         r.no_orphans("normal")
 
         # 2. status and kill during a run; the others carry on.
-        r = Run(tmp, build, "kill", env={"STANDIN_WORLD_S": "60"})
+        r = Run(tmp, build, "kill", env={"STANDIN_WORLD_S": "300"})
         check(r.wait_state(), "state file appears")
         time.sleep(1.0)
         st = r.swarm("status")
@@ -188,7 +188,7 @@ def main():
         r.no_orphans("kill")
 
         # 3. Ctrl-C (SIGINT to the launcher) ends every process cleanly.
-        r = Run(tmp, build, "sigint", env={"STANDIN_WORLD_S": "60"})
+        r = Run(tmp, build, "sigint", env={"STANDIN_WORLD_S": "300"})
         check(r.wait_state(), "state file appears")
         time.sleep(1.5)
         t0 = time.monotonic()
@@ -213,7 +213,7 @@ def main():
         r.no_orphans("stubborn")
 
         # 5. swarm down.
-        r = Run(tmp, build, "down", env={"STANDIN_WORLD_S": "60"})
+        r = Run(tmp, build, "down", env={"STANDIN_WORLD_S": "300"})
         check(r.wait_state(), "state file appears")
         time.sleep(1.0)
         second = r.swarm("up", SCENARIO, "--build", build, "--out", os.path.join(tmp, "second"))
@@ -226,7 +226,23 @@ def main():
         r.no_orphans("down")
         check(r.swarm("status").returncode == 2, "status with no swarm is exit 2")
 
-        # 6. Bad usage.
+        # 6. The launcher itself is killed -9: its children still stop (parent-death
+        #    signal), and `swarm down` cleans up after it.
+        r = Run(tmp, build, "orphan", env={"STANDIN_WORLD_S": "300"})
+        check(r.wait_state(), "state file appears")
+        time.sleep(1.0)
+        r.proc.send_signal(signal.SIGKILL)
+        r.finish(timeout=30)
+        with open(r.state) as f:
+            pids = [p["pid"] for p in json.load(f)["processes"]]
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline and any(alive(p) for p in pids):
+            time.sleep(0.1)
+        check(not any(alive(p) for p in pids), "children of a kill -9'd launcher stop by themselves")
+        d = r.swarm("down")
+        check(d.returncode == 0 and not os.path.exists(r.state), f"swarm down after a dead launcher: {d.stdout}{d.stderr}")
+
+        # 7. Bad usage.
         env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "usage.json"))
         for args, what in [(["up", "/nonexistent.yaml", "--build", build], "missing scenario"),
                            (["up", SCENARIO, "--build", build, "--mode", "fast"], "bad --mode"),

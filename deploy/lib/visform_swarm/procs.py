@@ -2,11 +2,21 @@
 
 A child's whole group is signalled, so nothing it forks outlives the run.
 """
+import ctypes
 import datetime
 import os
 import signal
 import subprocess
 import time
+
+
+PR_SET_PDEATHSIG = 1
+_libc = ctypes.CDLL(None, use_errno=True)
+
+
+def _die_with_launcher():
+    """In the child before exec: SIGTERM it if the launcher dies (even by kill -9)."""
+    _libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
 def utc_now():
@@ -32,7 +42,8 @@ class Child:
         log = open(self.log_path, "wb")
         try:
             self.proc = subprocess.Popen(self.command, stdin=subprocess.DEVNULL, stdout=log,
-                                         stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
+                                         stderr=subprocess.STDOUT, env=self.env, start_new_session=True,
+                                         preexec_fn=_die_with_launcher)
         finally:
             log.close()  # the child holds its own descriptor
         self.start_utc = utc_now()
