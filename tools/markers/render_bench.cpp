@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   int frames = 200;
   int width = 640;
   int height = 480;
-  int samples = 4;
+  int samples = render::RendererConfig{}.samples;
   double hfovDeg = 60.0;
   app.add_option("--frames", frames, "frames per row of the table")->check(CLI::PositiveNumber);
   app.add_option("--width", width, "image width")->check(CLI::PositiveNumber);

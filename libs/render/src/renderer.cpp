@@ -288,6 +288,7 @@ struct Renderer::Impl {
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (gradient) {
+      glDisable(GL_CULL_FACE);
       glDisable(GL_DEPTH_TEST);
       glDepthMask(GL_FALSE);
       useVariant(detail::kKindBackground);
@@ -301,7 +302,14 @@ struct Renderer::Impl {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
-    glDisable(GL_CULL_FACE);
+    // Every solid is closed and its triangles are counter-clockwise seen from
+    // outside (scene_mesh); the projection maps image rows top-down onto
+    // window rows bottom-up, a mirror, so front faces are clockwise on screen.
+    // Culling also keeps markers on back-facing panels, pulled forward by the
+    // polygon offset, from bleeding through at grazing seams.
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CW);
     if (!mesh.vertices.empty()) {
       glBindBuffer(GL_ARRAY_BUFFER, vbo);
       glBufferData(GL_ARRAY_BUFFER,

@@ -18,22 +18,34 @@ class Builder {
  public:
   explicit Builder(const Eigen::Vector3d& origin) : origin_(origin) {}
 
-  // Quad a-b-c-d (any winding; culling is off) with uvs for a, b, c, d.
+  // Quad a-b-c-d (a convex loop in either direction) with uvs for a, b, c,
+  // d, and outward normal n. Triangles are emitted counter-clockwise seen
+  // from the side n points to, so back faces can be culled.
   void quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
             const Eigen::Vector3d& d, const Eigen::Vector3d& colour, const Eigen::Vector3d& n,
             const std::array<Eigen::Vector2d, 4>& uv = noUv(), int layer = 0) {
-    push(a, uv[0], colour, n, layer);
-    push(b, uv[1], colour, n, layer);
-    push(c, uv[2], colour, n, layer);
-    push(a, uv[0], colour, n, layer);
-    push(c, uv[2], colour, n, layer);
-    push(d, uv[3], colour, n, layer);
+    if ((b - a).cross(c - a).dot(n) >= 0.0) {
+      push(a, uv[0], colour, n, layer);
+      push(b, uv[1], colour, n, layer);
+      push(c, uv[2], colour, n, layer);
+      push(a, uv[0], colour, n, layer);
+      push(c, uv[2], colour, n, layer);
+      push(d, uv[3], colour, n, layer);
+    } else {
+      push(a, uv[0], colour, n, layer);
+      push(c, uv[2], colour, n, layer);
+      push(b, uv[1], colour, n, layer);
+      push(a, uv[0], colour, n, layer);
+      push(d, uv[3], colour, n, layer);
+      push(c, uv[2], colour, n, layer);
+    }
   }
   void triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                 const Eigen::Vector3d& colour, const Eigen::Vector3d& n) {
+    const bool ccw = (b - a).cross(c - a).dot(n) >= 0.0;
     push(a, Eigen::Vector2d::Zero(), colour, n);
-    push(b, Eigen::Vector2d::Zero(), colour, n);
-    push(c, Eigen::Vector2d::Zero(), colour, n);
+    push(ccw ? b : c, Eigen::Vector2d::Zero(), colour, n);
+    push(ccw ? c : b, Eigen::Vector2d::Zero(), colour, n);
   }
   int size() const { return static_cast<int>(vertices.size()); }
 
