@@ -68,12 +68,37 @@ void DualUkf::step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const Ste
     for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = rng_.normal();
     y_par += injection_sqrt_ * z;
   }
+  if (cfg_.parameter_noise_includes_state) params_.setMeasurementNoise(cfg_.Rn + stateOutputCovariance(x_prev, u));
   params_.update(xu, y_par);
   // 2. State filter, parameters taken as known.
   const Eigen::VectorXd w = overrides.w_for_state ? *overrides.w_for_state : params_.parameters();
   state_.setModel(stateModel(w));
   state_.predict(u);
   state_.correct(y, u);
+}
+
+Eigen::MatrixXd DualUkf::stateOutputCovariance(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& u) const {
+  // Unscented transform of N(x̂_{k−1}, P_x) through f(·, u, ŵ), plus R_v,x, then through h.
+  const Eigen::VectorXd& w = params_.parameters();
+  const SigmaPoints sp = sigmaPoints(x_prev, state_.covariance(), cfg_.ut);
+  Eigen::MatrixXd xs(x_prev.size(), sp.points.cols());
+  for (Eigen::Index i = 0; i < xs.cols(); ++i) xs.col(i) = model_.f(sp.points.col(i), u, w);
+  const Eigen::VectorXd xm = sigmaMean(xs, sp.wm, model_.x_residual);
+  Eigen::MatrixXd px = cfg_.Rv_x;
+  for (Eigen::Index i = 0; i < xs.cols(); ++i) {
+    const Eigen::VectorXd dx = residual(model_.x_residual, xs.col(i), xm);
+    px += sp.wc(i) * dx * dx.transpose();
+  }
+  const SigmaPoints sq = sigmaPoints(xm, px, cfg_.ut);
+  Eigen::MatrixXd ys(cfg_.Rn.rows(), sq.points.cols());
+  for (Eigen::Index i = 0; i < ys.cols(); ++i) ys.col(i) = model_.h(sq.points.col(i), u, w);
+  const Eigen::VectorXd ym = sigmaMean(ys, sq.wm, model_.y_residual);
+  Eigen::MatrixXd py = Eigen::MatrixXd::Zero(ys.rows(), ys.rows());
+  for (Eigen::Index i = 0; i < ys.cols(); ++i) {
+    const Eigen::VectorXd dy = residual(model_.y_residual, ys.col(i), ym);
+    py += sq.wc(i) * dy * dy.transpose();
+  }
+  return symmetrized(py);
 }
 
 void DualUkf::setNoise(const Eigen::MatrixXd& Rv_x, const Eigen::MatrixXd& Rv_w) {

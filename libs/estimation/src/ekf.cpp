@@ -30,7 +30,9 @@ void Ekf::predict(const Eigen::VectorXd& u) {
   const Eigen::MatrixXd a = model_.f_jacobian
                                 ? model_.f_jacobian(x_, u)
                                 : numericJacobian([&](const Eigen::VectorXd& x) { return model_.f(x, u); }, x_);
-  x_ = normalized(model_.x_normalize, model_.f(x_, u));
+  const Eigen::VectorXd x = model_.f(x_, u);
+  if (!x.allFinite() || !a.allFinite()) throw core::Error("Ekf::predict: the model produced a non-finite state");
+  x_ = normalized(model_.x_normalize, x);
   P_ = symmetrized(a * P_ * a.transpose() + Rv_);
 }
 
@@ -44,7 +46,9 @@ void Ekf::correct(const Eigen::VectorXd& y, const Eigen::VectorXd& u) {
   const Eigen::MatrixXd s = c * P_ * c.transpose() + Rn_;
   const Eigen::MatrixXd k = s.ldlt().solve(c * P_).transpose();  // P Cᵀ S⁻¹ (S, P symmetric)
   innovation_ = residual(model_.y_residual, y, yhat);
-  x_ = normalized(model_.x_normalize, x_ + k * innovation_);
+  const Eigen::VectorXd x = x_ + k * innovation_;
+  if (!x.allFinite() || !k.allFinite()) throw core::Error("Ekf::correct: non-finite update (measurement or model)");
+  x_ = normalized(model_.x_normalize, x);
   const auto n = x_.size();
   const Eigen::MatrixXd ikc = Eigen::MatrixXd::Identity(n, n) - k * c;
   P_ = symmetrized(ikc * P_ * ikc.transpose() + k * Rn_ * k.transpose());

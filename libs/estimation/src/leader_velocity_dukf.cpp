@@ -109,6 +109,7 @@ void LeaderVelocityDukf::start(const Eigen::Vector3d& x0, const Eigen::Matrix3d&
   if (cfg_.mode == LeaderFilterMode::Dual) {
     DualUkfConfig dc;
     dc.Rv_x = Eigen::MatrixXd::Zero(3, 3);
+    dc.parameter_noise_includes_state = cfg_.parameter_noise_includes_state;
     dc.Rn = cfg_.Rn;
     dc.parameter.forgetting = cfg_.forgetting;
     dc.parameter.Rv = Eigen::MatrixXd::Zero(2, 2);
@@ -176,7 +177,13 @@ LeaderVelocityEstimate LeaderVelocityDukf::update(double t, double ell, double a
   }
   const double dt = t - t_last_;
   t_last_ = t;
-  advance(dt, v_own, w_own, &y);
+  try {
+    advance(dt, v_own, w_own, &y);
+  } catch (const core::Error&) {
+    // The filter diverged (non-finite update): restart from this measurement.
+    reset();
+    return update(t, ell, alpha, theta, v_own, w_own);
+  }
   refreshEstimate(t);
   return est_;
 }
@@ -190,7 +197,12 @@ LeaderVelocityEstimate LeaderVelocityDukf::predict(double t, double v_own, doubl
   const double dt = t - t_last_;
   if (dt <= 0.0) return est_;
   t_last_ = t;
-  advance(dt, v_own, w_own, nullptr);
+  try {
+    advance(dt, v_own, w_own, nullptr);
+  } catch (const core::Error&) {
+    reset();
+    return est_;
+  }
   refreshEstimate(t);
   return est_;
 }

@@ -58,6 +58,7 @@ void Ukf::predict(const Eigen::VectorXd& u) {
     const Eigen::VectorXd dx = residual(model_.x_residual, chi.col(i), xm);
     p += sp.wc(i) * dx * dx.transpose();
   }
+  if (!xm.allFinite() || !p.allFinite()) throw core::Error("Ukf::predict: the model produced a non-finite state");
   x_ = normalized(model_.x_normalize, xm);
   P_ = symmetrized(p);
 }
@@ -81,7 +82,9 @@ void Ukf::correct(const Eigen::VectorXd& y, const Eigen::VectorXd& u) {
   }
   const Eigen::MatrixXd k = pyy.ldlt().solve(pxy.transpose()).transpose();
   innovation_ = residual(model_.y_residual, y, ym);
-  x_ = normalized(model_.x_normalize, x_ + k * innovation_);
+  const Eigen::VectorXd x = x_ + k * innovation_;
+  if (!x.allFinite() || !k.allFinite()) throw core::Error("Ukf::correct: non-finite update (measurement or model)");
+  x_ = normalized(model_.x_normalize, x);
   P_ = symmetrized(P_ - k * pyy * k.transpose());
 }
 

@@ -62,7 +62,10 @@ void UkfParameterEstimator::update(const Eigen::VectorXd& x, const Eigen::Vector
   }
   const Eigen::MatrixXd k = pyy.ldlt().solve(pwy.transpose()).transpose();
   innovation_ = residual(cfg_.y_residual, y, yhat);
-  w_ += k * innovation_;
+  const Eigen::VectorXd w = w_ + k * innovation_;
+  if (!w.allFinite() || !k.allFinite())
+    throw core::Error("UkfParameterEstimator::update: non-finite update (measurement or model)");
+  w_ = w;
   P_ = symmetrized(pm - k * pyy * k.transpose());
 }
 

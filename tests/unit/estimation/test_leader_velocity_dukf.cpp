@@ -267,6 +267,7 @@ TEST(LeaderVelocityDukf, Section45Experiments) {
     sc.joint = true;
     const Mse joint = run(Mode::ClosedLoop, sc);
     printMse("closed loop, joint UKF (not thesis)", joint);
+
     for (const Mse* m : {&open, &dual, &closed, &joint}) expectSmoothed(*m, 0.2);
     // §4.5 reports that injecting noise into the parameter filter's output
     // improves the velocity estimate; here it does not (seen: e_v and e_ω

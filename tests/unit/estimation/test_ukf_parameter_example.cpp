@@ -13,7 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "example_system.hpp"
+#include "visform/core/error.hpp"
 #include "visform/core/rng.hpp"
+#include "visform/estimation/dual_ukf.hpp"
 #include "visform/estimation/ukf_parameter_estimator.hpp"
 
 namespace visform::estimation {
@@ -120,6 +122,67 @@ TEST(UkfParameterExample, EulerParameterMapReproducesThesisBias) {
   EXPECT_NEAR(euler.w(1), 0.9318, 0.04);
   EXPECT_NEAR(euler_noisy.w(0), 1.4083, 0.05);
   EXPECT_NEAR(euler_noisy.w(1), 0.9318, 0.05);
+}
+
+struct DualRun {
+  Eigen::VectorXd w;
+  double max_x_err_late = 0.0;
+  bool finite = true;
+};
+
+DualRun runDual316(bool noise_includes_state) {
+  const double dt = 0.01;
+  DualUkfModel m;
+  m.f = [dt](const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
+    return rk4Step([&](const Eigen::VectorXd& s) { return test::sys316(s, w, u(0)); }, x, dt);
+  };
+  m.h = [](const Eigen::VectorXd& x, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+    return Eigen::VectorXd::Constant(1, 10.0 * x(0));
+  };
+  DualUkfConfig cfg;
+  cfg.Rv_x = Eigen::Matrix2d::Identity() * 1e-9;
+  cfg.Rn = Eigen::MatrixXd::Constant(1, 1, kNoiseVar);
+  cfg.parameter_noise_includes_state = noise_includes_state;
+  Eigen::VectorXd x(2);
+  x << 0.1, 0.0;
+  DualUkf dual(m, Eigen::VectorXd::Zero(2), Eigen::Matrix2d::Identity() * 0.01, Eigen::Vector2d(0.1, 0.1),
+               Eigen::Matrix2d::Identity() * 50.0, cfg);
+  core::Rng rng(77);
+  const Eigen::Vector2d w_true(1.5, 1.0);
+  DualRun r;
+  for (int k = 0; k < 2000; ++k) {
+    const double u = test::law316(x);
+    x = test::plantStep([&](const Eigen::VectorXd& s) { return test::sys316(s, w_true, u); }, x, dt, 10);
+    const double y = 10.0 * x(0) + rng.normal(0.0, std::sqrt(kNoiseVar));
+    try {
+      dual.step(Eigen::VectorXd::Constant(1, u), Eigen::VectorXd::Constant(1, y));
+    } catch (const core::Error&) {
+      r.finite = false;
+      break;
+    }
+    if (k * dt > 5.0) r.max_x_err_late = std::max(r.max_x_err_late, (dual.state() - x).cwiseAbs().maxCoeff());
+  }
+  r.w = dual.parameters();
+  return r;
+}
+
+TEST(DualUkfExample, EstimatesStateAndParametersOfSystem316FromTheOutput) {
+  // The dual UKF (§4.4.3) on (3.16) with only y = 10 x1 measured: the state
+  // filter uses ŵ, the parameter filter uses x̂ (§3.4.1 instead gives the
+  // parameter filter the true state). x̂0 = [0, 0], P_x0 = 0.01 I, ŵ0 = [0.1, 0.1],
+  // P_w0 = 50 I. As printed (R_n only in the parameter filter) the parameter
+  // filter explains the state filter's errors by w and runs away (seen:
+  // w ≈ (−7.6, −6.6)); with the state's output uncertainty added to its
+  // noise it converges (seen: (1.503, 1.006)).
+  const DualRun printed = runDual316(false);
+  const DualRun aware = runDual316(true);
+  std::printf("dual UKF on 3.16: as printed w = [%.4f, %.4f]; state-aware w = [%.4f, %.4f], max x error (t>5) %.1e\n",
+              printed.w(0), printed.w(1), aware.w(0), aware.w(1), aware.max_x_err_late);
+  ASSERT_TRUE(aware.finite);
+  EXPECT_NEAR(aware.w(0), 1.5, 0.05);
+  EXPECT_NEAR(aware.w(1), 1.0, 0.05);
+  EXPECT_LT(aware.max_x_err_late, 2e-3);
+  EXPECT_TRUE(!printed.finite || (printed.w - Eigen::Vector2d(1.5, 1.0)).norm() > 1.0);
 }
 
 }  // namespace

@@ -41,6 +41,11 @@ struct DualUkfConfig {
   UkfParameterConfig parameter;     // forgetting factor etc. of the parameter filter
   UnscentedParams ut;               // for the state filter
   Eigen::MatrixXd injection_cov;    // R_n′ of §4.5: noise added to y for the parameter filter (empty = none)
+  // The parameter filter's measurement noise: R_n alone (the states "known",
+  // as printed), or R_n plus the spread of h(f(x, u, ŵ)) over x ~ N(x̂, P_x)
+  // and R_v,x — the output uncertainty the state error causes. Without it the
+  // parameter filter explains state errors by w and can drift (not in the thesis).
+  bool parameter_noise_includes_state = false;
   std::uint64_t injection_seed = 1;
 };
 
@@ -70,6 +75,7 @@ class DualUkf {
 
  private:
   UkfModel stateModel(const Eigen::VectorXd& w) const;
+  Eigen::MatrixXd stateOutputCovariance(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& u) const;
 
   DualUkfModel model_;
   DualUkfConfig cfg_;

@@ -48,6 +48,7 @@ struct LeaderVelocityDukfConfig {
   Eigen::Matrix2d Qw = Eigen::Vector2d(1e-3, 1e-5).asDiagonal();
   double forgetting = 1.0;
   Eigen::Vector2d max_parameter_variance = Eigen::Vector2d(500.0, 1.0);  // caps the forgetting inflation
+  bool parameter_noise_includes_state = false;  // see DualUkfConfig (Dual mode)
   std::optional<Eigen::Matrix3d> injection_cov;                          // R_n′ (§4.5: diag(0.0035, 0.015, 0.015))
   std::uint64_t injection_seed = 1;
   double max_substep = 0.01;  // RK4 sub-step of the model [s]
@@ -70,9 +71,13 @@ class LeaderVelocityDukf {
   explicit LeaderVelocityDukf(LeaderVelocityDukfConfig cfg = {});
 
   // A measurement of the leader at time t [s] (ell [m], alpha, theta [rad]);
-  // v_own, w_own: the follower's velocities over (t_prev, t].
+  // v_own, w_own: the follower's velocities over (t_prev, t]. The first call,
+  // a call after a gap > max_gap or a time going backwards (re)starts the
+  // filter from the measurement; so does a numerical divergence. Throws
+  // core::InputError only for non-finite arguments.
   LeaderVelocityEstimate update(double t, double ell, double alpha, double theta, double v_own, double w_own);
-  // No measurement at time t (leader not seen): time update only.
+  // No measurement at time t (leader not seen): time update only (invalid
+  // estimate once the gap exceeds max_gap).
   LeaderVelocityEstimate predict(double t, double v_own, double w_own);
   void reset();
 
