@@ -59,7 +59,7 @@ std::vector<RobotObservation> RobotObserver::observe(const Detections& detection
     RobotObservation obs;
     obs.robot = robot;
     for (const auto& [face, det] : faces) {
-      const auto corners = markers::faceCorners(geometry_, face);
+      const auto corners = markers::markerCorners(config_.family, geometry_, face);
       for (int i = 0; i < 4; ++i) {
         p3.push_back(corners[i]);
         p2.emplace_back(det->corners[i].x, det->corners[i].y);

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "visform/markers/family.hpp"
 #include "visform/markers/octagon_geometry.hpp"
 #include "visform/vision/detector.hpp"
 #include "visform/vision/pose.hpp"
@@ -70,6 +71,9 @@ struct ObserverConfig {
   // Observations whose reprojection error exceeds this are dropped (px).
   double maxReprojRms = 3.0;
   PoseOptions pose{};
+  // Marker family whose corners the detections carry (markers::markerCorners):
+  // Visform codes fill the face, AprilTag/ArUco squares sit centred on it.
+  markers::Family family = markers::Family::Visform;
 };
 
 // Joint pose per robot from all of its faces in one frame (non-coplanar

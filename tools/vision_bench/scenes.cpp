@@ -1,0 +1,142 @@
+#include "scenes.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "visform/core/angles.hpp"
+#include "visform/markers/octagon_geometry.hpp"
+
+namespace visform::bench {
+
+const char* conditionName(Condition c) {
+  switch (c) {
+    case Condition::Clean:
+      return "clean";
+    case Condition::Noise5:
+      return "noise5";
+    case Condition::Fog:
+      return "fog";
+    case Condition::Lighting:
+      return "lighting";
+  }
+  return "?";
+}
+
+const char* layoutName(Layout l) {
+  switch (l) {
+    case Layout::Single:
+      return "1";
+    case Layout::Three:
+      return "3";
+    case Layout::Seven:
+      return "7";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kMinRange = 0.3, kMaxRange = 5.0;  // camera to marker plane (m)
+constexpr double kFogDensity = 0.2;                 // 1/m: 45 % contrast left at 4 m
+
+// Places a robot whose octagon axis is `range + apothem` from the camera at
+// `bearing` (camera frame), with relative heading `rel`.
+PlacedRobot place(int id, double range, double bearing, double rel, const BenchCamera& cam) {
+  const markers::OctagonGeometry g;
+  const Eigen::Vector2d pc = cam.follower.ahead(cam.mount.d);
+  const double zeta = cam.follower.theta + cam.pan + bearing;
+  const double axis = range + g.apothem;
+  const Eigen::Vector2d centre = pc + axis * Eigen::Vector2d(std::cos(zeta), std::sin(zeta));
+  PlacedRobot r;
+  r.id = id;
+  r.range = range;
+  r.relativeHeading = rel;
+  const double th = core::wrapAngle(cam.follower.theta + rel);
+  // The octagon axis sits at x = centreX of the robot frame.
+  const Eigen::Vector2d axle = centre - g.centreX * Eigen::Vector2d(std::cos(th), std::sin(th));
+  r.pose = core::Pose2{axle.x(), axle.y(), th};
+  const double dx = axle.x() - pc.x(), dy = axle.y() - pc.y();
+  r.ell = std::hypot(dx, dy);
+  r.alpha = core::wrapAngle(std::atan2(dy, dx) - th);
+  r.theta = core::wrapAngle(th - cam.follower.theta);
+  return r;
+}
+
+// Largest |bearing| that keeps an octagon of radius ~0.25 m inside the view.
+double maxBearing(double range, const BenchCamera& cam) {
+  const double half = std::atan(0.5 * cam.width / cam.intrinsics.fx);
+  const double axis = range + markers::OctagonGeometry{}.apothem;
+  return std::max(0.0, half - std::atan(0.26 / axis) - 0.02);
+}
+
+}  // namespace
+
+BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRange) {
+  BenchScene s;
+  static constexpr Layout kCycle[4] = {Layout::Single, Layout::Single, Layout::Three, Layout::Seven};
+  s.layout = kCycle[frame % 4];
+  s.condition = static_cast<Condition>((frame / 4) % kConditionCount);
+  s.noiseSeed = rng.engine()();
+  switch (s.condition) {
+    case Condition::Clean:
+      break;
+    case Condition::Noise5:
+      s.effects.noiseStddev = 5.0;
+      break;
+    case Condition::Fog:
+      s.effects.fogDensity = kFogDensity;
+      break;
+    case Condition::Lighting:
+      s.effects.gain = rng.uniform(0.5, 1.5);
+      break;
+  }
+  std::vector<int> ids(idRange);
+  for (int i = 0; i < idRange; ++i) ids[i] = i;
+  std::shuffle(ids.begin(), ids.end(), rng.engine());
+  const int n = s.layout == Layout::Single ? 1 : s.layout == Layout::Three ? 3 : 7;
+  if (s.layout == Layout::Single) {
+    const double range = rng.uniform(kMinRange, kMaxRange);
+    const double b = maxBearing(range, cam);
+    s.robots.push_back(place(ids[0], range, rng.uniform(-b, b), rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam));
+  } else if (s.layout == Layout::Three) {
+    // Three robots side by side across the view, 1.2–4 m away.
+    for (int i = 0; i < n; ++i) {
+      const double range = rng.uniform(1.2, 4.0);
+      const double b = maxBearing(range, cam);
+      const double bearing = std::clamp((i - 1) * 0.33 + rng.uniform(-0.04, 0.04), -b, b);
+      s.robots.push_back(place(ids[i], range, bearing, rng.uniform(-1.2, 1.2), cam));
+    }
+  } else {
+    // Seven robots anywhere in view: some hide parts of others.
+    for (int i = 0; i < n; ++i) {
+      const double range = rng.uniform(0.8, kMaxRange);
+      const double b = maxBearing(range, cam);
+      s.robots.push_back(place(ids[i], range, rng.uniform(-b, b), rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam));
+    }
+  }
+  return s;
+}
+
+render::Scene toRenderScene(const BenchScene& s, markers::Family family) {
+  render::Scene scene;
+  for (const auto& r : s.robots) {
+    render::SceneRobot sr;
+    sr.id = r.id;
+    sr.pose = r.pose;
+    sr.family = family;
+    scene.robots.push_back(sr);
+  }
+  return scene;
+}
+
+bool faceTowardsCamera(const PlacedRobot& robot, int face, const BenchCamera& cam) {
+  const markers::OctagonGeometry g;
+  const markers::FaceFrame f = markers::faceFrame(g, face);
+  const Eigen::Isometry3d world = render::robotToWorld(robot.pose);
+  const Eigen::Vector3d c = world * f.centre;
+  const Eigen::Vector3d n = world.linear() * f.normal;
+  const Eigen::Vector3d eye = render::cameraWorldPose(cam.follower, cam.mount, cam.pan).translation();
+  return n.dot(eye - c) > 0.0;
+}
+
+}  // namespace visform::bench
