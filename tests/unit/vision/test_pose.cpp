@@ -7,6 +7,7 @@
 
 
 #include "synthetic.hpp"
+#include "visform/core/angles.hpp"
 #include "visform/vision/so3.hpp"
 
 namespace visform::vision {
@@ -157,6 +158,56 @@ TEST(Pose, RejectsTooFewPoints) {
   const std::vector<Eigen::Vector3d> p(3, Eigen::Vector3d::Zero());
   const std::vector<Eigen::Vector2d> m(3, Eigen::Vector2d::Zero());
   EXPECT_FALSE(estimatePose(p, m, K, PoseMethod::Lowe).valid);
+}
+
+}  // namespace
+}  // namespace visform::vision
+
+namespace visform::vision {
+namespace {
+
+// One face (coplanar corners) against OpenCV's IPPE_SQUARE under noise, and
+// the planar flip that a second, non-coplanar face removes.
+TEST(Pose, SingleFaceAgainstIppeSquareAndFlipRemovedByTwoFaces) {
+  core::Rng rng(61);
+  const auto K = testing::testK();
+  const double s = 0.14;
+  const auto one = testing::faceCorners(s, 0.0, Eigen::Vector3d::Zero());
+  const auto two = testing::twoFaces(s);
+  const cv::Mat Kcv = (cv::Mat_<double>(3, 3) << K(0, 0), 0, K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1);
+  std::vector<double> errLowe, errIppe;
+  int flipsOne = 0, flipsTwo = 0;
+  const int n = 300;
+  for (int k = 0; k < n; ++k) {
+    const RigidPose truth = testing::randomPose(rng, 3.0, 0.6);
+    const auto m1 = projectAll(K, truth, one, &rng, 0.5);
+    const auto m2 = projectAll(K, truth, two, &rng, 0.5);
+    const PoseResult r1 = estimatePose(one, m1, K, PoseMethod::Lowe);
+    const PoseResult r2 = estimatePose(two, m2, K, PoseMethod::Lowe);
+    if (rotationError(r1.pose.R, truth.R) > core::deg2rad(10)) ++flipsOne;
+    if (rotationError(r2.pose.R, truth.R) > core::deg2rad(10)) ++flipsTwo;
+    errLowe.push_back((r1.pose.t - truth.t).norm() / truth.t.norm());
+    std::vector<cv::Point3d> op;
+    std::vector<cv::Point2d> ip;
+    for (std::size_t i = 0; i < one.size(); ++i) {
+      op.emplace_back(one[i].x(), one[i].y(), one[i].z());
+      ip.emplace_back(m1[i].x(), m1[i].y());
+    }
+    cv::Mat rv, tv;
+    // Generic IPPE (the planar algorithm of IPPE_SQUARE without its fixed
+    // corner layout, which is y-up where this model is y-down).
+    cv::solvePnP(op, ip, Kcv, cv::Mat(), rv, tv, false, cv::SOLVEPNP_IPPE);
+    const Eigen::Vector3d t(tv.at<double>(0), tv.at<double>(1), tv.at<double>(2));
+    errIppe.push_back((t - truth.t).norm() / truth.t.norm());
+  }
+  std::sort(errLowe.begin(), errLowe.end());
+  std::sort(errIppe.begin(), errIppe.end());
+  EXPECT_LT(errLowe[n / 2], 1.05 * errIppe[n / 2]);
+  EXPECT_GT(flipsOne, 0);  // a single face at 3 m flips now and then
+  EXPECT_LT(flipsTwo, std::max(1, flipsOne / 5));
+  std::cout << "median range error: lowe " << errLowe[n / 2] << ", ippe " << errIppe[n / 2]
+            << "; flips one face " << flipsOne << "/" << n << ", two faces " << flipsTwo << "/" << n
+            << "\n";
 }
 
 }  // namespace
