@@ -2,7 +2,8 @@
 # One add_test per test file; each test gets its own DDS domain
 # (VISFORM_DOMAIN) so `ctest -j2` can run them side by side. To add one:
 #   visform_integration_test(<name> <script-or-binary> DOMAIN <unique id> [ARGS ...])
-# Domains 60-99 are for tests here (unit tests use 150-199).
+# DOMAIN: 60-75, different for every test; the run adds 16 * (pid % 6)
+# (domain_spread.py). Unit tests use 170-229.
 find_package(CLI11 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
@@ -35,3 +36,8 @@ visform_integration_test(dds_lease dds_lease_test.py DOMAIN 64 TIMEOUT 60)
 visform_integration_test(dds_netns dds_netns_test.py DOMAIN 65 TIMEOUT 120)
 visform_integration_test(swarm_standin swarm_standin_test.py DOMAIN 62 TIMEOUT 300)
 visform_integration_test(swarm_real swarm_real_test.py DOMAIN 63 TIMEOUT 600)
+
+# Tests of sim/world and the services (written by the world team), same helper.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world/CMakeLists.txt)
+  add_subdirectory(world)
+endif()

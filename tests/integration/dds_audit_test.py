@@ -14,6 +14,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import domain_spread  # noqa: E402
+
 BIN = os.environ.get("VISFORM_BINARY_DIR", "build")
 AUDIT = os.path.join(BIN, "bin", "visform-audit")
 PROBE = os.path.join(BIN, "tests", "visform-dds-probe")
@@ -59,6 +62,7 @@ def run_phase(tmp, label, bad):
 
 
 def main():
+    print(f"DDS domain {domain_spread.apply()}")
     failures = []
 
     def check(cond, what):

@@ -13,6 +13,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import domain_spread  # noqa: E402
+
 BIN = os.environ.get("VISFORM_BINARY_DIR", "build")
 AUDIT = os.path.join(BIN, "bin", "visform-audit")
 PROBE = os.path.join(BIN, "tests", "visform-dds-probe")
@@ -32,6 +35,7 @@ def probe_state(out, name):
 
 
 def main():
+    print(f"DDS domain {domain_spread.apply()}")
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "audit.json")
         audit = subprocess.Popen([AUDIT, "--out", out, "--duration", "30"], stdout=subprocess.DEVNULL)

@@ -15,6 +15,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import domain_spread  # noqa: E402
+
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 AUDIT = os.path.join(BIN, "bin", "visform-audit")
@@ -86,6 +89,7 @@ def run_pair(hosts, tmp, label, probe_profile, audit_profile):
 
 
 def main():
+    print(f"DDS domain {domain_spread.apply()}")
     if os.geteuid() != 0 or subprocess.run(["ip", "netns", "list"], capture_output=True).returncode != 0:
         print("needs root and ip netns: skipped")
         return SKIP

@@ -17,6 +17,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import domain_spread  # noqa: E402
+
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 SWARM = os.path.join(SRC, "deploy", "swarm")
@@ -46,11 +49,11 @@ def scenario_with(tmp, duration):
     return path
 
 
-def up(tmp, label, scenario, extra, state, timeout=240):
+def up(tmp, label, scenario, extra, state, timeout=240, plots=False):
     out = os.path.join(tmp, label)
     env = dict(os.environ, VISFORM_SWARM_STATE=state)
-    p = subprocess.Popen([SWARM, "up", scenario, "--build", BIN, "--out", out, "--no-plots", "--grace", "5",
-                          "--timeout", str(timeout - 30)] + extra,
+    p = subprocess.Popen([SWARM, "up", scenario, "--build", BIN, "--out", out, "--grace", "5",
+                          "--timeout", str(timeout - 30)] + ([] if plots else ["--no-plots"]) + extra,
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     return out, p, env
 
@@ -90,6 +93,7 @@ def check_clean_run(out, rc, services, label):
 
 
 def main():
+    print(f"DDS domain {domain_spread.apply()}")
     if not (built("visform-world") and built("visform-controller") and built("visform-audit")):
         print("visform-world / visform-controller / visform-audit not built: skipped")
         return SKIP
@@ -98,8 +102,10 @@ def main():
         controllers = [f"robot{k}/controller" for k in (1, 2, 3)]
 
         # A
-        out, p, _ = up(tmp, "oracle", SCENARIO, ["--measure", "oracle", "--mode", "lockstep"], state)
+        out, p, _ = up(tmp, "oracle", SCENARIO, ["--measure", "oracle", "--mode", "lockstep"], state, plots=True)
         check_clean_run(out, finish(p), controllers, "oracle lockstep")
+        if os.access(os.path.join(SRC, "scripts", "plot_run"), os.X_OK):
+            check(os.path.exists(os.path.join(out, "trajectories.png")), "oracle lockstep: scripts/plot_run drew the plots")
 
         # B
         scen = scenario_with(tmp, 8)

@@ -14,6 +14,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import domain_spread  # noqa: E402
+
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 SWARM = os.path.join(SRC, "deploy", "swarm")
@@ -132,6 +135,7 @@ def by_name(procs):
 
 
 def main():
+    print(f"DDS domain {domain_spread.apply()}")
     with tempfile.TemporaryDirectory() as tmp:
         build = make_build(tmp)
 

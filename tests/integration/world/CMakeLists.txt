@@ -1,0 +1,4 @@
+# Integration tests of sim/world and the robot services as real processes.
+# Included from tests/integration/CMakeLists.txt (visform_integration_test).
+visform_integration_test(world_oracle oracle_test.py DOMAIN 70 TIMEOUT 300)
+visform_integration_test(world_vision vision_test.py DOMAIN 71 TIMEOUT 600)

@@ -1,0 +1,86 @@
+"""Starts robot services and the world as real processes for one run (helpers
+for the world integration tests)."""
+import csv
+import json
+import os
+import signal
+import subprocess
+import time
+
+SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
+BIN = os.path.join(os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build")), "bin")
+HERE = os.path.dirname(os.path.abspath(__file__))
+SKIP = 77
+
+
+def built(*names):
+    return all(os.access(os.path.join(BIN, n), os.X_OK) for n in names)
+
+
+class Run:
+    """services: list of (service, robot); world_args: extra visform-world args."""
+
+    def __init__(self, scenario, out, services, world_args, timeout=120):
+        self.scenario, self.out, self.timeout = scenario, out, timeout
+        os.makedirs(out, exist_ok=True)
+        self.services = {}
+        for service, k in services:
+            log = open(os.path.join(out, f"robot{k}-{service}.log"), "w")
+            p = subprocess.Popen([os.path.join(BIN, f"visform-{service}"), "--robot", str(k), scenario],
+                                 stdout=log, stderr=subprocess.STDOUT)
+            self.services[(service, k)] = p
+        self.world_log = open(os.path.join(out, "world.out"), "w")
+        self.world = subprocess.Popen([os.path.join(BIN, "visform-world"), scenario, "--out", out] + world_args,
+                                      stdout=self.world_log, stderr=subprocess.STDOUT)
+
+    def kill(self, service, k, sig=signal.SIGKILL):
+        self.services[(service, k)].send_signal(sig)
+
+    def finish(self):
+        """Waits for the world, then SIGTERMs the services; returns (world rc, {key: rc})."""
+        try:
+            rc = self.world.wait(timeout=self.timeout)
+        except subprocess.TimeoutExpired:
+            self.world.kill()
+            rc = "timeout"
+        codes = {}
+        for key, p in self.services.items():
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for key, p in self.services.items():
+            try:
+                codes[key] = p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                codes[key] = "hung"
+        return rc, codes
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def last_errors(out):
+    with open(os.path.join(out, "errors.csv")) as f:
+        rows = list(csv.DictReader(f))
+    return {k: float(v) for k, v in rows[-1].items() if k != "t"}
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+class Checks:
+    def __init__(self):
+        self.failures = []
+
+    def __call__(self, cond, what):
+        print(("ok   " if cond else "FAIL ") + what, flush=True)
+        if not cond:
+            self.failures.append(what)
+
+    def result(self):
+        print("PASSED" if not self.failures else f"FAILED: {self.failures}")
+        return 0 if not self.failures else 1
