@@ -57,8 +57,10 @@ UkfModel DualUkf::stateModel(const Eigen::VectorXd& w) const {
   return m;
 }
 
-void DualUkf::step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const StepOverrides& overrides) {
-  const Eigen::VectorXd x_prev = overrides.x_for_parameters ? *overrides.x_for_parameters : state_.state();
+void DualUkf::step(const Eigen::VectorXd& u, const Eigen::VectorXd& y,
+                   const StepOverrides& overrides) {
+  const Eigen::VectorXd x_prev =
+      overrides.x_for_parameters ? *overrides.x_for_parameters : state_.state();
   Eigen::VectorXd xu(x_prev.size() + u.size());
   xu << x_prev, u;
   // 1. Parameter filter, states taken as known.
@@ -68,7 +70,8 @@ void DualUkf::step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const Ste
     for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = rng_.normal();
     y_par += injection_sqrt_ * z;
   }
-  if (cfg_.parameter_noise_includes_state) params_.setMeasurementNoise(cfg_.Rn + stateOutputCovariance(x_prev, u));
+  if (cfg_.parameter_noise_includes_state)
+    params_.setMeasurementNoise(cfg_.Rn + stateOutputCovariance(x_prev, u));
   params_.update(xu, y_par);
   // 2. State filter, parameters taken as known.
   const Eigen::VectorXd w = overrides.w_for_state ? *overrides.w_for_state : params_.parameters();
@@ -77,7 +80,8 @@ void DualUkf::step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const Ste
   state_.correct(y, u);
 }
 
-Eigen::MatrixXd DualUkf::stateOutputCovariance(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& u) const {
+Eigen::MatrixXd DualUkf::stateOutputCovariance(const Eigen::VectorXd& x_prev,
+                                               const Eigen::VectorXd& u) const {
   // Unscented transform of N(x̂_{k−1}, P_x) through f(·, u, ŵ), plus R_v,x, then through h.
   const Eigen::VectorXd& w = params_.parameters();
   const SigmaPoints sp = sigmaPoints(x_prev, state_.covariance(), cfg_.ut);

@@ -1,12 +1,11 @@
 #include "visform/estimation/high_gain_observer.hpp"
 
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
 #include <string>
 #include <utility>
-
-#include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 
 #include "visform/core/error.hpp"
 
@@ -90,7 +89,8 @@ void HighGainObserver::predict(double dt) { predict(dt, Eigen::VectorXd::Zero(m_
 void HighGainObserver::predict(double dt, const Eigen::VectorXd& input) {
   if (!(dt >= 0.0) || !std::isfinite(dt))
     throw core::InputError("HighGainObserver::predict: dt must be finite and >= 0");
-  if (input.size() != m_) throw core::InputError("HighGainObserver::predict: input has the wrong size");
+  if (input.size() != m_)
+    throw core::InputError("HighGainObserver::predict: input has the wrong size");
   if (dt == 0.0) return;
   if (initialized_) {
     // x̂ ← Φ(dt) x̂ + Γ(dt) φ0, exact for a chain of integrators with held input.

@@ -38,7 +38,8 @@ HosmDifferentiator HosmDifferentiator::forLipschitz(int n, double L) {
 void HosmDifferentiator::reset(double f) { reset(f, Eigen::VectorXd::Zero(n_)); }
 
 void HosmDifferentiator::reset(double f, const Eigen::VectorXd& derivatives) {
-  if (derivatives.size() != n_) throw core::InputError("HosmDifferentiator::reset: need n derivatives");
+  if (derivatives.size() != n_)
+    throw core::InputError("HosmDifferentiator::reset: need n derivatives");
   z_(0) = f;
   z_.tail(n_) = derivatives;
   initialized_ = true;
@@ -46,7 +47,8 @@ void HosmDifferentiator::reset(double f, const Eigen::VectorXd& derivatives) {
 }
 
 void HosmDifferentiator::update(double dt, double f) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw core::InputError("HosmDifferentiator::update: dt must be > 0");
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw core::InputError("HosmDifferentiator::update: dt must be > 0");
   if (!initialized_) {
     reset(f);
     return;

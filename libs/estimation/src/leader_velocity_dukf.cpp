@@ -1,10 +1,9 @@
 #include "visform/estimation/leader_velocity_dukf.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <utility>
-
-#include <Eigen/Dense>
 
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
@@ -17,14 +16,17 @@ Eigen::Vector3d leaderFollowerRates(const Eigen::Vector3d& x, const Eigen::Vecto
   const double ell = x(0), alpha = x(1), beta = x(2);
   const double v1 = leader_u(0), w1 = leader_u(1), v2 = follower_u(0), w2 = follower_u(1);
   // eq 4.56 (rows ℓ, α; β = α + θ12 with θ̇12 = ω1 − ω2).
-  const double zeta_dot = (-v1 * std::sin(alpha) + v2 * std::sin(beta) - d * w2 * std::cos(beta)) / ell;
-  return {v1 * std::cos(alpha) - v2 * std::cos(beta) - d * w2 * std::sin(beta), zeta_dot - w1, zeta_dot - w2};
+  const double zeta_dot =
+      (-v1 * std::sin(alpha) + v2 * std::sin(beta) - d * w2 * std::cos(beta)) / ell;
+  return {v1 * std::cos(alpha) - v2 * std::cos(beta) - d * w2 * std::sin(beta), zeta_dot - w1,
+          zeta_dot - w2};
 }
 
 DualUkfModel leaderFollowerDualModel(double d, const Eigen::Vector3d& n_bias, double max_substep,
                                      double ell_min) {
   DualUkfModel m;
-  m.f = [d, max_substep, ell_min](const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
+  m.f = [d, max_substep, ell_min](const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                  const Eigen::VectorXd& w) {
     const double dt = u(2);
     const int sub = std::max(1, static_cast<int>(std::ceil(dt / max_substep - 1e-9)));
     const Eigen::Vector2d fu(u(0), u(1)), lu(w(0), w(1));
@@ -60,7 +62,8 @@ DualUkfModel leaderFollowerDualModel(double d, const Eigen::Vector3d& n_bias, do
   return m;
 }
 
-UkfModel leaderFollowerJointModel(double d, const Eigen::Vector3d& n_bias, double max_substep, double ell_min) {
+UkfModel leaderFollowerJointModel(double d, const Eigen::Vector3d& n_bias, double max_substep,
+                                  double ell_min) {
   const DualUkfModel dm = leaderFollowerDualModel(d, n_bias, max_substep, ell_min);
   UkfModel m;
   const DualFn f = dm.f, h = dm.h;
@@ -69,7 +72,9 @@ UkfModel leaderFollowerJointModel(double d, const Eigen::Vector3d& n_bias, doubl
     next.head(3) = f(xa.head(3), u, xa.tail(2));
     return next;
   };
-  m.h = [h](const Eigen::VectorXd& xa, const Eigen::VectorXd& u) { return h(xa.head(3), u, xa.tail(2)); };
+  m.h = [h](const Eigen::VectorXd& xa, const Eigen::VectorXd& u) {
+    return h(xa.head(3), u, xa.tail(2));
+  };
   const ResidualFn r3 = dm.x_residual;
   m.x_residual = [r3](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     Eigen::VectorXd r = a - b;
@@ -87,7 +92,8 @@ UkfModel leaderFollowerJointModel(double d, const Eigen::Vector3d& n_bias, doubl
 }
 
 LeaderVelocityDukf::LeaderVelocityDukf(LeaderVelocityDukfConfig cfg) : cfg_(std::move(cfg)) {
-  if (!(cfg_.max_substep > 0.0)) throw core::InputError("LeaderVelocityDukf: max_substep must be > 0");
+  if (!(cfg_.max_substep > 0.0))
+    throw core::InputError("LeaderVelocityDukf: max_substep must be > 0");
   if (!(cfg_.max_gap > 0.0)) throw core::InputError("LeaderVelocityDukf: max_gap must be > 0");
   if (!(cfg_.forgetting > 0.0 && cfg_.forgetting <= 1.0))
     throw core::InputError("LeaderVelocityDukf: forgetting must be in (0, 1]");
@@ -126,8 +132,8 @@ void LeaderVelocityDukf::start(const Eigen::Vector3d& x0, const Eigen::Matrix3d&
     Eigen::MatrixXd pa = Eigen::MatrixXd::Zero(5, 5);
     pa.topLeftCorner(3, 3) = Px0;
     pa.bottomRightCorner(2, 2) = cfg_.Pw0;
-    joint_.emplace(leaderFollowerJointModel(cfg_.d, cfg_.n_bias, cfg_.max_substep, cfg_.ell_min), xa, pa,
-                   Eigen::MatrixXd::Zero(5, 5), Eigen::MatrixXd(cfg_.Rn), cfg_.ut);
+    joint_.emplace(leaderFollowerJointModel(cfg_.d, cfg_.n_bias, cfg_.max_substep, cfg_.ell_min),
+                   xa, pa, Eigen::MatrixXd::Zero(5, 5), Eigen::MatrixXd(cfg_.Rn), cfg_.ut);
   }
 }
 
@@ -149,10 +155,10 @@ void LeaderVelocityDukf::advance(double dt, double v_own, double w_own, const Ei
   }
 }
 
-LeaderVelocityEstimate LeaderVelocityDukf::update(double t, double ell, double alpha, double theta, double v_own,
-                                                  double w_own) {
-  if (!std::isfinite(ell) || !std::isfinite(alpha) || !std::isfinite(theta) || !std::isfinite(v_own) ||
-      !std::isfinite(w_own) || !std::isfinite(t))
+LeaderVelocityEstimate LeaderVelocityDukf::update(double t, double ell, double alpha, double theta,
+                                                  double v_own, double w_own) {
+  if (!std::isfinite(ell) || !std::isfinite(alpha) || !std::isfinite(theta) ||
+      !std::isfinite(v_own) || !std::isfinite(w_own) || !std::isfinite(t))
     throw core::InputError("LeaderVelocityDukf::update: non-finite input");
   const Eigen::Vector3d y(ell, alpha, theta);
   if (started() && (t - t_last_ > cfg_.max_gap || t < t_last_)) reset();
@@ -218,8 +224,10 @@ void LeaderVelocityDukf::refreshEstimate(double t) {
   est_.theta = core::wrapAngle(x(2) - x(1));
   est_.v_leader = w(0);
   est_.w_leader = w(1);
-  est_.P_state = dukf_ ? dukf_->stateCovariance() : Eigen::MatrixXd(joint_->covariance().topLeftCorner(3, 3));
-  est_.P_leader = dukf_ ? dukf_->parameterCovariance() : Eigen::MatrixXd(joint_->covariance().bottomRightCorner(2, 2));
+  est_.P_state =
+      dukf_ ? dukf_->stateCovariance() : Eigen::MatrixXd(joint_->covariance().topLeftCorner(3, 3));
+  est_.P_leader = dukf_ ? dukf_->parameterCovariance()
+                        : Eigen::MatrixXd(joint_->covariance().bottomRightCorner(2, 2));
 }
 
 }  // namespace visform::estimation

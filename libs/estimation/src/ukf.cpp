@@ -1,14 +1,14 @@
 #include "visform/estimation/ukf.hpp"
 
-#include <utility>
-
 #include <Eigen/Dense>
+#include <utility>
 
 #include "visform/core/error.hpp"
 
 namespace visform::estimation {
 
-Eigen::VectorXd sigmaMean(const Eigen::MatrixXd& pts, const Eigen::VectorXd& wm, const ResidualFn& r) {
+Eigen::VectorXd sigmaMean(const Eigen::MatrixXd& pts, const Eigen::VectorXd& wm,
+                          const ResidualFn& r) {
   const Eigen::VectorXd c = pts.col(0);
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(c.size());
   for (Eigen::Index i = 1; i < pts.cols(); ++i) acc += wm(i) * residual(r, pts.col(i), c);
@@ -17,8 +17,12 @@ Eigen::VectorXd sigmaMean(const Eigen::MatrixXd& pts, const Eigen::VectorXd& wm,
 
 Ukf::Ukf(UkfModel model, Eigen::VectorXd x0, Eigen::MatrixXd P0, Eigen::MatrixXd Rv,
          Eigen::MatrixXd Rn, UnscentedParams params)
-    : model_(std::move(model)), params_(params), x_(std::move(x0)), P_(std::move(P0)),
-      Rv_(std::move(Rv)), Rn_(std::move(Rn)) {
+    : model_(std::move(model)),
+      params_(params),
+      x_(std::move(x0)),
+      P_(std::move(P0)),
+      Rv_(std::move(Rv)),
+      Rn_(std::move(Rn)) {
   if (!model_.f || !model_.h) throw core::InputError("Ukf: model needs f and h");
   const auto n = x_.size();
   if (P_.rows() != n || P_.cols() != n || Rv_.rows() != n || Rv_.cols() != n)
@@ -39,12 +43,14 @@ void Ukf::setModel(UkfModel model) {
 }
 
 void Ukf::setProcessNoise(const Eigen::MatrixXd& Rv) {
-  if (Rv.rows() != x_.size() || Rv.cols() != x_.size()) throw core::InputError("Ukf: Rv must be n x n");
+  if (Rv.rows() != x_.size() || Rv.cols() != x_.size())
+    throw core::InputError("Ukf: Rv must be n x n");
   Rv_ = Rv;
 }
 
 void Ukf::setMeasurementNoise(const Eigen::MatrixXd& Rn) {
-  if (Rn.rows() != Rn_.rows() || Rn.cols() != Rn_.cols()) throw core::InputError("Ukf: Rn has the wrong size");
+  if (Rn.rows() != Rn_.rows() || Rn.cols() != Rn_.cols())
+    throw core::InputError("Ukf: Rn has the wrong size");
   Rn_ = Rn;
 }
 
@@ -58,7 +64,8 @@ void Ukf::predict(const Eigen::VectorXd& u) {
     const Eigen::VectorXd dx = residual(model_.x_residual, chi.col(i), xm);
     p += sp.wc(i) * dx * dx.transpose();
   }
-  if (!xm.allFinite() || !p.allFinite()) throw core::Error("Ukf::predict: the model produced a non-finite state");
+  if (!xm.allFinite() || !p.allFinite())
+    throw core::Error("Ukf::predict: the model produced a non-finite state");
   x_ = normalized(model_.x_normalize, xm);
   P_ = symmetrized(p);
 }
@@ -83,7 +90,8 @@ void Ukf::correct(const Eigen::VectorXd& y, const Eigen::VectorXd& u) {
   const Eigen::MatrixXd k = pyy.ldlt().solve(pxy.transpose()).transpose();
   innovation_ = residual(model_.y_residual, y, ym);
   const Eigen::VectorXd x = x_ + k * innovation_;
-  if (!x.allFinite() || !k.allFinite()) throw core::Error("Ukf::correct: non-finite update (measurement or model)");
+  if (!x.allFinite() || !k.allFinite())
+    throw core::Error("Ukf::correct: non-finite update (measurement or model)");
   x_ = normalized(model_.x_normalize, x);
   P_ = symmetrized(P_ - k * pyy * k.transpose());
 }

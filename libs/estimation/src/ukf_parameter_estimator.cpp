@@ -1,19 +1,24 @@
 #include "visform/estimation/ukf_parameter_estimator.hpp"
 
-#include <utility>
-
 #include <Eigen/Dense>
+#include <utility>
 
 #include "visform/core/error.hpp"
 
 namespace visform::estimation {
 
-UkfParameterEstimator::UkfParameterEstimator(ParameterMapFn g, Eigen::VectorXd w0, Eigen::MatrixXd Pw0,
-                                             Eigen::MatrixXd Rn, UkfParameterConfig cfg)
-    : g_(std::move(g)), cfg_(std::move(cfg)), w_(std::move(w0)), P_(std::move(Pw0)), Rn_(std::move(Rn)) {
+UkfParameterEstimator::UkfParameterEstimator(ParameterMapFn g, Eigen::VectorXd w0,
+                                             Eigen::MatrixXd Pw0, Eigen::MatrixXd Rn,
+                                             UkfParameterConfig cfg)
+    : g_(std::move(g)),
+      cfg_(std::move(cfg)),
+      w_(std::move(w0)),
+      P_(std::move(Pw0)),
+      Rn_(std::move(Rn)) {
   const auto n = w_.size();
   if (!g_) throw core::InputError("UkfParameterEstimator: g is empty");
-  if (P_.rows() != n || P_.cols() != n) throw core::InputError("UkfParameterEstimator: Pw0 must be nw x nw");
+  if (P_.rows() != n || P_.cols() != n)
+    throw core::InputError("UkfParameterEstimator: Pw0 must be nw x nw");
   if (!(cfg_.forgetting > 0.0 && cfg_.forgetting <= 1.0))
     throw core::InputError("UkfParameterEstimator: forgetting factor must be in (0, 1]");
   if (cfg_.Rv.size() != 0 && (cfg_.Rv.rows() != n || cfg_.Rv.cols() != n))
@@ -37,7 +42,8 @@ void UkfParameterEstimator::setProcessNoise(const Eigen::MatrixXd& Rv) {
 }
 
 void UkfParameterEstimator::setMeasurementNoise(const Eigen::MatrixXd& Rn) {
-  if (Rn.rows() != Rn.cols()) throw core::InputError("UkfParameterEstimator::setMeasurementNoise: Rn must be square");
+  if (Rn.rows() != Rn.cols())
+    throw core::InputError("UkfParameterEstimator::setMeasurementNoise: Rn must be square");
   Rn_ = Rn;
 }
 
@@ -52,7 +58,8 @@ void UkfParameterEstimator::update(const Eigen::VectorXd& x, const Eigen::Vector
   const SigmaPoints sp = sigmaPoints(w_, pm, cfg_.ut);
   const Eigen::VectorXd yhat = g_(x, w_);
   if (y.size() != yhat.size() || Rn_.rows() != y.size())
-    throw core::InputError("UkfParameterEstimator::update: measurement size does not match g or Rn");
+    throw core::InputError(
+        "UkfParameterEstimator::update: measurement size does not match g or Rn");
   Eigen::MatrixXd pyy = Rn_;
   Eigen::MatrixXd pwy = Eigen::MatrixXd::Zero(w_.size(), y.size());
   for (Eigen::Index i = 0; i < sp.points.cols(); ++i) {

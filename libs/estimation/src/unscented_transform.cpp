@@ -1,9 +1,8 @@
 #include "visform/estimation/unscented_transform.hpp"
 
-#include <cmath>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "visform/core/error.hpp"
 #include "visform/estimation/model_functions.hpp"

@@ -1,9 +1,8 @@
 #pragma once
 // The example systems of thesis §3: (3.11) and (3.16), for the tests.
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 #include "visform/estimation/rk4.hpp"
 
@@ -27,7 +26,9 @@ inline Eigen::VectorXd sys316(const Eigen::VectorXd& x, const Eigen::VectorXd& w
 }
 
 // The stabilising law of §3.4.1: u = −x2³ − 5 x1 − 3 x2.
-inline double law316(const Eigen::VectorXd& x) { return -x(1) * x(1) * x(1) - 5.0 * x(0) - 3.0 * x(1); }
+inline double law316(const Eigen::VectorXd& x) {
+  return -x(1) * x(1) * x(1) - 5.0 * x(0) - 3.0 * x(1);
+}
 
 // Plant step over dt with `sub` RK4 sub-steps (finer than the filters' model).
 template <class XDot>

@@ -4,12 +4,12 @@
 // but peaks higher (Figs. 3.7, 3.8); saturating the control removes the
 // damage of the peak (Fig. 3.9).
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "example_system.hpp"
 #include "visform/core/rng.hpp"
@@ -33,7 +33,8 @@ struct HgoRun {
 
 // on_estimate: law 3.13 on x̂ (else 3.12 on x); u_sat: bound on |u| (∞: none);
 // noise_sd: output noise std.
-HgoRun runHgo(double eps, bool on_estimate, double u_sat, double noise_sd = 0.0, std::uint64_t seed = 3) {
+HgoRun runHgo(double eps, bool on_estimate, double u_sat, double noise_sd = 0.0,
+              std::uint64_t seed = 3) {
   HighGainObserver hgo({2.0, 1.0}, eps);
   hgo.reset(Eigen::VectorXd::Zero(1));
   core::Rng rng(seed);
@@ -72,9 +73,11 @@ HgoRun runHgo(double eps, bool on_estimate, double u_sat, double noise_sd = 0.0,
 }
 
 void print(const char* name, const HgoRun& r) {
-  std::printf("%-30s converged %.4f s  peak x̂2 %.3f  peak |u| %.3f  max dev %.4f  |x(10)| %.1e  rms e2 %.1e%s\n",
-              name, r.t_converged, r.peak_xhat2, r.peak_u, r.max_dev, r.final_norm, r.rms_err_late,
-              r.finite ? "" : "  DIVERGED");
+  std::printf(
+      "%-30s converged %.4f s  peak x̂2 %.3f  peak |u| %.3f  max dev %.4f  |x(10)| %.1e  rms e2 "
+      "%.1e%s\n",
+      name, r.t_converged, r.peak_xhat2, r.peak_u, r.max_dev, r.final_norm, r.rms_err_late,
+      r.finite ? "" : "  DIVERGED");
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -1,16 +1,15 @@
 // High-gain observer: sampled-data gains, stability at any rate, derivative
 // accuracy, the continuous-measurement limit, input term, saturation.
 
-#include "visform/estimation/high_gain_observer.hpp"
+#include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <complex>
 
-#include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
-
 #include "visform/core/error.hpp"
+#include "visform/estimation/high_gain_observer.hpp"
 
 namespace visform::estimation {
 namespace {
@@ -61,7 +60,8 @@ TEST(HighGainObserver, ErrorMatrixHasSampledContinuousPoles) {
   // Third order, distinct real roots −1, −2, −3: s³ + 6s² + 11s + 6.
   HighGainObserver hgo3({6.0, 11.0, 6.0}, 0.02);
   const double h = 0.01;
-  Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(errorMatrix(hgo3, h), false).eigenvalues();
+  Eigen::VectorXcd ev =
+      Eigen::EigenSolver<Eigen::MatrixXd>(errorMatrix(hgo3, h), false).eigenvalues();
   std::vector<double> got;
   for (int i = 0; i < 3; ++i) got.push_back(ev(i).real());
   std::sort(got.begin(), got.end());

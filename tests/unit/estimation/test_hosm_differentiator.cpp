@@ -3,12 +3,12 @@
 // noise (Theorem 3.6.1, to the O(τ^{n−i+1}) accuracy of sampling), and error
 // ~ μ_i η^{(n−i+1)/(n+1)} with noise bounded by η (Theorem 3.6.2).
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "example_system.hpp"
 #include "visform/core/error.hpp"
@@ -30,8 +30,8 @@ struct ExampleRun {
   double final_norm = 0.0;
 };
 
-ExampleRun runExample(const std::vector<double>& lambda, double tau, bool on_estimate, double noise_sd,
-                      double t0 = 3.0) {
+ExampleRun runExample(const std::vector<double>& lambda, double tau, bool on_estimate,
+                      double noise_sd, double t0 = 3.0) {
   HosmDifferentiator d(lambda);
   const int n = d.order();
   core::Rng rng(7);
@@ -62,8 +62,10 @@ ExampleRun runExample(const std::vector<double>& lambda, double tau, bool on_est
 TEST(HosmDifferentiator, FirstOrderIsExactAfterFiniteTransient) {
   const ExampleRun coarse = runExample(kOrder1, 1e-3, false, 0.0);
   const ExampleRun fine = runExample(kOrder1, 1e-4, false, 0.0);
-  std::printf("order 1, tau 1e-3: settle %.3f s, err z0 %.2e z1 %.2e; tau 1e-4: settle %.3f s, err z0 %.2e z1 %.2e\n",
-              coarse.t_settle, coarse.err[0], coarse.err[1], fine.t_settle, fine.err[0], fine.err[1]);
+  std::printf(
+      "order 1, tau 1e-3: settle %.3f s, err z0 %.2e z1 %.2e; tau 1e-4: settle %.3f s, err z0 %.2e "
+      "z1 %.2e\n",
+      coarse.t_settle, coarse.err[0], coarse.err[1], fine.t_settle, fine.err[0], fine.err[1]);
   EXPECT_LT(fine.t_settle, 3.0);  // finite transient
   // Accuracy of the sampled differentiator: z0 ~ τ², z1 ~ τ.
   EXPECT_LT(fine.err[1], 2e-4);
@@ -74,8 +76,11 @@ TEST(HosmDifferentiator, FirstOrderIsExactAfterFiniteTransient) {
 TEST(HosmDifferentiator, SecondOrderIsExactAfterFiniteTransient) {
   const ExampleRun coarse = runExample(kOrder2, 1e-3, false, 0.0);
   const ExampleRun fine = runExample(kOrder2, 1e-4, false, 0.0);
-  std::printf("order 2, tau 1e-3: err z0 %.2e z1 %.2e z2 %.2e; tau 1e-4: settle %.3f s, err z0 %.2e z1 %.2e z2 %.2e\n",
-              coarse.err[0], coarse.err[1], coarse.err[2], fine.t_settle, fine.err[0], fine.err[1], fine.err[2]);
+  std::printf(
+      "order 2, tau 1e-3: err z0 %.2e z1 %.2e z2 %.2e; tau 1e-4: settle %.3f s, err z0 %.2e z1 "
+      "%.2e z2 %.2e\n",
+      coarse.err[0], coarse.err[1], coarse.err[2], fine.t_settle, fine.err[0], fine.err[1],
+      fine.err[2]);
   EXPECT_LT(fine.t_settle, 3.0);
   // z0 ~ τ³, z1 ~ τ², z2 ~ τ: the second order removes the first order's
   // chattering from the rate estimate (Fig. 3.12 vs 3.11).
@@ -89,7 +94,8 @@ TEST(HosmDifferentiator, SecondOrderIsExactAfterFiniteTransient) {
 TEST(HosmDifferentiator, ClosedLoopWithNoiseStabilises) {
   // Figs. 3.13–3.14: order 2, law 3.13 on the estimate, output noise N(0, 3e-6).
   const ExampleRun r = runExample(kOrder2, 1e-3, true, std::sqrt(3e-6));
-  std::printf("order 2 closed loop with noise: |x(10)| %.2e, err z1 (t>3) %.2e\n", r.final_norm, r.err[1]);
+  std::printf("order 2 closed loop with noise: |x(10)| %.2e, err z1 (t>3) %.2e\n", r.final_norm,
+              r.err[1]);
   EXPECT_LT(r.final_norm, 5e-3);
   EXPECT_LT(r.err[1], 2e-2);
 }
@@ -150,7 +156,8 @@ TEST(HosmDifferentiator, NoiseErrorScalesAsTheorem362) {
   EXPECT_NEAR(s1[0], 1.0, 0.12);
   EXPECT_NEAR(s1[1], 0.5, 0.12);
   const std::vector<double> s2 = slopes(kOrder2, {1e-8, 1e-7, 1e-6, 1e-5});
-  std::printf("order 2 slopes: z0 %.3f (1), z1 %.3f (0.667), z2 %.3f (0.333)\n", s2[0], s2[1], s2[2]);
+  std::printf("order 2 slopes: z0 %.3f (1), z1 %.3f (0.667), z2 %.3f (0.333)\n", s2[0], s2[1],
+              s2[2]);
   EXPECT_NEAR(s2[0], 1.0, 0.12);
   EXPECT_NEAR(s2[1], 2.0 / 3.0, 0.12);
   EXPECT_NEAR(s2[2], 1.0 / 3.0, 0.12);
@@ -175,7 +182,8 @@ TEST(HosmDifferentiator, LargerGainsConvergeFaster) {
   // scaled as for a 4× Lipschitz constant (λ0 ×√4, λ1 ×4) settle sooner.
   const double t_thesis = settleTime(kOrder1);
   const double t_large = settleTime({2.0 * kOrder1[0], 4.0 * kOrder1[1]});
-  std::printf("settling of z1 from z = 0: thesis gains %.3f s, 4x-L gains %.3f s\n", t_thesis, t_large);
+  std::printf("settling of z1 from z = 0: thesis gains %.3f s, 4x-L gains %.3f s\n", t_thesis,
+              t_large);
   EXPECT_LT(t_thesis, 10.0);
   EXPECT_LT(t_large, 0.7 * t_thesis);
 }

@@ -2,12 +2,12 @@
 // control laws (3.12) (true state) and (3.13) (estimated state), output noise
 // N(0, 3e-6), x0 = [0.1, 0], x̂0 = [0, 0], P0 = diag(1, 1).
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "example_system.hpp"
 #include "visform/core/rng.hpp"
@@ -28,7 +28,8 @@ TransitionFn model311() {
 }
 
 MeasurementFn output311() {
-  return [](const Eigen::VectorXd& x, const Eigen::VectorXd&) { return Eigen::VectorXd(x.head(1)); };
+  return
+      [](const Eigen::VectorXd& x, const Eigen::VectorXd&) { return Eigen::VectorXd(x.head(1)); };
 }
 
 struct RunResult {
@@ -53,7 +54,8 @@ RunResult run(Filter& filter, bool control_on_estimate, std::uint64_t seed) {
     r.max_abs_u = std::max(r.max_abs_u, std::abs(u));
     const Eigen::VectorXd uv = Eigen::VectorXd::Constant(1, u);
     x = test::plantStep([&](const Eigen::VectorXd& s) { return test::sys311(s, u); }, x, kDt);
-    const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, x(0) + rng.normal(0.0, std::sqrt(kNoiseVar)));
+    const Eigen::VectorXd y =
+        Eigen::VectorXd::Constant(1, x(0) + rng.normal(0.0, std::sqrt(kNoiseVar)));
     filter.predict(uv);
     filter.correct(y, uv);
     const double t = (k + 1) * kDt;
@@ -77,8 +79,9 @@ Eigen::MatrixXd rv() { return Eigen::MatrixXd::Identity(2, 2) * 1e-8; }
 Eigen::MatrixXd rn() { return Eigen::MatrixXd::Constant(1, 1, kNoiseVar); }
 
 void report(const std::string& name, const RunResult& r) {
-  std::printf("%-22s |x(15)| = %.2e  rms e1 = %.2e  rms e2 = %.2e  max e2 (t>5) = %.2e  max|u| = %.3f\n",
-              name.c_str(), r.final_state_norm, r.rms_err_x1, r.rms_err_x2, r.max_err_x2_late, r.max_abs_u);
+  std::printf(
+      "%-22s |x(15)| = %.2e  rms e1 = %.2e  rms e2 = %.2e  max e2 (t>5) = %.2e  max|u| = %.3f\n",
+      name.c_str(), r.final_state_norm, r.rms_err_x1, r.rms_err_x2, r.max_err_x2_late, r.max_abs_u);
 }
 
 void expectStabilisedAndConverged(const RunResult& r, bool control_on_estimate) {
@@ -137,10 +140,12 @@ TEST(UnscentedTransform, CapturesMeanAndCovarianceOfQuadratic) {
   // x ~ N(μ, σ²): E[x²] = μ² + σ² exactly for the UT (2nd-order exact).
   Eigen::VectorXd mu = Eigen::VectorXd::Constant(1, 0.7);
   Eigen::MatrixXd var = Eigen::MatrixXd::Constant(1, 1, 0.09);
-  for (const UnscentedParams& p : {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.3, 2.0, 2.0}}) {
+  for (const UnscentedParams& p :
+       {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.3, 2.0, 2.0}}) {
     const SigmaPoints sp = sigmaPoints(mu, var, p);
     double m = 0.0;
-    for (Eigen::Index i = 0; i < sp.points.cols(); ++i) m += sp.wm(i) * sp.points(0, i) * sp.points(0, i);
+    for (Eigen::Index i = 0; i < sp.points.cols(); ++i)
+      m += sp.wm(i) * sp.points(0, i) * sp.points(0, i);
     EXPECT_NEAR(m, 0.49 + 0.09, 1e-12);
     EXPECT_NEAR(sp.wm.sum(), 1.0, 1e-12);
   }

@@ -3,12 +3,12 @@
 // thesis) run open loop, as a full dual filter, and closed loop with a simple
 // follower law, printing the MSEs next to the thesis'.
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
@@ -48,12 +48,15 @@ TEST(LeaderFollowerModel, RatesMatchFiniteDifferencesOfTwoUnicycles) {
     const Eigen::Vector3d q1(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-3, 3));
     const Eigen::Vector3d q2(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-3, 3));
     const double d = trial % 2 ? 0.0 : rng.uniform(0.05, 0.3);
-    const Eigen::Vector2d u1(rng.uniform(-1, 1), rng.uniform(-1, 1)), u2(rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const Eigen::Vector2d u1(rng.uniform(-1, 1), rng.uniform(-1, 1)),
+        u2(rng.uniform(-1, 1), rng.uniform(-1, 1));
     const Eigen::Vector3d x = polarState(q1, q2, d);
     if (x(0) < 0.3) continue;
     const double h = 1e-6;
-    const Eigen::Vector3d xp = polarState(unicycleStep(q1, u1(0), u1(1), h), unicycleStep(q2, u2(0), u2(1), h), d);
-    const Eigen::Vector3d xm = polarState(unicycleStep(q1, u1(0), u1(1), -h), unicycleStep(q2, u2(0), u2(1), -h), d);
+    const Eigen::Vector3d xp =
+        polarState(unicycleStep(q1, u1(0), u1(1), h), unicycleStep(q2, u2(0), u2(1), h), d);
+    const Eigen::Vector3d xm =
+        polarState(unicycleStep(q1, u1(0), u1(1), -h), unicycleStep(q2, u2(0), u2(1), -h), d);
     Eigen::Vector3d fd = xp - xm;
     fd(1) = wrapAngle(fd(1));
     fd(2) = wrapAngle(fd(2));
@@ -76,7 +79,7 @@ enum class Mode { OpenLoop, Dual, ClosedLoop };  // Dual: LeaderVelocityDukf, fo
 struct Mse {
   double ell = 0, alpha = 0, theta = 0, v = 0, w = 0;
   double raw_ell = 0, raw_alpha = 0, raw_theta = 0;  // of the (bias-corrected) measurements
-  double ss_v = 0, ss_w = 0;                          // velocity MSEs over t ≥ 5 s
+  double ss_v = 0, ss_w = 0;                         // velocity MSEs over t ≥ 5 s
 };
 
 struct Scenario {
@@ -110,7 +113,8 @@ void initialPoses(Eigen::Vector3d& q1, Eigen::Vector3d& q2) {
 Eigen::Vector2d followerLaw(const LeaderVelocityEstimate& e, double ell_d, double alpha_d) {
   const double k = 1.0;
   const double a = e.v_leader * std::cos(e.alpha) - k * (ell_d - e.ell);
-  const double b = -e.v_leader * std::sin(e.alpha) / e.ell - e.w_leader - k * wrapAngle(alpha_d - e.alpha);
+  const double b =
+      -e.v_leader * std::sin(e.alpha) / e.ell - e.w_leader - k * wrapAngle(alpha_d - e.alpha);
   const double v2 = a * std::cos(e.beta) - e.ell * b * std::sin(e.beta);
   const double w2 = (a * std::sin(e.beta) + e.ell * b * std::cos(e.beta)) / kD;
   return {std::clamp(v2, -1.6, 1.6), std::clamp(w2, -3.0, 3.0)};
@@ -123,7 +127,8 @@ LeaderVelocityDukfConfig thesisConfig(const Scenario& sc) {
   cfg.Px0 = Eigen::Vector3d(10.0, 10.0, 10.0).asDiagonal();
   cfg.w0 = Eigen::Vector2d::Zero();
   cfg.Pw0 = sc.Pw0.asDiagonal();
-  cfg.Rn = sc.rn_is_std ? Eigen::Matrix3d(kRn.cwiseProduct(kRn).asDiagonal()) : Eigen::Matrix3d(kRn.asDiagonal());
+  cfg.Rn = sc.rn_is_std ? Eigen::Matrix3d(kRn.cwiseProduct(kRn).asDiagonal())
+                        : Eigen::Matrix3d(kRn.asDiagonal());
   cfg.Qx = sc.qx.asDiagonal();
   cfg.Qw = sc.qw.asDiagonal();
   cfg.forgetting = sc.forgetting;
@@ -200,8 +205,8 @@ Mse run(Mode mode, const Scenario& sc, bool verbose = false) {
     m.raw_alpha += std::pow(y(1) - kBias(1) - rel(1), 2);
     m.raw_theta += std::pow(y(2) - kBias(2) - rel(2), 2);
     if (verbose && k % static_cast<int>(10.0 / sc.dt) == 0)
-      std::printf("  t %5.1f  ell %.3f (%.3f)  alpha %.3f (%.3f)  v %.3f  w %.4f\n", t, ell, rel(0), alpha, rel(1),
-                  v, w);
+      std::printf("  t %5.1f  ell %.3f (%.3f)  alpha %.3f (%.3f)  v %.3f  w %.4f\n", t, ell, rel(0),
+                  alpha, rel(1), v, w);
     x_prev = x_true;
   }
   const double n = steps + 1;
@@ -212,15 +217,15 @@ Mse run(Mode mode, const Scenario& sc, bool verbose = false) {
 }
 
 void printMse(const std::string& name, const Mse& m) {
-  std::printf("%-36s %.3e %.3e %.3e %.3e %.3e | %.2e %.2e | %.2e %.2e %.2e\n", name.c_str(), m.ell, m.alpha,
-              m.theta, m.v, m.w, m.ss_v, m.ss_w, m.raw_ell, m.raw_alpha, m.raw_theta);
+  std::printf("%-36s %.3e %.3e %.3e %.3e %.3e | %.2e %.2e | %.2e %.2e %.2e\n", name.c_str(), m.ell,
+              m.alpha, m.theta, m.v, m.w, m.ss_v, m.ss_w, m.raw_ell, m.raw_alpha, m.raw_theta);
 }
 
 void printHeader() {
-  std::printf("%-36s %-9s %-9s %-9s %-9s %-9s | %-8s %-8s | raw measurement MSE\n", "MSE", "e_ell", "e_alpha",
-              "e_theta", "e_v", "e_w", "e_v t>5", "e_w t>5");
-  std::printf("%-36s %.3e %.3e %.3e %.3e %.3e |\n", "thesis (closed loop, Figs 4.34-4.37)", kThesis[0],
-              kThesis[1], kThesis[2], kThesis[3], kThesis[4]);
+  std::printf("%-36s %-9s %-9s %-9s %-9s %-9s | %-8s %-8s | raw measurement MSE\n", "MSE", "e_ell",
+              "e_alpha", "e_theta", "e_v", "e_w", "e_v t>5", "e_w t>5");
+  std::printf("%-36s %.3e %.3e %.3e %.3e %.3e |\n", "thesis (closed loop, Figs 4.34-4.37)",
+              kThesis[0], kThesis[1], kThesis[2], kThesis[3], kThesis[4]);
 }
 
 // Within `factor` of the thesis' value, either way.
@@ -246,7 +251,8 @@ void expectSmoothed(const Mse& m, double factor) {
 TEST(LeaderVelocityDukf, Section45Experiments) {
   printHeader();
   for (bool as_std : {true, false}) {
-    std::printf("-- R_n entries read as %s\n", as_std ? "standard deviations" : "variances (literal)");
+    std::printf("-- R_n entries read as %s\n",
+                as_std ? "standard deviations" : "variances (literal)");
     Scenario sc;
     sc.rn_is_std = as_std;
     const Mse open = run(Mode::OpenLoop, sc);
@@ -313,9 +319,11 @@ TEST(LeaderVelocityDukf, InitialisesFromFirstMeasurementAndPredictsWhenBlind) {
   Eigen::VectorXd x(3);
   x << 1.2, 0.2, 0.3;
   for (int i = 0; i < 300; ++i)
-    x = rk4Step([&](const Eigen::VectorXd& s) -> Eigen::VectorXd {
-      return leaderFollowerRates(s, Eigen::Vector2d(0.5, 0.0), Eigen::Vector2d::Zero(), kD);
-    }, x, 1e-3);
+    x = rk4Step(
+        [&](const Eigen::VectorXd& s) -> Eigen::VectorXd {
+          return leaderFollowerRates(s, Eigen::Vector2d(0.5, 0.0), Eigen::Vector2d::Zero(), kD);
+        },
+        x, 1e-3);
   EXPECT_LT(x(0), 1.2 - 0.1);
   EXPECT_NEAR(e1.ell, x(0), 2e-3);
   EXPECT_NEAR(e1.beta, x(2), 2e-3);
@@ -353,13 +361,14 @@ TEST(LeaderVelocityDukf, FollowsAChangeOfLeaderSpeed) {
         }
       const Eigen::Vector3d rel = relative(q1, q2, kD);
       const LeaderVelocityEstimate e =
-          f.update(t, rel(0) + rng.normal(0.0, 0.01), rel(1) + rng.normal(0.0, 0.01), rel(2) + rng.normal(0.0, 0.01),
-                   u2(0), u2(1));
+          f.update(t, rel(0) + rng.normal(0.0, 0.01), rel(1) + rng.normal(0.0, 0.01),
+                   rel(2) + rng.normal(0.0, 0.01), u2(0), u2(1));
       u2 = followerLaw(e, 1.0, 0.2);
-      if ((t > 20.0 && t < 30.0) || t > 40.0) max_late_err = std::max(max_late_err, std::abs(e.v_leader - v1));
+      if ((t > 20.0 && t < 30.0) || t > 40.0)
+        max_late_err = std::max(max_late_err, std::abs(e.v_leader - v1));
     }
-    std::printf("%s: max |v̂ − v| away from the change: %.3f m/s\n", mode == LeaderFilterMode::Dual ? "dual" : "joint",
-                max_late_err);
+    std::printf("%s: max |v̂ − v| away from the change: %.3f m/s\n",
+                mode == LeaderFilterMode::Dual ? "dual" : "joint", max_late_err);
     EXPECT_LT(max_late_err, 0.1);
   }
 }

@@ -5,12 +5,12 @@
 // with the true x_k known (as in the thesis' open-loop "optimisation block")
 // and y_{k+1} = 10 x1_{k+1} + n, n ~ N(0, 3e-6).
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
 
 #include "example_system.hpp"
 #include "visform/core/error.hpp"
@@ -31,14 +31,16 @@ struct ParamRun {
   Eigen::MatrixXd P;
 };
 
-ParamRun runParameterExample(bool noisy, std::uint64_t seed, double dt = 0.01, MapKind map = MapKind::Rk4) {
+ParamRun runParameterExample(bool noisy, std::uint64_t seed, double dt = 0.01,
+                             MapKind map = MapKind::Rk4) {
   const double duration = 20.0;
   const Eigen::Vector2d w_true(1.5, 1.0);
   const ParameterMapFn g = [dt, map](const Eigen::VectorXd& xu, const Eigen::VectorXd& w) {
     const Eigen::VectorXd x = xu.head(2);
     const double u = xu(2);
     const auto xdot = [&](const Eigen::VectorXd& s) { return test::sys316(s, w, u); };
-    const Eigen::VectorXd xn = map == MapKind::Rk4 ? rk4Step(xdot, x, dt) : Eigen::VectorXd(x + dt * xdot(x));
+    const Eigen::VectorXd xn =
+        map == MapKind::Rk4 ? rk4Step(xdot, x, dt) : Eigen::VectorXd(x + dt * xdot(x));
     return Eigen::VectorXd::Constant(1, 10.0 * xn(0));
   };
   UkfParameterEstimator est(g, Eigen::Vector2d(0.1, 0.1), Eigen::Matrix2d::Identity() * 50.0,
@@ -52,7 +54,8 @@ ParamRun runParameterExample(bool noisy, std::uint64_t seed, double dt = 0.01, M
     const double u = test::law316(x);
     Eigen::VectorXd xu(3);
     xu << x, u;
-    x = test::plantStep([&](const Eigen::VectorXd& s) { return test::sys316(s, w_true, u); }, x, dt, 50);
+    x = test::plantStep([&](const Eigen::VectorXd& s) { return test::sys316(s, w_true, u); }, x, dt,
+                        50);
     const double y = 10.0 * x(0) + (noisy ? rng.normal(0.0, std::sqrt(kNoiseVar)) : 0.0);
     est.update(xu, Eigen::VectorXd::Constant(1, y));
     if (k + 1 == static_cast<int>(std::round(2.0 / dt))) r.w_at_2s = est.parameters();
@@ -64,8 +67,8 @@ ParamRun runParameterExample(bool noisy, std::uint64_t seed, double dt = 0.01, M
 
 TEST(UkfParameterExample, ConvergesToTruthWithoutNoise) {
   const ParamRun r = runParameterExample(false, 1);
-  std::printf("noiseless: w(2 s) = [%.5f, %.5f], w(20 s) = [%.6f, %.6f]\n", r.w_at_2s(0), r.w_at_2s(1),
-              r.w(0), r.w(1));
+  std::printf("noiseless: w(2 s) = [%.5f, %.5f], w(20 s) = [%.6f, %.6f]\n", r.w_at_2s(0),
+              r.w_at_2s(1), r.w(0), r.w(1));
   EXPECT_NEAR(r.w(0), 1.5, 1e-3);
   EXPECT_NEAR(r.w(1), 1.0, 1e-3);
   EXPECT_NEAR(r.w_at_2s(0), 1.5, 1e-2);  // converged within a couple of seconds
@@ -83,8 +86,8 @@ TEST(UkfParameterExample, NoisyOutputBiasesEstimateLikeTheThesis) {
   const int seeds = 8;
   for (int s = 0; s < seeds; ++s) {
     const ParamRun r = runParameterExample(true, 100 + s);
-    std::printf("noisy seed %d: w = [%.4f, %.4f]  (thesis 1.4083, 0.9318)  sd = [%.4f, %.4f]\n", s, r.w(0),
-                r.w(1), std::sqrt(r.P(0, 0)), std::sqrt(r.P(1, 1)));
+    std::printf("noisy seed %d: w = [%.4f, %.4f]  (thesis 1.4083, 0.9318)  sd = [%.4f, %.4f]\n", s,
+                r.w(0), r.w(1), std::sqrt(r.P(0, 0)), std::sqrt(r.P(1, 1)));
     // The filter's own covariance explains its error (consistency), and the
     // thesis' values are a plausible outcome of the same experiment.
     const Eigen::Vector2d e = r.w - Eigen::Vector2d(1.5, 1.0);
@@ -114,8 +117,9 @@ TEST(UkfParameterExample, EulerParameterMapReproducesThesisBias) {
   const ParamRun exact = runParameterExample(false, 1, 0.05, MapKind::Rk4);
   const ParamRun euler = runParameterExample(false, 1, 0.05, MapKind::Euler);
   const ParamRun euler_noisy = runParameterExample(true, 105, 0.05, MapKind::Euler);
-  std::printf("dt 50 ms: RK4 map w = [%.4f, %.4f]; Euler map w = [%.4f, %.4f], noisy [%.4f, %.4f]\n", exact.w(0),
-              exact.w(1), euler.w(0), euler.w(1), euler_noisy.w(0), euler_noisy.w(1));
+  std::printf(
+      "dt 50 ms: RK4 map w = [%.4f, %.4f]; Euler map w = [%.4f, %.4f], noisy [%.4f, %.4f]\n",
+      exact.w(0), exact.w(1), euler.w(0), euler.w(1), euler_noisy.w(0), euler_noisy.w(1));
   EXPECT_NEAR(exact.w(0), 1.5, 1e-3);
   EXPECT_NEAR(exact.w(1), 1.0, 1e-3);
   EXPECT_NEAR(euler.w(0), 1.4083, 0.03);
@@ -145,14 +149,15 @@ DualRun runDual316(bool noise_includes_state) {
   cfg.parameter_noise_includes_state = noise_includes_state;
   Eigen::VectorXd x(2);
   x << 0.1, 0.0;
-  DualUkf dual(m, Eigen::VectorXd::Zero(2), Eigen::Matrix2d::Identity() * 0.01, Eigen::Vector2d(0.1, 0.1),
-               Eigen::Matrix2d::Identity() * 50.0, cfg);
+  DualUkf dual(m, Eigen::VectorXd::Zero(2), Eigen::Matrix2d::Identity() * 0.01,
+               Eigen::Vector2d(0.1, 0.1), Eigen::Matrix2d::Identity() * 50.0, cfg);
   core::Rng rng(77);
   const Eigen::Vector2d w_true(1.5, 1.0);
   DualRun r;
   for (int k = 0; k < 2000; ++k) {
     const double u = test::law316(x);
-    x = test::plantStep([&](const Eigen::VectorXd& s) { return test::sys316(s, w_true, u); }, x, dt, 10);
+    x = test::plantStep([&](const Eigen::VectorXd& s) { return test::sys316(s, w_true, u); }, x, dt,
+                        10);
     const double y = 10.0 * x(0) + rng.normal(0.0, std::sqrt(kNoiseVar));
     try {
       dual.step(Eigen::VectorXd::Constant(1, u), Eigen::VectorXd::Constant(1, y));
@@ -160,7 +165,8 @@ DualRun runDual316(bool noise_includes_state) {
       r.finite = false;
       break;
     }
-    if (k * dt > 5.0) r.max_x_err_late = std::max(r.max_x_err_late, (dual.state() - x).cwiseAbs().maxCoeff());
+    if (k * dt > 5.0)
+      r.max_x_err_late = std::max(r.max_x_err_late, (dual.state() - x).cwiseAbs().maxCoeff());
   }
   r.w = dual.parameters();
   return r;
@@ -176,8 +182,10 @@ TEST(DualUkfExample, EstimatesStateAndParametersOfSystem316FromTheOutput) {
   // noise it converges (seen: (1.503, 1.006)).
   const DualRun printed = runDual316(false);
   const DualRun aware = runDual316(true);
-  std::printf("dual UKF on 3.16: as printed w = [%.4f, %.4f]; state-aware w = [%.4f, %.4f], max x error (t>5) %.1e\n",
-              printed.w(0), printed.w(1), aware.w(0), aware.w(1), aware.max_x_err_late);
+  std::printf(
+      "dual UKF on 3.16: as printed w = [%.4f, %.4f]; state-aware w = [%.4f, %.4f], max x error "
+      "(t>5) %.1e\n",
+      printed.w(0), printed.w(1), aware.w(0), aware.w(1), aware.max_x_err_late);
   ASSERT_TRUE(aware.finite);
   EXPECT_NEAR(aware.w(0), 1.5, 0.05);
   EXPECT_NEAR(aware.w(1), 1.0, 0.05);

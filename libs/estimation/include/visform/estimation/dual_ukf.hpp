@@ -11,11 +11,10 @@
 // true x_{k−1} to the parameter filter through StepOverrides.
 // There is no convergence guarantee with the DUKF (§4.4.3).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <optional>
-
-#include <Eigen/Core>
 
 #include "visform/core/rng.hpp"
 #include "visform/estimation/model_functions.hpp"
@@ -28,19 +27,20 @@ using DualFn = std::function<Eigen::VectorXd(const Eigen::VectorXd& x, const Eig
                                              const Eigen::VectorXd& w)>;
 
 struct DualUkfModel {
-  DualFn f;  // x_{k+1} = f(x_k, u_k, w)
-  DualFn h;  // y_k = h(x_k, u_k, w), include E[n] when the noise is biased
+  DualFn f;                 // x_{k+1} = f(x_k, u_k, w)
+  DualFn h;                 // y_k = h(x_k, u_k, w), include E[n] when the noise is biased
   ResidualFn x_residual;    // optional
   ResidualFn y_residual;    // optional
   NormalizeFn x_normalize;  // optional
 };
 
 struct DualUkfConfig {
-  Eigen::MatrixXd Rv_x;             // state process noise (n × n)
-  Eigen::MatrixXd Rn;               // measurement noise (p × p)
-  UkfParameterConfig parameter;     // forgetting factor etc. of the parameter filter
-  UnscentedParams ut;               // for the state filter
-  Eigen::MatrixXd injection_cov;    // R_n′ of §4.5: noise added to y for the parameter filter (empty = none)
+  Eigen::MatrixXd Rv_x;          // state process noise (n × n)
+  Eigen::MatrixXd Rn;            // measurement noise (p × p)
+  UkfParameterConfig parameter;  // forgetting factor etc. of the parameter filter
+  UnscentedParams ut;            // for the state filter
+  Eigen::MatrixXd
+      injection_cov;  // R_n′ of §4.5: noise added to y for the parameter filter (empty = none)
   // The parameter filter's measurement noise: R_n alone (the states "known",
   // as printed), or R_n plus the spread of h(f(x, u, ŵ)) over x ~ N(x̂, P_x)
   // and R_v,x — the output uncertainty the state error causes. Without it the
@@ -50,8 +50,9 @@ struct DualUkfConfig {
 };
 
 struct StepOverrides {
-  std::optional<Eigen::VectorXd> w_for_state;       // true w for the state filter (open loop)
-  std::optional<Eigen::VectorXd> x_for_parameters;  // true x_{k−1} for the parameter filter (open loop)
+  std::optional<Eigen::VectorXd> w_for_state;  // true w for the state filter (open loop)
+  std::optional<Eigen::VectorXd>
+      x_for_parameters;  // true x_{k−1} for the parameter filter (open loop)
 };
 
 class DualUkf {
@@ -60,7 +61,8 @@ class DualUkf {
           Eigen::MatrixXd Pw0, DualUkfConfig cfg);
 
   // One sample: u = u_{k−1} (input over the step), y = y_k.
-  void step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const StepOverrides& overrides = {});
+  void step(const Eigen::VectorXd& u, const Eigen::VectorXd& y,
+            const StepOverrides& overrides = {});
   // Time update only (no measurement this sample): state predicted with ŵ.
   void predict(const Eigen::VectorXd& u);
 
@@ -75,7 +77,8 @@ class DualUkf {
 
  private:
   UkfModel stateModel(const Eigen::VectorXd& w) const;
-  Eigen::MatrixXd stateOutputCovariance(const Eigen::VectorXd& x_prev, const Eigen::VectorXd& u) const;
+  Eigen::MatrixXd stateOutputCovariance(const Eigen::VectorXd& x_prev,
+                                        const Eigen::VectorXd& u) const;
 
   DualUkfModel model_;
   DualUkfConfig cfg_;

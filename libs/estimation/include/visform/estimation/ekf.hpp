@@ -15,9 +15,9 @@ namespace visform::estimation {
 struct EkfModel {
   TransitionFn f;
   MeasurementFn h;
-  JacobianFn f_jacobian;  // optional: ∂f/∂x
-  JacobianFn h_jacobian;  // optional: ∂h/∂x
-  ResidualFn y_residual;  // optional: y − ŷ (angles)
+  JacobianFn f_jacobian;    // optional: ∂f/∂x
+  JacobianFn h_jacobian;    // optional: ∂h/∂x
+  ResidualFn y_residual;    // optional: y − ŷ (angles)
   NormalizeFn x_normalize;  // optional
 };
 

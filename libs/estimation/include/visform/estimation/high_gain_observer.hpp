@@ -32,10 +32,9 @@
 // Peaking (§3.5, Remark 5.3.4): estimate() saturates the estimated derivatives
 // (orders 1..r-1) at configurable bounds; the internal state is not clipped.
 
+#include <Eigen/Core>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace visform::estimation {
 
@@ -55,8 +54,8 @@ class HighGainObserver {
   HighGainObserver(std::vector<double> alpha, double eps, int channels = 1,
                    double saturation = std::numeric_limits<double>::infinity());
 
-  int order() const { return r_; }        // r
-  int channels() const { return m_; }     // m
+  int order() const { return r_; }     // r
+  int channels() const { return m_; }  // m
   double eps() const { return eps_; }
   bool initialized() const { return initialized_; }
 
@@ -84,7 +83,7 @@ class HighGainObserver {
   // m × r: column k is the k-th derivative estimate (column 0 = filtered y),
   // columns ≥ 1 saturated against peaking.
   Eigen::MatrixXd estimate() const;
-  Eigen::VectorXd derivative(int k) const;  // column k of estimate()
+  Eigen::VectorXd derivative(int k) const;                   // column k of estimate()
   const Eigen::MatrixXd& rawEstimate() const { return x_; }  // unsaturated state
   double timeSinceMeasurement() const { return elapsed_; }
 
@@ -100,9 +99,9 @@ class HighGainObserver {
   int m_;
   double eps_;
   std::vector<double> alpha_;
-  Eigen::VectorXd sat_;      // per order 0..r-1 (order 0: +inf)
-  Eigen::VectorXcd poles_;   // roots p_i of the Hurwitz polynomial (ε = 1)
-  Eigen::MatrixXd x_;        // m × r
+  Eigen::VectorXd sat_;     // per order 0..r-1 (order 0: +inf)
+  Eigen::VectorXcd poles_;  // roots p_i of the Hurwitz polynomial (ε = 1)
+  Eigen::MatrixXd x_;       // m × r
   bool initialized_ = false;
   double elapsed_ = 0.0;
   double cached_h_ = -1.0;

@@ -15,9 +15,8 @@
 // step τ). After update(dt, f_k), z() is the estimate at the time of f_k (it
 // uses samples up to f_{k−1}); v() is evaluated at (z, f_k), so v_0 also uses f_k.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace visform::estimation {
 
@@ -42,8 +41,8 @@ class HosmDifferentiator {
   // differentiator is reset to f instead.
   void update(double dt, double f);
 
-  double value() const { return z_(0); }          // z_0 ≈ f0
-  double derivative(int i) const;                 // z_i ≈ f0^(i), 0 ≤ i ≤ n
+  double value() const { return z_(0); }  // z_0 ≈ f0
+  double derivative(int i) const;         // z_i ≈ f0^(i), 0 ≤ i ≤ n
   const Eigen::VectorXd& z() const { return z_; }
   const Eigen::VectorXd& v() const { return v_; }  // v_0..v_{n−1} at (z, last f)
 

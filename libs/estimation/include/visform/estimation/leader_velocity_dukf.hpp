@@ -17,10 +17,9 @@
 // of the leader's velocity, and optionally the noise injection of §4.5
 // (R_n′ added to its copy of y to improve richness).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
-
-#include <Eigen/Core>
 
 #include "visform/estimation/dual_ukf.hpp"
 
@@ -28,7 +27,8 @@ namespace visform::estimation {
 
 enum class LeaderFilterMode {
   Dual,   // §4.4.3: state UKF + parameter UKF side by side (the thesis)
-  Joint,  // one UKF on the augmented state (ℓ, α, β, v1, ω1), v1, ω1 random walks (not in the thesis)
+  Joint,  // one UKF on the augmented state (ℓ, α, β, v1, ω1), v1, ω1 random walks (not in the
+          // thesis)
 };
 
 struct LeaderVelocityDukfConfig {
@@ -47,9 +47,10 @@ struct LeaderVelocityDukfConfig {
   // Parameter random-walk density [unit²/s] (R_v,w = Qw dt) and forgetting factor per sample.
   Eigen::Matrix2d Qw = Eigen::Vector2d(1e-3, 1e-5).asDiagonal();
   double forgetting = 1.0;
-  Eigen::Vector2d max_parameter_variance = Eigen::Vector2d(500.0, 1.0);  // caps the forgetting inflation
-  bool parameter_noise_includes_state = false;  // see DualUkfConfig (Dual mode)
-  std::optional<Eigen::Matrix3d> injection_cov;                          // R_n′ (§4.5: diag(0.0035, 0.015, 0.015))
+  Eigen::Vector2d max_parameter_variance =
+      Eigen::Vector2d(500.0, 1.0);               // caps the forgetting inflation
+  bool parameter_noise_includes_state = false;   // see DualUkfConfig (Dual mode)
+  std::optional<Eigen::Matrix3d> injection_cov;  // R_n′ (§4.5: diag(0.0035, 0.015, 0.015))
   std::uint64_t injection_seed = 1;
   double max_substep = 0.01;  // RK4 sub-step of the model [s]
   double max_gap = 1.0;       // a longer gap between samples restarts the filter [s]
@@ -61,9 +62,9 @@ struct LeaderVelocityEstimate {
   bool valid = false;
   double t = 0.0;
   double ell = 0.0, alpha = 0.0, beta = 0.0, theta = 0.0;  // smoothed relative pose
-  double v_leader = 0.0, w_leader = 0.0;                    // estimated leader velocities
-  Eigen::Matrix3d P_state = Eigen::Matrix3d::Zero();        // covariance of (ℓ, α, β)
-  Eigen::Matrix2d P_leader = Eigen::Matrix2d::Zero();       // covariance of (v, ω)
+  double v_leader = 0.0, w_leader = 0.0;                   // estimated leader velocities
+  Eigen::Matrix3d P_state = Eigen::Matrix3d::Zero();       // covariance of (ℓ, α, β)
+  Eigen::Matrix2d P_leader = Eigen::Matrix2d::Zero();      // covariance of (v, ω)
 };
 
 class LeaderVelocityDukf {
@@ -75,7 +76,8 @@ class LeaderVelocityDukf {
   // a call after a gap > max_gap or a time going backwards (re)starts the
   // filter from the measurement; so does a numerical divergence. Throws
   // core::InputError only for non-finite arguments.
-  LeaderVelocityEstimate update(double t, double ell, double alpha, double theta, double v_own, double w_own);
+  LeaderVelocityEstimate update(double t, double ell, double alpha, double theta, double v_own,
+                                double w_own);
   // No measurement at time t (leader not seen): time update only (invalid
   // estimate once the gap exceeds max_gap).
   LeaderVelocityEstimate predict(double t, double v_own, double w_own);
@@ -100,11 +102,11 @@ class LeaderVelocityDukf {
 
 // The dual-UKF model above, for custom experiments (e.g. the open-loop runs of
 // §4.5 with StepOverrides). u = (v2, ω2, dt), w = (v1, ω1), x = (ℓ, α, β).
-DualUkfModel leaderFollowerDualModel(double d, const Eigen::Vector3d& n_bias, double max_substep = 0.01,
-                                     double ell_min = 0.05);
+DualUkfModel leaderFollowerDualModel(double d, const Eigen::Vector3d& n_bias,
+                                     double max_substep = 0.01, double ell_min = 0.05);
 // The joint-UKF model: x = (ℓ, α, β, v1, ω1), u = (v2, ω2, dt), h as above.
-UkfModel leaderFollowerJointModel(double d, const Eigen::Vector3d& n_bias, double max_substep = 0.01,
-                                  double ell_min = 0.05);
+UkfModel leaderFollowerJointModel(double d, const Eigen::Vector3d& n_bias,
+                                  double max_substep = 0.01, double ell_min = 0.05);
 // ẋ of the continuous model (for tests and simulations).
 Eigen::Vector3d leaderFollowerRates(const Eigen::Vector3d& x, const Eigen::Vector2d& follower_u,
                                     const Eigen::Vector2d& leader_u, double d);

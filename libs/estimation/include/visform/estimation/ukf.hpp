@@ -49,6 +49,7 @@ class Ukf {
 };
 
 // Weighted mean of the columns of `pts` taken around column 0 with `r`.
-Eigen::VectorXd sigmaMean(const Eigen::MatrixXd& pts, const Eigen::VectorXd& wm, const ResidualFn& r);
+Eigen::VectorXd sigmaMean(const Eigen::MatrixXd& pts, const Eigen::VectorXd& wm,
+                          const ResidualFn& r);
 
 }  // namespace visform::estimation

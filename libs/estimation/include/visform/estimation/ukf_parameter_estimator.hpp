@@ -11,29 +11,29 @@
 // With forgetting and no excitation P grows as λ_v^{−k}; `max_variance` caps
 // the inflation (no inflation while any diagonal entry exceeds its cap).
 
-#include <functional>
-
 #include <Eigen/Core>
+#include <functional>
 
 #include "visform/estimation/model_functions.hpp"
 #include "visform/estimation/unscented_transform.hpp"
 
 namespace visform::estimation {
 
-using ParameterMapFn = std::function<Eigen::VectorXd(const Eigen::VectorXd& x, const Eigen::VectorXd& w)>;
+using ParameterMapFn =
+    std::function<Eigen::VectorXd(const Eigen::VectorXd& x, const Eigen::VectorXd& w)>;
 
 struct UkfParameterConfig {
-  double forgetting = 1.0;        // λ_v ∈ (0, 1]
-  Eigen::MatrixXd Rv;             // optional fixed parameter random-walk covariance (empty = 0)
-  Eigen::VectorXd max_variance;   // optional cap for the forgetting inflation (empty = none)
+  double forgetting = 1.0;       // λ_v ∈ (0, 1]
+  Eigen::MatrixXd Rv;            // optional fixed parameter random-walk covariance (empty = 0)
+  Eigen::VectorXd max_variance;  // optional cap for the forgetting inflation (empty = none)
   UnscentedParams ut;
-  ResidualFn y_residual;          // optional
+  ResidualFn y_residual;  // optional
 };
 
 class UkfParameterEstimator {
  public:
-  UkfParameterEstimator(ParameterMapFn g, Eigen::VectorXd w0, Eigen::MatrixXd Pw0, Eigen::MatrixXd Rn,
-                        UkfParameterConfig cfg = {});
+  UkfParameterEstimator(ParameterMapFn g, Eigen::VectorXd w0, Eigen::MatrixXd Pw0,
+                        Eigen::MatrixXd Rn, UkfParameterConfig cfg = {});
 
   // One iteration of Algorithm 3 with the known x_k and measured y_k.
   void update(const Eigen::VectorXd& x, const Eigen::VectorXd& y);

@@ -19,9 +19,9 @@ struct UnscentedParams {
 };
 
 struct SigmaPoints {
-  Eigen::MatrixXd points;    // n × (2n+1); column 0 is the mean
-  Eigen::VectorXd wm;        // mean weights
-  Eigen::VectorXd wc;        // covariance weights
+  Eigen::MatrixXd points;  // n × (2n+1); column 0 is the mean
+  Eigen::VectorXd wm;      // mean weights
+  Eigen::VectorXd wc;      // covariance weights
 };
 
 // Sigma points of N(mean, cov). cov is symmetrised; if it is not positive
