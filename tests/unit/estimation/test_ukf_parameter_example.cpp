@@ -128,6 +128,50 @@ TEST(UkfParameterExample, EulerParameterMapReproducesThesisBias) {
   EXPECT_NEAR(euler_noisy.w(1), 0.9318, 0.05);
 }
 
+// Static map y = w1 x1 + w2 x2 + n with random regressors; w jumps at k = 500.
+double errorAfterJump(double forgetting) {
+  const ParameterMapFn g = [](const Eigen::VectorXd& x, const Eigen::VectorXd& w) {
+    return Eigen::VectorXd::Constant(1, w.dot(x));
+  };
+  UkfParameterConfig cfg;
+  cfg.forgetting = forgetting;
+  UkfParameterEstimator est(g, Eigen::Vector2d::Zero(), Eigen::Matrix2d::Identity() * 10.0,
+                            Eigen::MatrixXd::Constant(1, 1, 1e-4), cfg);
+  core::Rng rng(5);
+  for (int k = 0; k < 600; ++k) {
+    const Eigen::Vector2d w = k < 500 ? Eigen::Vector2d(1.5, 1.0) : Eigen::Vector2d(2.0, 0.5);
+    const Eigen::Vector2d x(rng.normal(), rng.normal());
+    est.update(x, Eigen::VectorXd::Constant(1, w.dot(x) + rng.normal(0.0, 1e-2)));
+  }
+  return (est.parameters() - Eigen::Vector2d(2.0, 0.5)).norm();
+}
+
+TEST(UkfParameterEstimator, ForgettingFactorTracksAParameterJump) {
+  // §3.4: R_v = (λ⁻¹ − 1) P_w lets the estimate follow changes of w.
+  const double err_forget = errorAfterJump(0.97), err_none = errorAfterJump(1.0);
+  std::printf("100 samples after a jump of w: error %.4f with lambda 0.97, %.4f with lambda 1\n",
+              err_forget, err_none);
+  // λ = 0.97 adapts at ≈ 3 % a sample (seen 0.040 of the 0.71 jump left
+  // after 100 samples); λ = 1 has to outweigh 500 samples of the old w (0.61).
+  EXPECT_LT(err_forget, 0.06);
+  EXPECT_GT(err_none, 10.0 * err_forget);
+}
+
+TEST(UkfParameterEstimator, VarianceCapStopsForgettingWindup) {
+  const ParameterMapFn g = [](const Eigen::VectorXd& x, const Eigen::VectorXd& w) {
+    return Eigen::VectorXd::Constant(1, w.dot(x));
+  };
+  UkfParameterConfig cfg;
+  cfg.forgetting = 0.9;
+  cfg.max_variance = Eigen::Vector2d(5.0, 5.0);
+  UkfParameterEstimator est(g, Eigen::Vector2d::Zero(), Eigen::Matrix2d::Identity(),
+                            Eigen::MatrixXd::Constant(1, 1, 1e-4), cfg);
+  for (int k = 0; k < 200; ++k)
+    est.update(Eigen::Vector2d::Zero(), Eigen::VectorXd::Zero(1));  // no excitation
+  EXPECT_GT(est.covariance()(0, 0), 4.0);
+  EXPECT_LT(est.covariance()(0, 0), 5.0 / 0.9 + 1e-9);
+}
+
 struct DualRun {
   Eigen::VectorXd w;
   double max_x_err_late = 0.0;
