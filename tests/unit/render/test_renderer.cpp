@@ -2,6 +2,8 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
@@ -276,6 +278,24 @@ TEST_F(RenderTest, DistantMarkersAverageInsteadOfAliasing) {
   // against an ideal spread of 68.5 around mid grey.
   EXPECT_LT(err / count, 10.0);
   EXPECT_GT(spread / count, 30.0);  // the ideal is not flat: the test can tell
+}
+
+TEST(RendererErrors, NoEglIsAClearErrorNotACrash) {
+  // In a fresh process (threadsafe death tests re-run the binary), hide every
+  // EGL vendor from GLVND: the constructor must throw core::Error.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        setenv("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent/visform-test.json", 1);
+        try {
+          Renderer r;
+        } catch (const core::Error& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          std::_Exit(3);
+        }
+        std::_Exit(0);
+      },
+      ::testing::ExitedWithCode(3), "cannot initialise EGL");
 }
 
 TEST(RendererErrors, BadConfigIsAnInputError) {
