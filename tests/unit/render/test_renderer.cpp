@@ -203,6 +203,19 @@ TEST_F(RenderTest, SeveralRenderersAndThreads) {
   std::thread t([&] { fromThread = renderer->render(s, camera()); });
   t.join();
   EXPECT_EQ(cv::norm(a, fromThread, cv::NORM_INF), 0.0);
+  // Two renderers on two threads at the same time.
+  cv::Mat x;
+  cv::Mat y;
+  std::thread tx([&] {
+    for (int i = 0; i < 5; ++i) x = second.render(s, camera());
+  });
+  std::thread ty([&] {
+    for (int i = 0; i < 5; ++i) y = renderer->render(s, camera());
+  });
+  tx.join();
+  ty.join();
+  EXPECT_EQ(cv::norm(a, x, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a, y, cv::NORM_INF), 0.0);
 }
 
 // Area-averaged ideal of pixel (u, v) on the marker of side 4: the mean
