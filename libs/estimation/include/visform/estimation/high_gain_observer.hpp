@@ -19,9 +19,9 @@
 // samples of the continuous error modes e^{p_i t / ε}. Since Re p_i < 0,
 // |z_i| < 1 for every ε > 0 and h > 0 — the sampled observer is stable at any
 // rate, and as h/ε → ∞ it tends to a dead-beat (finite-difference) observer
-// instead of blowing up as a forward-Euler HGO does (Euler diverges once
-// h > ~2ε/α_1). As h → 0, L(h)/h → H = (α_1/ε, .., α_r/ε^r): the continuous HGO.
-// L is computed by Ackermann's formula in coordinates scaled by h^(i-1), where
+// instead of blowing up as a forward-Euler HGO does (Euler needs
+// |1 + h p_i/ε| < 1 for all i: h < 2ε for α = (2, 1)). As h → 0, L(h)/h → H = (α_1/ε, .., α_r/ε^r):
+// the continuous HGO. L is computed by Ackermann's formula in coordinates scaled by h^(i-1), where
 // Φ and the observability matrix do not depend on h (well conditioned).
 //
 // Continuous-measurement mode: calling step(dt, y) (predict + correct) at every

@@ -13,9 +13,13 @@
 // n ~ N(n̄, R_n) (the filter knows n̄, as in Alg. 1's h(x̂⁻, n̄)). x1, y1, θ1 of
 // (4.56) are unobservable (§4.4.2) and not part of the filter.
 //
-// The parameter filter uses a forgetting factor (§3.4) so it follows changes
-// of the leader's velocity, and optionally the noise injection of §4.5
-// (R_n′ added to its copy of y to improve richness).
+// The parameter filter follows changes of the leader's velocity through a
+// random walk (Q_w) and/or the forgetting factor of §3.4, and optionally uses
+// the noise injection of §4.5 (R_n′ added to its copy of y). Mode Joint runs
+// one UKF on (ℓ, α, β, v1, ω1) instead: not the thesis, but better here
+// (see test_leader_velocity_dukf.cpp for the numbers of both).
+// The defaults are the thesis' §4.5 values; set R_n (and n̄) to the vision
+// system's actual noise.
 
 #include <Eigen/Core>
 #include <cstdint>
