@@ -3,6 +3,7 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -76,9 +77,21 @@ struct Renderer::Impl {
   GLuint vao = 0;
   GLuint vbo = 0;
   GLuint bgVbo = 0;
-  GLuint msFbo = 0, msColour = 0, msDepth = 0;     // multisampled target (or the only one)
-  GLuint outFbo = 0, outColour = 0, outDepth = 0;  // resolved target for readback
+  struct Target {
+    GLuint fbo = 0;
+    GLuint colour = 0;
+    GLuint depth = 0;
+  };
+  // Per pixel format (0 mono: GL_R8, about 1 ms a frame cheaper on llvmpipe
+  // than RGBA8; 1 rgb: GL_RGBA8): the multisampled target drawn into, if
+  // any, and the single-sample one read back.
+  struct Targets {
+    Target ms;
+    Target out;
+  };
+  std::array<Targets, 2> targets;
   bool multisample = false;
+  int lastTarget = 0;
   float anisotropy = 1.0F;
   GLuint floorTex = 0;
   std::map<markers::Family, std::unique_ptr<detail::MarkerTextures>> markerTex;
@@ -107,10 +120,13 @@ struct Renderer::Impl {
     }
     markerTex.clear();
     glDeleteTextures(1, &floorTex);
-    const GLuint fbos[] = {msFbo, outFbo};
-    glDeleteFramebuffers(2, fbos);
-    const GLuint rbs[] = {msColour, msDepth, outColour, outDepth};
-    glDeleteRenderbuffers(4, rbs);
+    for (Targets& t : targets) {
+      for (Target* x : {&t.ms, &t.out}) {
+        glDeleteFramebuffers(1, &x->fbo);
+        glDeleteRenderbuffers(1, &x->colour);
+        glDeleteRenderbuffers(1, &x->depth);
+      }
+    }
     glDeleteBuffers(1, &vbo);
     glDeleteBuffers(1, &bgVbo);
     glDeleteVertexArrays(1, &vao);
@@ -163,26 +179,29 @@ struct Renderer::Impl {
     glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
     const int samples = std::min(config.samples, static_cast<int>(maxSamples));
     multisample = samples > 1;
-    auto makeTarget = [&](GLuint& fbo, GLuint& colour, GLuint& depth, int s) {
-      glGenFramebuffers(1, &fbo);
-      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-      glGenRenderbuffers(1, &colour);
-      glBindRenderbuffer(GL_RENDERBUFFER, colour);
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, config.width, config.height);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
-      glGenRenderbuffers(1, &depth);
-      glBindRenderbuffer(GL_RENDERBUFFER, depth);
+    auto makeTarget = [&](Target& t, GLenum format, int s) {
+      glGenFramebuffers(1, &t.fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+      glGenRenderbuffers(1, &t.colour);
+      glBindRenderbuffer(GL_RENDERBUFFER, t.colour);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, format, config.width, config.height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.colour);
+      glGenRenderbuffers(1, &t.depth);
+      glBindRenderbuffer(GL_RENDERBUFFER, t.depth);
       glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT24, config.width,
                                        config.height);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
         throw core::Error("renderer: framebuffer incomplete (" + std::to_string(config.width) +
                           "x" + std::to_string(config.height) + ", " + std::to_string(s) +
                           " samples)");
       }
     };
-    makeTarget(outFbo, outColour, outDepth, 0);
-    if (multisample) makeTarget(msFbo, msColour, msDepth, samples);
+    for (int i = 0; i < 2; ++i) {
+      const GLenum format = i == 0 ? GL_R8 : GL_RGBA8;
+      makeTarget(targets[i].out, format, 0);
+      if (multisample) makeTarget(targets[i].ms, format, samples);
+    }
 
     GLfloat maxAniso = 1.0F;
     const char* ext = nullptr;
@@ -248,7 +267,10 @@ struct Renderer::Impl {
          view)
             .cast<float>();
 
-    glBindFramebuffer(GL_FRAMEBUFFER, multisample ? msFbo : outFbo);
+    const bool mono = cam.format == PixelFormat::Mono8;
+    lastTarget = mono ? 0 : 1;
+    const Targets& tg = targets[static_cast<std::size_t>(lastTarget)];
+    glBindFramebuffer(GL_FRAMEBUFFER, multisample ? tg.ms.fbo : tg.out.fbo);
     glViewport(0, 0, config.width, config.height);
     glBindVertexArray(vao);
     glActiveTexture(GL_TEXTURE0);
@@ -256,7 +278,6 @@ struct Renderer::Impl {
     const bool fog = fx.fogDensity > 0.0;
     const bool gradient = fx.gradient.x() != 0.0 || fx.gradient.y() != 0.0;
     const bool lighting = fx.gain != 1.0 || fx.offset != 0.0 || gradient;
-    const bool mono = cam.format == PixelFormat::Mono8;
     auto useVariant = [&](int kind) {
       use(detail::ShaderVariant{kind, fog, lighting, mono});
       glUniformMatrix4fv(uniform("uViewProj"), 1, GL_FALSE, viewProj.data());
@@ -340,12 +361,12 @@ struct Renderer::Impl {
     }
 
     if (multisample) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, msFbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, outFbo);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, tg.ms.fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, tg.out.fbo);
       glBlitFramebuffer(0, 0, config.width, config.height, 0, 0, config.width, config.height,
                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, outFbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, tg.out.fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     cv::Mat out;
     if (cam.format == PixelFormat::Mono8) {
@@ -366,13 +387,14 @@ struct Renderer::Impl {
 
   cv::Mat depth() {
     if (!hasLast) throw core::Error("Renderer::lastDepth: nothing rendered yet");
+    const Targets& tg = targets[static_cast<std::size_t>(lastTarget)];
     if (multisample) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, msFbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, outFbo);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, tg.ms.fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, tg.out.fbo);
       glBlitFramebuffer(0, 0, config.width, config.height, 0, 0, config.width, config.height,
                         GL_DEPTH_BUFFER_BIT, GL_NEAREST);
     }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, outFbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, tg.out.fbo);
     cv::Mat d(config.height, config.width, CV_32FC1);
     glReadPixels(0, 0, config.width, config.height, GL_DEPTH_COMPONENT, GL_FLOAT, d.data);
     const double n = lastCamera.nearClip;
