@@ -47,6 +47,7 @@ SpecFollower::SpecFollower(const LawConfig& cfg, const RobotLimits& self, const 
   require(cfg.kz > 0, "kz must be > 0");
   require(self.d > 0 || (cfg.vmin > 0 && cfg.vmin < self.vmax), "d = 0 needs 0 < vmin < vmax");
   require(cfg.ell_min > 0, "ell_min must be > 0");
+  require(cfg.omega_max > 0, "omega_max must be > 0");
   require(spec.ell_d > cfg.ell_min, "desired ell must exceed ell_min");
   require(spec.mode_leaders == 1 || spec.second_d > cfg.ell_min, "desired ell_jk must exceed ell_min");
 }
@@ -171,7 +172,7 @@ Command SpecFollower::lawCommand(const std::array<LeaderState, 2>& ls, const Eig
   double T = input(1);
   if (d0) {
     // eq 5.53: input = (v_k', omega_d); omega_k' by backstepping (eq 5.54, 5.55).
-    const double omega_d = std::clamp(input(1), -self_.wmax, self_.wmax);
+    const double omega_d = std::clamp(input(1), -omegaBound(), omegaBound());
     T = backstep_.torque(omega_d, u_k(1), es.e, es.e_dot, g.col(1), dt);
     F = std::clamp(F, -self_.Fmax, self_.Fmax);
     F = std::max(F, std::min(self_.Fmax, (cfg_.vmin - u_k(0)) / dt));  // v stays >= vmin
@@ -186,7 +187,7 @@ Command SpecFollower::finish(double F, double T, const Eigen::Vector2d& u_k, dou
   T = std::clamp(T, -self_.Tmax, self_.Tmax);
   Command c;
   c.v = std::clamp(u_k(0) + F * dt, -self_.vmax, self_.vmax);
-  c.w = std::clamp(u_k(1) + T * dt, -self_.wmax, self_.wmax);
+  c.w = std::clamp(u_k(1) + T * dt, -omegaBound(), omegaBound());
   // (F, T) consistent with (v, w) after the velocity limits.
   c.F = std::clamp((c.v - u_k(0)) / dt, -self_.Fmax, self_.Fmax);
   c.T = std::clamp((c.w - u_k(1)) / dt, -self_.Tmax, self_.Tmax);

@@ -4,6 +4,7 @@
 // §5.4) and d != 0 (direct, eq 5.16 / 5.27), and the three laws PSFB, RSFB, OFB
 // (they differ in ubar and in where the rates come from). Private to libs/control.
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -36,6 +37,7 @@ class SpecFollower final : public FollowerController {
   };
 
   int leaderCount() const { return spec_.mode_leaders == 2 ? 2 : 1; }
+  double omegaBound() const { return std::min(self_.wmax, cfg_.omega_max); }
   LeaderState leaderState(int i, const LeaderView& view, const Eigen::Vector2d& u_k) const;
   Eigen::Vector2d specErrors(const std::array<LeaderState, 2>& ls) const;
   Command lawCommand(const std::array<LeaderState, 2>& ls, const Eigen::Vector2d& u_k, double dt);

@@ -83,13 +83,14 @@ struct FormationRun {
   bool finite = true;
 };
 
-FormationRun runSevenRobots(double d, const LawConfig& law, double duration) {
+FormationRun runSevenRobots(double d, double wmax, const LawConfig& law, double duration) {
   // Initial poses of §5.5 (q_l, q_1..q_6 → robots 1..7), speeds 0.01.
   std::array<model::UnicycleState, 8> q{};
   const double init[7][2] = {{0, -5}, {-3, -8}, {-3, -2}, {-3, -10}, {-3, -6}, {-3, -4}, {-3, 0}};
   for (int r = 1; r <= 7; ++r) q[r] = {init[r - 1][0], init[r - 1][1], 0.0, 0.01, 0.0};
   RobotLimits self;
   self.d = d;
+  self.wmax = wmax;
   std::vector<std::unique_ptr<FollowerController>> ctrl;
   for (const Edge& e : kSevenRobots) {
     FollowerSpec spec;
@@ -118,6 +119,13 @@ FormationRun runSevenRobots(double d, const LawConfig& law, double duration) {
         smp.leaders[i].ell = x.ell;
         smp.leaders[i].alpha = x.alpha;
         smp.leaders[i].theta = x.theta;
+        if (law.kind == LawKind::Psfb) {  // exact extras (leaders are stepped first)
+          const Eigen::Vector2d ui(q[ls[i]].v, q[ls[i]].w), uk(q[e.robot].v, q[e.robot].w);
+          const auto r = model::polarRates(x, uk, ui, d);
+          smp.leaders[i].rates = Eigen::Vector2d(r.ell_dot, r.alpha_dot);
+          smp.leaders[i].leader_u = ui;
+          smp.leaders[i].leader_du = acc[ls[i]];
+        }
       }
       const Command c = ctrl[n]->step(smp, dt);
       out.finite = out.finite && std::isfinite(c.F) && std::isfinite(c.T);
@@ -155,18 +163,22 @@ FormationRun runSevenRobots(double d, const LawConfig& law, double duration) {
 
 }  // namespace
 
-TEST(SevenRobotFormation, OfbSettlesWithin20s) {
-  for (double d : {0.0, 0.1}) {
-    for (double eps : {0.001, 0.1}) {
-      LawConfig law;
-      law.kind = LawKind::Ofb;
-      law.hgo_eps = eps;
-      const FormationRun r = runSevenRobots(d, law, 25.0);
-      SCOPED_TRACE("d=" + std::to_string(d) + " eps=" + std::to_string(eps));
-      EXPECT_TRUE(r.finite);
-      EXPECT_LT(r.worst_settle, 20.0);
-      EXPECT_LT(r.worst_rms, 0.02);
-      EXPECT_LE(r.max_abs_v, 1.6);
+TEST(SevenRobotFormation, SettlesWithin20s) {
+  // wmax 11.5 is the thesis' bound; the laws keep |omega| <= omega_max = 3.
+  for (double wmax : {3.0, 11.5}) {
+    for (double d : {0.0, 0.1}) {
+      for (double eps : {0.001, 0.1, 0.0}) {  // 0: PSFB
+        LawConfig law;
+        law.kind = eps > 0 ? LawKind::Ofb : LawKind::Psfb;
+        law.hgo_eps = eps > 0 ? eps : 0.01;
+        const FormationRun r = runSevenRobots(d, wmax, law, 25.0);
+        SCOPED_TRACE("wmax=" + std::to_string(wmax) + " d=" + std::to_string(d) +
+                     " eps=" + std::to_string(eps));
+        EXPECT_TRUE(r.finite);
+        EXPECT_LT(r.worst_settle, 20.0);
+        EXPECT_LT(r.worst_rms, 0.02);
+        EXPECT_LE(r.max_abs_v, 1.6);
+      }
     }
   }
 }

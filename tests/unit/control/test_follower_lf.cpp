@@ -66,15 +66,19 @@ void expectAccepted(const LoopTrace& tr, double settle_by, double vmax) {
   EXPECT_NEAR(tr.e.back()(1), tr.e_true.back()(1), 0.02);
 }
 
-using LfCase = std::tuple<Law, double, bool, int>;
+// (law, d, circle, follower, robot wmax): 3 rad/s, or the thesis' 11.5 rad/s
+// (the laws then bound themselves by LawConfig::omega_max).
+using LfCase = std::tuple<Law, double, bool, int, double>;
 
 class LeaderFollowerLoop : public ::testing::TestWithParam<LfCase> {};
 
 }  // namespace
 
 TEST_P(LeaderFollowerLoop, SettlesWithin8sAndTracks) {
-  const auto [law, d, circle, follower] = GetParam();
-  const LoopTrace tr = runLoop(lfSetup(law, d, circle, follower));
+  const auto [law, d, circle, follower, wmax] = GetParam();
+  LoopSetup s = lfSetup(law, d, circle, follower);
+  s.self.wmax = wmax;
+  const LoopTrace tr = runLoop(s);
   expectAccepted(tr, 8.0, 1.6);
 }
 
@@ -85,8 +89,9 @@ std::string caseName(const ::testing::TestParamInfo<LfCase>& info) {
   const double d = std::get<1>(info.param);
   const bool circle = std::get<2>(info.param);
   const int follower = std::get<3>(info.param);
+  const double wmax = std::get<4>(info.param);
   return lawName(law) + (d == 0.0 ? "_d0" : "_d01") + (circle ? "_circle" : "_line") + "_f" +
-         std::to_string(follower);
+         std::to_string(follower) + (wmax > 3.0 ? "_wmax115" : "_wmax3");
 }
 
 }  // namespace
@@ -94,7 +99,8 @@ std::string caseName(const ::testing::TestParamInfo<LfCase>& info) {
 INSTANTIATE_TEST_SUITE_P(
     Section55, LeaderFollowerLoop,
     ::testing::Combine(::testing::Values(Law::Psfb, Law::RsfbTanh, Law::OfbEps0001, Law::OfbEps01),
-                       ::testing::Values(0.0, 0.1), ::testing::Bool(), ::testing::Values(0, 1)),
+                       ::testing::Values(0.0, 0.1), ::testing::Bool(), ::testing::Values(0, 1),
+                       ::testing::Values(3.0, 11.5)),
     caseName);
 
 // Vision-like sampling: a fresh measurement every 30 ms, held in between; OFB
@@ -154,12 +160,14 @@ TEST(LeaderFollowerLoopSign, SignSwitchStaysBoundedNearSpec) {
 TEST(LeaderFollowerLoopLimits, CommandsSaturatedAndConsistent) {
   for (double d : {0.0, 0.1}) {
     LoopSetup s = lfSetup(Law::OfbEps01, d, true, 1);
+    s.self.wmax = 11.5;
+    s.law.omega_max = 2.5;
     const LoopTrace tr = runLoop(s);
     visform::model::UnicycleState prev = s.follower;
     for (std::size_t i = 0; i < tr.cmd.size(); ++i) {
       const Command& c = tr.cmd[i];
       ASSERT_LE(std::abs(c.v), s.self.vmax);
-      ASSERT_LE(std::abs(c.w), s.self.wmax);
+      ASSERT_LE(std::abs(c.w), 2.5);  // min(wmax, omega_max)
       ASSERT_LE(std::abs(c.F), s.self.Fmax);
       ASSERT_LE(std::abs(c.T), s.self.Tmax);
       ASSERT_NEAR(c.v, prev.v + c.F * s.dt, 1e-9);

@@ -12,8 +12,11 @@
 // high-gain observer fed omega_d estimates it (eq 5.55). The printed 5.55 feeds
 // omega_d' into its own innovation; corrected:
 //   w1' = w2 + (a1 / eps) (omega_d − w1),  w2' = (a2 / eps^2) (omega_d − w1),  omega_d' ≈ w2.
-// k_z is not given in the thesis: with the extended observer at eps = 0.1,
-// k_z = 10 leaves a limit cycle and k_z = 30 settles (measured), hence the default 30.
+// k_z is not given in the thesis. Measured here (LawConfig defaults: extended
+// observer eps 0.05, |omega| <= omega_max = 3): k_z = 10 and 30 both settle every
+// §5.5 case; without the omega bound and with wmax 11.5 and T <= 20, k_z = 30
+// drove one OFB (eps 0.1) case into a torque-saturated limit cycle that k_z = 10
+// avoided. A colleague saw k_z = 10 cycle with eps 0.1. Default: 30.
 
 #include <Eigen/Core>
 

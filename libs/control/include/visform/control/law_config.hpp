@@ -41,6 +41,10 @@ struct LawConfig {
   double backstep_eps = 0.05;       // d = 0: epsilon of the extended HGO for omega_d' (eq 5.55)
   double sin_delta_min = 0.15;      // 2lf: |sin delta_k| below this is singular (Remark 5.1.5)
   double safe_decel = 1.0;          // deceleration of the safe modes (leader lost, ...) [m/s^2]
+  // The law's own bound on |omega| commands (used as min(this, wmax)). With the
+  // torque limit, a larger turn rate lets the saturated laws slalom: at wmax 11.5
+  // the 7-robot formation of §5.5 falls into heading limit cycles; at 3 it settles.
+  double omega_max = 3.0;           // [rad/s]
 };
 
 }  // namespace visform::control
