@@ -10,6 +10,7 @@
 
 #include "visform/dds/error.hpp"
 #include "visform/dds/participant.hpp"
+#include "test_domain.hpp"
 #include "visform/dds/topics.hpp"
 
 namespace visform::dds {
@@ -52,8 +53,8 @@ ParticipantOptions opts(int domain, const std::string& profile) {
 }
 
 TEST(Profiles, LocalhostXmlEqualsInCodeDefault) {
-  Participant code(opts(160, ""));
-  Participant xml(opts(160, kProfiles + "localhost.xml"));
+  Participant code(opts(test::domain(), ""));
+  Participant xml(opts(test::domain(), kProfiles + "localhost.xml"));
   const auto a = summarize(code.native()->get_qos());
   const auto b = summarize(xml.native()->get_qos());
   EXPECT_FALSE(a.builtin);
@@ -72,8 +73,8 @@ TEST(Profiles, LocalhostXmlEqualsInCodeDefault) {
 
 TEST(Profiles, XmlParticipantTalksToCodeParticipant) {
   using T = geometry_msgs::msg::dds_::TwistStamped_PubSubType;
-  Participant code(opts(161, ""));
-  Participant xml(opts(161, kProfiles + "localhost.xml"));
+  Participant code(opts(test::domain(), ""));
+  Participant xml(opts(test::domain(), kProfiles + "localhost.xml"));
   auto w = xml.makeWriter<T>(topics::cmdVel(1), qos::observations());
   auto r = code.makeReader<T>(topics::cmdVel(1), qos::observations());
   ASSERT_TRUE(w.waitForReaders(1, std::chrono::milliseconds(5000)));
@@ -103,7 +104,7 @@ TEST(Profiles, UdpOnlyTemplateHasNoSharedMemoryNorBuiltins) {
 
 TEST(Profiles, MissingFileIsAClearError) {
   try {
-    Participant p(opts(162, "/nonexistent/profile.xml"));
+    Participant p(opts(test::domain(), "/nonexistent/profile.xml"));
     FAIL() << "no error";
   } catch (const DdsError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/profile.xml"), std::string::npos);

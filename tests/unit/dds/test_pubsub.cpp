@@ -1,6 +1,5 @@
 // Two participants in one process exchange samples over the project transport
-// (SHM + UDPv4 on 127.0.0.1). Each test uses its own domain so ctest -j2 can
-// run them side by side.
+// (SHM + UDPv4 on 127.0.0.1), in this process's own domain (test_domain.hpp).
 #include <gtest/gtest.h>
 
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
@@ -13,6 +12,7 @@
 
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
+#include "test_domain.hpp"
 #include "visform/dds/topics.hpp"
 
 namespace visform::dds {
@@ -38,8 +38,8 @@ geometry_msgs::msg::dds_::TwistStamped_ twist(double v, double w, std::int64_t n
 }
 
 TEST(PubSub, ReliableCommandsArriveInOrder) {
-  Participant a(options("controller", 1, 151));
-  Participant b(options("world_side", 1, 151));
+  Participant a(options("controller", 1, test::domain()));
+  Participant b(options("world_side", 1, test::domain()));
   EXPECT_EQ(a.name(), "robot1/controller");
   auto w = a.makeWriter<TwistType>(topics::cmdVel(1), qos::observations());
   auto r = b.makeReader<TwistType>(topics::cmdVel(1), qos::observations());
@@ -57,7 +57,7 @@ TEST(PubSub, ReliableCommandsArriveInOrder) {
 }
 
 TEST(PubSub, WaitForSampleTimesOut) {
-  Participant a(options("vision", 1, 152));
+  Participant a(options("vision", 1, test::domain()));
   auto r = a.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_FALSE(r.waitForSample(milliseconds(100)).has_value());
@@ -68,14 +68,14 @@ TEST(PubSub, WaitForSampleTimesOut) {
 
 TEST(PubSub, PartitionsIsolateRobots) {
   // robot2's reader on robot1's topic name never matches robot1's writer.
-  Participant a(options("vision", 1, 153));
-  Participant b(options("controller", 2, 153));
+  Participant a(options("vision", 1, test::domain()));
+  Participant b(options("controller", 2, test::domain()));
   auto w = a.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
   auto r = b.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
   // A world-like reader that joins robot1's partition explicitly does match.
   Participant c([] {
     ParticipantOptions o = namedOptions("world", {"world"});
-    o.domain = 153;
+    o.domain = test::domain();
     return o;
   }());
   auto rw = c.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel(), {topics::robotPartition(1)});
@@ -90,10 +90,10 @@ TEST(PubSub, FullRgbFrameArrives) {
   using ImageType = sensor_msgs::msg::dds_::Image_PubSubType;
   Participant world([] {
     ParticipantOptions o = namedOptions("world", {"world"});
-    o.domain = 154;
+    o.domain = test::domain();
     return o;
   }());
-  Participant vision(options("vision", 4, 154));
+  Participant vision(options("vision", 4, test::domain()));
   auto w = world.makeWriter<ImageType>(topics::image(4), qos::image(true), {topics::robotPartition(4)});
   auto r = vision.makeReader<ImageType>(topics::image(4), qos::image(true));
   ASSERT_TRUE(w.waitForReaders(1, kMatch));
@@ -120,12 +120,12 @@ TEST(PubSub, FullRgbFramesOverUdpOnly) {
   // The multi-host path: no shared memory, UDPv4 on 127.0.0.1, frames fragmented.
   using ImageType = sensor_msgs::msg::dds_::Image_PubSubType;
   auto udpOnly = [](ParticipantOptions o) {
-    o.domain = 157;
+    o.domain = test::domain();
     o.transport.sharedMemory = false;
     return o;
   };
   Participant world(udpOnly(namedOptions("world", {"world"})));
-  Participant vision(udpOnly(options("vision", 5, 157)));
+  Participant vision(udpOnly(options("vision", 5, test::domain())));
   auto w = world.makeWriter<ImageType>(topics::image(5), qos::image(true), {topics::robotPartition(5)});
   auto r = vision.makeReader<ImageType>(topics::image(5), qos::image(true));
   ASSERT_TRUE(w.waitForReaders(1, kMatch));
@@ -149,7 +149,7 @@ TEST(PubSub, CameraInfoReachesLateJoiner) {
   using InfoType = sensor_msgs::msg::dds_::CameraInfo_PubSubType;
   Participant world([] {
     ParticipantOptions o = namedOptions("world", {"world"});
-    o.domain = 155;
+    o.domain = test::domain();
     return o;
   }());
   auto w = world.makeWriter<InfoType>(topics::cameraInfo(2), qos::cameraInfo(), {topics::robotPartition(2)});
@@ -159,7 +159,7 @@ TEST(PubSub, CameraInfoReachesLateJoiner) {
   info.k()[0] = 525.0;
   info.distortion_model("plumb_bob");
   ASSERT_TRUE(w.write(info));
-  Participant vision(options("vision", 2, 155));  // joins after the write
+  Participant vision(options("vision", 2, test::domain()));  // joins after the write
   auto r = vision.makeReader<InfoType>(topics::cameraInfo(2), qos::cameraInfo());
   auto got = r.waitForSample(milliseconds(5000));
   ASSERT_TRUE(got.has_value());
@@ -169,8 +169,8 @@ TEST(PubSub, CameraInfoReachesLateJoiner) {
 
 TEST(PubSub, ObservationsSequence) {
   using ObsType = visform::msg::ObservationsPubSubType;
-  Participant vision(options("vision", 3, 156));
-  Participant controller(options("controller", 3, 156));
+  Participant vision(options("vision", 3, test::domain()));
+  Participant controller(options("controller", 3, test::domain()));
   auto w = vision.makeWriter<ObsType>(topics::observations(3), qos::observations());
   auto r = controller.makeReader<ObsType>(topics::observations(3), qos::observations());
   ASSERT_TRUE(w.waitForReaders(1, kMatch));
