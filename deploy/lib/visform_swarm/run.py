@@ -292,6 +292,8 @@ def up(info, opt):
             for v in audit.get("violations", []):
                 swarm.say(f"ISOLATION VIOLATION {v.get('participant')} {v.get('kind')} on {v.get('topic')}: "
                           f"{v.get('reason')}")
+    for line in summary_lines(run_dir):
+        swarm.say(line)
     swarm.say(f"{'interrupted' if swarm.stop_signal else 'FAILED' if failed else 'done'}: world {describe(world)}"
               + (f", audit {'clean' if audit and audit.get('clean') else 'NOT clean'}" if opt.audit else "")
               + f"; run folder {run_dir}")
@@ -306,3 +308,20 @@ def read_json(path):
             return json.load(f)
     except (OSError, ValueError):
         return None
+
+
+def summary_lines(run_dir):
+    """One line per follower from the world's summary.json (README: run folders)."""
+    s = read_json(os.path.join(run_dir, "summary.json"))
+    if not s:
+        return []
+    out = []
+    for f in s.get("followers", []):
+        settle = f.get("settle_time_s")
+        rms = f.get("rms_last5s") or []
+        out.append(f"robot{f.get('id')} ({f.get('mode')} of {f.get('leaders')}): settle "
+                   + (f"{settle:.2f} s" if isinstance(settle, (int, float)) else "never")
+                   + ", rms last 5 s " + ", ".join(f"{x:.4f}" for x in rms if isinstance(x, (int, float))))
+    if "collisions" in s:
+        out.append(f"collisions {s['collisions']}, min pair distance {s.get('min_pair_distance_m')} m")
+    return out
