@@ -86,6 +86,8 @@ int ControllerApp::run() {
       next_status_ = Clock::now() + std::chrono::milliseconds(500);
     }
     if (!odom) continue;
+    if (last_stamp < 0 && !core_.isLeader() && !observations_.waitForWriters(1, std::chrono::seconds(10)))
+      std::cerr << "controller robot" << opt_.robot << ": no observations writer yet (vision not up?)\n";
     const std::int64_t stamp_ns = dds::toNanoseconds(odom->stamp());
     if (stamp_ns <= last_stamp) continue;  // duplicate or out of order
     last_stamp = stamp_ns;

@@ -32,8 +32,17 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
   leaders_ = spec.leaders;
   declared_fallback_ = spec.fallback;
   law_ = control::makeFollowerController(robot_.law, robot_.limits, followerSpec(spec));
+  needs_leader_velocity_ = robot_.law.kind == control::LawKind::Psfb;
   for (int id : leaders_) tracks_[id] = {};
   if (declared_fallback_) tracks_[*declared_fallback_] = {};
+  if (needs_leader_velocity_) {
+    for (auto& [id, tr] : tracks_) {
+      estimation::LeaderVelocityDukfConfig cfg;
+      cfg.d = robot_.limits.d;
+      cfg.forgetting = 0.995;  // follow a leader whose velocity changes (§3.4)
+      tr.dukf = std::make_unique<estimation::LeaderVelocityDukf>(cfg);
+    }
+  }
   mode_ = leaders_.size() == 2 ? "2lf" : "lf";
 }
 
@@ -69,6 +78,11 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
         tr.view.alpha = it->alpha;
         tr.view.theta = it->theta;
         tr.last_seen = t;
+        if (tr.dukf) {
+          const auto est = tr.dukf->update(t, it->ell, it->alpha, it->theta, v, w);
+          if (est.valid && std::isfinite(est.v_leader) && std::isfinite(est.w_leader))
+            tr.view.leader_u = Eigen::Vector2d(est.v_leader, est.w_leader);
+        }
       }
     }
   }

@@ -5,7 +5,9 @@
 // trajectory (control::LeaderController on dead-reckoned odometry); a follower
 // runs its law (control::makeFollowerController: PSFB, RSFB or OFB with the
 // sampled-data HGO inside), corrected on each new frame and predicting in
-// between (FollowerSample::fresh). No DDS here.
+// between (FollowerSample::fresh). PSFB needs the leader's velocities: a dual
+// UKF per leader (estimation::LeaderVelocityDukf, §4.4.3) estimates them from
+// the measurements and the own odometry. No DDS here.
 
 #include <map>
 #include <memory>
@@ -15,6 +17,7 @@
 
 #include "visform/control/follower.hpp"
 #include "visform/control/leader.hpp"
+#include "visform/estimation/leader_velocity_dukf.hpp"
 #include "visform/scenario/scenario.hpp"
 
 namespace visform::controller {
@@ -53,6 +56,7 @@ class ControllerCore {
   struct Track {
     control::LeaderView view;  // from the last frame (valid = seen in it)
     double last_seen = -1e300;  // [s]
+    std::unique_ptr<estimation::LeaderVelocityDukf> dukf;  // PSFB only
   };
   bool visible(int id, double t) const;
 
@@ -60,6 +64,7 @@ class ControllerCore {
   std::optional<int> declared_fallback_;  // formation::Spec::fallback
   int fallback_leader_ = -1;            // the robot fallback_ follows
   std::map<int, Track> tracks_;         // leaders and the declared fallback
+  bool needs_leader_velocity_ = false;
   core::Pose2 pose_;  // dead-reckoned from odometry (leader waypoints)
   std::string mode_;
   int corrections_ = 0;

@@ -8,7 +8,9 @@
 
 namespace visform::world {
 
-// Throws core::InputError naming the scenario field when the octagon is impossible.
+// A scenario that leaves the marker sizes at their defaults gets
+// markers::OctagonGeometry's defaults. Throws core::InputError naming the
+// scenario when the octagon is impossible.
 markers::OctagonGeometry markerGeometry(const scenario::Scenario& sc);
 markers::Family markerFamily(const scenario::Scenario& sc);
 

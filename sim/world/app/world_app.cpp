@@ -132,7 +132,8 @@ void WorldApp::waitForServices() {
           std::max(Clock::duration::zero(), deadline - Clock::now()));
     };
     bool ok = io->odom.waitForReaders(1, left()) && io->cmd.waitForWriters(1, left());
-    if (ok && io->image) ok = io->image->waitForReaders(1, left());
+    if (ok && io->observations) ok = io->observations->waitForReaders(1, left());
+    if (ok && io->image) ok = io->image->waitForReaders(1, left()) && io->pan.waitForReaders(1, left());
     if (ok && io->image) ok = io->pan_cmd.waitForWriters(1, left());
     if (!ok) {
       log("world: robot" + std::to_string(io->id) + " services not up after " + fmt(opt_.startup_timeout, 1) + " s");

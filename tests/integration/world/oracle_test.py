@@ -4,7 +4,7 @@
 A: lockstep, 3 robots, 3 s: every process exits 0, the run folder is complete
    and labelled oracle, the followers converge (final |e| small).
 B: the same run again gives a bit-identical ground_truth.csv (determinism).
-C: robot3's controller is kill -9'd mid-run: the world declares it dead after
+C: robot3's controller is kill -9'd once the world runs: the world declares it dead after
    the command timeout, records it (events.json, world.log, status.json), the
    robot brakes to a stop, and the run completes.
 """
@@ -48,7 +48,8 @@ def main():
         print("final errors", e)
         check(all(abs(v) < 0.02 for v in e.values()), "followers converged: final |e| < 0.02")
         gt = read(os.path.join(a, "ground_truth.csv"))
-        check(gt.count(b"\n") == 302, f"ground truth has 301 ticks + header ({gt.count(b'\\n')} lines)")
+        lines = gt.count(b"\n")
+        check(lines == 302, f"ground truth has 301 ticks + header ({lines} lines)")
         check(gt == read(os.path.join(runs[1], "ground_truth.csv")), "two runs: identical ground_truth.csv")
         status = load_json(os.path.join(a, "status.json"))
         check(status["state"] == "done" and status["dead"] == [], f"status.json done, nobody dead ({status})")
@@ -60,7 +61,7 @@ def main():
         killed = False
         while time.monotonic() < deadline and r.world.poll() is None:
             try:
-                if float(load_json(os.path.join(out, "status.json")).get("t", 0)) > 0.5:
+                if load_json(os.path.join(out, "status.json")).get("state") == "running":  # first write: t ≈ 0
                     r.kill("controller", 3)
                     killed = True
                     break

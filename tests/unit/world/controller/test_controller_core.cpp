@@ -142,3 +142,13 @@ TEST(ControllerCore, FollowerWithoutLeaderStopsSafely) {
   EXPECT_EQ(f.mode(), "stopped");
   EXPECT_NEAR(c.v, 0.0, 0.05);
 }
+
+TEST(ControllerCore, PsfbWithDualUkfLeaderVelocitiesConverges) {
+  std::string text = kThree;
+  text.replace(text.find("robots:"), 7, "defaults:\n  law: {type: psfb}\nrobots:");
+  const auto sc = scenario::parseScenario(text);
+  ASSERT_EQ(sc.robot(2).law.kind, control::LawKind::Psfb);
+  const auto err = closeLoop(sc, 8.0, [](double, int, int) { return false; });
+  EXPECT_LT(err.at(2), 0.05) << "lf follower, PSFB";
+  EXPECT_LT(err.at(3), 0.05) << "2lf follower, PSFB";
+}
