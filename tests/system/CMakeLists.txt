@@ -1,0 +1,11 @@
+# System tests: whole programs run as a user would, asserting on their outputs.
+if(TARGET visform-sim)
+  visform_test(test_sim_cli SOURCES test_sim_cli.cpp run_program.cpp DEPS nlohmann_json::nlohmann_json LABELS system)
+  add_dependencies(test_sim_cli visform-sim)
+  visform_test(test_thesis_scenarios SOURCES test_thesis_scenarios.cpp run_program.cpp
+               DEPS nlohmann_json::nlohmann_json LABELS system)
+  add_dependencies(test_thesis_scenarios visform-sim)
+endif()
+if(TARGET visform_ideal_sim)
+  visform_test(test_hgo_sampling SOURCES test_hgo_sampling.cpp DEPS visform_ideal_sim LABELS system)
+endif()
