@@ -409,32 +409,32 @@ RigidPose praStart(std::span<const Eigen::Vector3d> points3d,
 
 }  // namespace
 
-PoseResult estimatePose(std::span<const Eigen::Vector3d> points3d,
-                        std::span<const Eigen::Vector2d> points2d, const Eigen::Matrix3d& K,
-                        PoseMethod method, const std::optional<RigidPose>& seed,
-                        const PoseOptions& options) {
-  PoseResult result;
-  result.method = method;
+std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> points3d,
+                                               std::span<const Eigen::Vector2d> points2d,
+                                               const Eigen::Matrix3d& K, PoseMethod method,
+                                               const std::optional<RigidPose>& seed,
+                                               const PoseOptions& options) {
+  std::vector<PoseResult> out;
   const std::size_t n = points3d.size();
-  if (n < 4 || points2d.size() != n) return result;
+  if (n < 4 || points2d.size() != n) return out;
   const Eigen::Matrix3d Kinv = K.inverse();
   std::vector<Eigen::Vector2d> normalized(n);
   for (std::size_t i = 0; i < n; ++i) {
     normalized[i] = (Kinv * points2d[i].homogeneous()).hnormalized();
   }
-  std::vector<RigidPose> candidates;
-  int iterations = 0;
+  std::vector<std::pair<RigidPose, int>> refined;  // pose, iterations
   switch (method) {
-    case PoseMethod::Posit:
-      // Best POSIT candidate in the image (planar mirrors included).
-      candidates = positCandidates(points3d, normalized, options, &iterations);
-      std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& l, const auto& r) {
-        return reprojectionRms(points3d, points2d, K, l) < reprojectionRms(points3d, points2d, K, r);
-      });
+    case PoseMethod::Posit: {
+      // POSIT's candidates (planar mirrors included).
+      int its = 0;
+      for (const auto& p : positCandidates(points3d, normalized, options, &its)) {
+        refined.emplace_back(p, its);
+      }
       break;
+    }
     case PoseMethod::Pra: {
       // Without a seed PRA starts from POSIT (both planar branches) and the
-      // weak-perspective guess, and keeps the best fixed point of (4.41).
+      // weak-perspective guess, and keeps the fixed points of (4.41).
       std::vector<RigidPose> starts;
       if (seed) {
         starts.push_back(*seed);
@@ -442,17 +442,10 @@ PoseResult estimatePose(std::span<const Eigen::Vector3d> points3d,
         starts = positCandidates(points3d, normalized, options, nullptr);
         starts.push_back(praStart(points3d, normalized));
       }
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& s : starts) {
+      for (const auto& st : starts) {
         int its = 0;
-        const RigidPose p =
-            pra(points3d, normalized, s, options.maxPraIterations, options.tolerance, &its);
-        const double rms = reprojectionRms(points3d, points2d, K, p);
-        if (rms < best) {
-          best = rms;
-          candidates.assign(1, p);
-          iterations = its;
-        }
+        refined.emplace_back(
+            pra(points3d, normalized, st, options.maxPraIterations, options.tolerance, &its), its);
       }
       break;
     }
@@ -462,32 +455,52 @@ PoseResult estimatePose(std::span<const Eigen::Vector3d> points3d,
       for (const auto& p : positCandidates(points3d, normalized, options, nullptr)) {
         starts.push_back(p);
       }
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& s : starts) {
+      for (const auto& st : starts) {
         int its = 0;
         const RigidPose p =
-            lowe(points3d, points2d, K, s, options.maxIterations, options.tolerance, &its);
-        const double rms = reprojectionRms(points3d, points2d, K, p);
-        if (rms < best) {
-          best = rms;
-          candidates.assign(1, p);
-          iterations = its;
-        }
+            lowe(points3d, points2d, K, st, options.maxIterations, options.tolerance, &its);
+        refined.emplace_back(p, its);
         // A seed that already explains the image well is kept (previous-frame tracking).
-        if (seed && rms < 2.0 * options.pixelSigma) break;
+        if (seed && reprojectionRms(points3d, points2d, K, p) < 2.0 * options.pixelSigma) break;
       }
       break;
     }
   }
-  if (candidates.empty()) return result;
-  result.pose = candidates.front();
-  result.iterations = iterations;
-  result.reprojRms = reprojectionRms(points3d, points2d, K, result.pose);
-  result.valid = std::isfinite(result.reprojRms) && result.pose.R.allFinite();
-  if (result.valid) {
-    result.covariance = fitCovariance(points3d, K, result.pose, result.reprojRms, options.pixelSigma);
+  for (const auto& [pose, its] : refined) {
+    PoseResult r;
+    r.method = method;
+    r.pose = pose;
+    r.iterations = its;
+    r.reprojRms = reprojectionRms(points3d, points2d, K, pose);
+    r.valid = std::isfinite(r.reprojRms) && pose.R.allFinite() && pose.t.allFinite();
+    if (!r.valid) continue;
+    // Drop duplicates (several starts reaching the same optimum).
+    bool dup = false;
+    for (const auto& o : out) {
+      if ((o.pose.R - pose.R).norm() < 1e-6 && (o.pose.t - pose.t).norm() < 1e-6 * (1 + pose.t.norm())) {
+        dup = true;
+      }
+    }
+    if (dup) continue;
+    r.covariance = fitCovariance(points3d, K, pose, r.reprojRms, options.pixelSigma);
+    out.push_back(r);
   }
-  return result;
+  std::stable_sort(out.begin(), out.end(),
+                   [](const PoseResult& a, const PoseResult& b) { return a.reprojRms < b.reprojRms; });
+  return out;
+}
+
+PoseResult estimatePose(std::span<const Eigen::Vector3d> points3d,
+                        std::span<const Eigen::Vector2d> points2d, const Eigen::Matrix3d& K,
+                        PoseMethod method, const std::optional<RigidPose>& seed,
+                        const PoseOptions& options) {
+  auto c = estimatePoseCandidates(points3d, points2d, K, method, seed, options);
+  if (c.empty()) {
+    PoseResult invalid;
+    invalid.method = method;
+    return invalid;
+  }
+  return c.front();
 }
 
 }  // namespace visform::vision

@@ -53,6 +53,15 @@ PoseResult estimatePose(std::span<const Eigen::Vector3d> points3d,
                         PoseMethod method, const std::optional<RigidPose>& seed = std::nullopt,
                         const PoseOptions& options = {});
 
+// Every distinct solution the method reached (for coplanar points usually
+// the true pose and its planar flip), valid ones only, best reprojection
+// first; estimatePose returns the first.
+std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> points3d,
+                                               std::span<const Eigen::Vector2d> points2d,
+                                               const Eigen::Matrix3d& K, PoseMethod method,
+                                               const std::optional<RigidPose>& seed = std::nullopt,
+                                               const PoseOptions& options = {});
+
 // POSIT, Alg. 4 in the thesis' form with homogeneous object points [p_i, 1]
 // (so no reference point must be visible), on normalized image points.
 // Coplanar points give the two planar branches (Oberkampf–DeMenthon–Davis);
