@@ -15,7 +15,7 @@
 #include "marker_textures.hpp"
 #include "scene_mesh.hpp"
 #include "sensor_effects.hpp"
-#include "shaders.hpp"
+#include "shader_cache.hpp"
 #include "visform/core/error.hpp"
 #include "visform/markers/codebook.hpp"
 #include "visform/markers/face_image.hpp"
@@ -30,20 +30,6 @@ namespace visform::render {
 namespace {
 
 constexpr float kInkBlack = 0.05F;  // matte black ink reflects ~5 % of what white paper does
-
-GLuint compile(GLenum type, const char* src) {
-  const GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw core::Error(std::string("renderer: shader compilation failed: ") + log);
-  }
-  return s;
-}
 
 // Mipmapped, linearly filtered: distant markers average to grey instead of
 // aliasing. `minFilter` GL_LINEAR_MIPMAP_NEAREST is cheaper on llvmpipe.
@@ -68,12 +54,7 @@ GLuint uploadTexture(const cv::Mat& mono, float anisotropy, GLint wrap, GLint mi
 struct Renderer::Impl {
   RendererConfig config;
   detail::EglContext egl;
-  struct Program {
-    GLuint id = 0;
-    std::map<std::string, GLint> uniforms;
-  };
-  std::map<int, Program> programs;  // by ShaderVariant::key()
-  Program* current = nullptr;
+  detail::ShaderCache shaders;
   GLuint vao = 0;
   GLuint vbo = 0;
   GLuint bgVbo = 0;
@@ -130,41 +111,12 @@ struct Renderer::Impl {
     glDeleteBuffers(1, &vbo);
     glDeleteBuffers(1, &bgVbo);
     glDeleteVertexArrays(1, &vao);
-    for (auto& [key, prog] : programs) glDeleteProgram(prog.id);
+    shaders.clear();
     egl.release();
   }
 
-  GLint uniform(const char* name) {
-    auto it = current->uniforms.find(name);
-    if (it != current->uniforms.end()) return it->second;
-    const GLint loc = glGetUniformLocation(current->id, name);
-    current->uniforms.emplace(name, loc);
-    return loc;
-  }
-
-  // Compiles a variant the first time it is used, then makes it current.
-  void use(const detail::ShaderVariant& v) {
-    auto it = programs.find(v.key());
-    if (it == programs.end()) {
-      const std::string vsSrc = detail::shaderSource(detail::kVertexShader, v);
-      const std::string fsSrc = detail::shaderSource(detail::kFragmentShader, v);
-      const GLuint vs = compile(GL_VERTEX_SHADER, vsSrc.c_str());
-      const GLuint fs = compile(GL_FRAGMENT_SHADER, fsSrc.c_str());
-      Program p;
-      p.id = glCreateProgram();
-      glAttachShader(p.id, vs);
-      glAttachShader(p.id, fs);
-      glLinkProgram(p.id);
-      glDeleteShader(vs);
-      glDeleteShader(fs);
-      GLint ok = 0;
-      glGetProgramiv(p.id, GL_LINK_STATUS, &ok);
-      if (ok != GL_TRUE) throw core::Error("renderer: shader program link failed");
-      it = programs.emplace(v.key(), std::move(p)).first;
-    }
-    current = &it->second;
-    glUseProgram(current->id);
-  }
+  GLint uniform(const char* name) { return shaders.uniform(name); }
+  void use(const detail::ShaderVariant& v) { shaders.use(v); }
 
   void init() {
     glGenVertexArrays(1, &vao);
