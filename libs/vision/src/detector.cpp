@@ -25,7 +25,9 @@ const Detections& Detector::detect(const cv::Mat& image) {
   if (image.channels() == 1) {
     gray_ = image;
   } else if (image.channels() == 3 || image.channels() == 4) {
-    cv::extractChannel(image, gray_, 1);  // green in BGR, RGB, BGRA and RGBA alike
+    // Into a buffer of our own: gray_ may still share a caller's mono image.
+    cv::extractChannel(image, green_, 1);  // green in BGR, RGB, BGRA and RGBA alike
+    gray_ = green_;
   } else {
     throw core::InputError("Detector::detect: image must have 1, 3 or 4 channels");
   }

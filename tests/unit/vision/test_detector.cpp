@@ -178,6 +178,11 @@ TEST(Detector, ColourInputUsesGreenChannel) {
   EXPECT_EQ(d.markers[0].robot, 7);
   EXPECT_EQ(d.markers[0].face, 3);
   EXPECT_THROW(det.detect(cv::Mat()), core::InputError);
+  // A mono call followed by a colour one leaves the caller's mono image alone.
+  const cv::Mat mono = img.clone();
+  det.detect(mono);
+  det.detect(bgr);
+  EXPECT_EQ(cv::norm(mono, img, cv::NORM_INF), 0.0);
 }
 
 }  // namespace

@@ -68,7 +68,8 @@ class Detector {
   Thresholder thresholder_;
   QuadDetector quadDetector_;
   CodeReader reader_;
-  cv::Mat gray_;
+  cv::Mat gray_;   // the caller's mono image or green_
+  cv::Mat green_;  // green channel buffer, reused
   const cv::Mat* binary_ = nullptr;
   const std::vector<Quad>* quads_ = nullptr;
   Detections out_;
