@@ -1,0 +1,42 @@
+// visform-vision --robot K <scenario.yaml>
+//
+// Robot K's vision (DESIGN §1): its own camera frames in, one Observations
+// per frame out (every robot it sees: ell, alpha, theta of eq 4.1–4.4, named
+// by marker ID; empty when nothing is seen), and its camera's pan command.
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "visform/core/error.hpp"
+#include "vision_app.hpp"
+
+int main(int argc, char** argv) {
+  namespace core = visform::core;
+  namespace dds = visform::dds;
+  namespace scenario = visform::scenario;
+  CLI::App cli{"visform-vision: one robot's marker detection and relative pose"};
+  int robot = -1;
+  std::string scenario_path, mode;
+  cli.add_option("--robot", robot, "robot id K")->required();
+  cli.add_option("scenario", scenario_path, "scenario YAML file")->required();
+  cli.add_option("--mode", mode, "lockstep or realtime (default: the scenario's world.mode)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    dds::ShutdownSignal shutdown;
+    const scenario::Scenario sc = scenario::loadScenario(scenario_path);
+    sc.robot(robot);
+    visform::vision_service::VisionOptions opt;
+    opt.robot = robot;
+    opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    visform::vision_service::VisionApp app(sc, opt, shutdown);
+    return app.run();
+  } catch (const core::InputError& e) {
+    std::cerr << "visform-vision: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "visform-vision: error: " << e.what() << '\n';
+    return 1;
+  }
+}

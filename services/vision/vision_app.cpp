@@ -1,0 +1,148 @@
+#include "vision_app.hpp"
+
+#include <iostream>
+
+#include <opencv2/core.hpp>
+
+namespace visform::vision_service {
+
+using Clock = std::chrono::steady_clock;
+
+VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options, const dds::ShutdownSignal& shutdown)
+    : opt_(options),
+      shutdown_(shutdown),
+      core_(sc, options.robot),
+      participant_(dds::Participant::forRobot(options.robot, "vision")),
+      image_(participant_.makeReader<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(options.robot),
+                                                                               dds::qos::image(options.lockstep))),
+      info_(participant_.makeReader<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
+          dds::topics::cameraInfo(options.robot), dds::qos::cameraInfo())),
+      pan_state_(participant_.makeReader<visform::msg::PanPubSubType>(dds::topics::pan(options.robot),
+                                                                      dds::qos::pan())),
+      observations_(participant_.makeWriter<visform::msg::ObservationsPubSubType>(
+          dds::topics::observations(options.robot), dds::qos::observations())),
+      pan_cmd_(participant_.makeWriter<visform::msg::PanPubSubType>(dds::topics::panCommand(options.robot),
+                                                                    dds::qos::pan())),
+      status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(dds::topics::status(options.robot),
+                                                                             dds::qos::status())) {}
+
+double VisionApp::panAt(std::int64_t stamp_ns) {
+  // The world publishes its pan state every tick; a frame uses the state of
+  // its own tick (lockstep: wait for it briefly; realtime: the newest).
+  const auto deadline = Clock::now() + std::chrono::milliseconds(std::llround(opt_.pan_timeout * 1e3));
+  for (;;) {
+    for (const auto& m : pan_state_.takeAll()) {
+      pan_by_stamp_[dds::toNanoseconds(m.stamp())] = m.angle();
+      last_pan_ = m.angle();
+    }
+    auto it = pan_by_stamp_.find(stamp_ns);
+    if (it != pan_by_stamp_.end() || !opt_.lockstep || Clock::now() >= deadline || shutdown_.requested()) {
+      const double pan = it != pan_by_stamp_.end() ? it->second : last_pan_;
+      pan_by_stamp_.erase(pan_by_stamp_.begin(), pan_by_stamp_.upper_bound(stamp_ns));
+      return pan;
+    }
+    if (auto m = pan_state_.waitForSample(std::chrono::milliseconds(5))) {
+      pan_by_stamp_[dds::toNanoseconds(m->stamp())] = m->angle();
+      last_pan_ = m->angle();
+    }
+  }
+}
+
+void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame) {
+  if (!have_info_)
+    if (auto info = info_.takeLatest()) {
+      const auto& k = info->k();
+      Eigen::Matrix3d K;
+      K << k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8];
+      core_.setIntrinsics(K);
+      have_info_ = true;
+    }
+  const std::int64_t stamp_ns = dds::toNanoseconds(frame.header().stamp());
+  const double pan = panAt(stamp_ns);
+  const bool rgb = frame.encoding() == "rgb8";
+  const int type = rgb ? CV_8UC3 : CV_8UC1;
+  // A view on the message's bytes, no copy.
+  const cv::Mat image(static_cast<int>(frame.height()), static_cast<int>(frame.width()), type,
+                      const_cast<std::uint8_t*>(frame.data().data()), frame.step());
+  const auto t0 = Clock::now();
+  const auto seen = core_.process(image, pan);
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  processing_ms_ = frames_ == 0 ? ms : 0.95 * processing_ms_ + 0.05 * ms;
+  ++frames_;
+  last_seen_ = seen.size();
+
+  // Pan first: in lockstep the world waits for both per frame.
+  visform::msg::Pan cmd;
+  cmd.stamp(frame.header().stamp());
+  cmd.angle(pan);
+  cmd.command(core_.panCommand(pan));
+  pan_cmd_.write(cmd);
+
+  visform::msg::Observations out;
+  out.stamp(frame.header().stamp());
+  out.observer(static_cast<std::uint32_t>(opt_.robot));
+  out.frame_seq(frames_ - 1);
+  for (const auto& o : seen) {
+    visform::msg::RobotObservation r;
+    r.robot_id(static_cast<std::uint32_t>(o.robot));
+    r.ell(o.vars.ell);
+    r.alpha(o.vars.alpha);
+    r.theta(o.vars.theta);
+    r.theta_t(o.vars.thetaT);
+    r.theta_m(o.vars.thetaM);
+    r.xc(o.vars.pc.x());
+    r.yc(o.vars.pc.y());
+    r.zc(o.vars.pc.z());
+    std::array<double, 9> cov{};
+    for (int i = 0; i < 9; ++i) cov[static_cast<std::size_t>(i)] = o.covariance(i / 3, i % 3);
+    r.covariance(cov);
+    std::vector<std::uint32_t> faces;
+    for (int f : o.faces)
+      if (faces.size() < 8) faces.push_back(static_cast<std::uint32_t>(f));
+    r.faces(faces);
+    r.reprojection_error(o.reprojRms);
+    out.robots().push_back(r);
+  }
+  observations_.write(out);
+}
+
+void VisionApp::publishStatus(std::int64_t stamp_ns, const std::string& message) {
+  visform::msg::ServiceStatus s;
+  s.stamp(dds::toTime(stamp_ns));
+  s.robot(static_cast<std::uint32_t>(opt_.robot));
+  s.service("vision");
+  s.mode(frames_ == 0 ? "waiting" : last_seen_ == 0 ? "searching" : "tracking");
+  s.message(message);
+  s.heartbeat(++heartbeat_);
+  status_.write(s);
+}
+
+int VisionApp::run() {
+  std::cout << "vision robot" << opt_.robot << ": " << (opt_.lockstep ? "lockstep" : "realtime") << ", domain "
+            << participant_.domain() << std::endl;
+  auto next_status = Clock::now();
+  std::int64_t last_stamp = 0;
+  while (!shutdown_.requested()) {
+    if (Clock::now() >= next_status) {
+      publishStatus(last_stamp, std::to_string(frames_) + " frames, " + std::to_string(processing_ms_) + " ms/frame");
+      next_status = Clock::now() + std::chrono::milliseconds(500);
+    }
+    // Lockstep answers every frame in order; realtime only the newest.
+    std::optional<sensor_msgs::msg::dds_::Image_> frame =
+        opt_.lockstep ? image_.waitForSample(std::chrono::milliseconds(100)) : image_.takeLatest();
+    if (!frame && !opt_.lockstep) {
+      if (auto f = image_.waitForSample(std::chrono::milliseconds(100))) frame = std::move(f);
+      if (frame)
+        if (auto newer = image_.takeLatest()) frame = std::move(newer);
+    }
+    if (!frame) continue;
+    last_stamp = dds::toNanoseconds(frame->header().stamp());
+    handleFrame(*frame);
+  }
+  publishStatus(last_stamp, "shutting down");
+  std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames, " << processing_ms_ << " ms/frame"
+            << std::endl;
+  return 0;
+}
+
+}  // namespace visform::vision_service

@@ -1,0 +1,56 @@
+#pragma once
+// The vision service's application class: robot k's camera in, one
+// Observations per frame out (empty when nothing is seen), and the pan command
+// that keeps its leader(s) in view.
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <optional>
+
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+#include <visform/msg/ObservationsPubSubTypes.h>
+#include <visform/msg/PanPubSubTypes.h>
+#include <visform/msg/ServiceStatusPubSubTypes.h>
+
+#include "visform/dds/dds.hpp"
+#include "vision_core.hpp"
+
+namespace visform::vision_service {
+
+struct VisionOptions {
+  int robot = 0;
+  bool lockstep = true;
+  double pan_timeout = 0.5;  // lockstep: wall s to wait for the pan state of a frame
+};
+
+class VisionApp {
+ public:
+  VisionApp(const scenario::Scenario& sc, VisionOptions options, const dds::ShutdownSignal& shutdown);
+  int run();
+
+ private:
+  double panAt(std::int64_t stamp_ns);
+  void handleFrame(const sensor_msgs::msg::dds_::Image_& frame);
+  void publishStatus(std::int64_t stamp_ns, const std::string& message);
+
+  VisionOptions opt_;
+  const dds::ShutdownSignal& shutdown_;
+  VisionCore core_;
+  dds::Participant participant_;
+  dds::Reader<sensor_msgs::msg::dds_::Image_PubSubType> image_;
+  dds::Reader<sensor_msgs::msg::dds_::CameraInfo_PubSubType> info_;
+  dds::Reader<visform::msg::PanPubSubType> pan_state_;
+  dds::Writer<visform::msg::ObservationsPubSubType> observations_;
+  dds::Writer<visform::msg::PanPubSubType> pan_cmd_;
+  dds::Writer<visform::msg::ServiceStatusPubSubType> status_;
+  std::map<std::int64_t, double> pan_by_stamp_;  // world's pan state per tick
+  double last_pan_ = 0.0;
+  std::uint64_t frames_ = 0, heartbeat_ = 0;
+  double processing_ms_ = 0.0;  // running mean
+  std::size_t last_seen_ = 0;
+  bool have_info_ = false;
+};
+
+}  // namespace visform::vision_service

@@ -1,0 +1,70 @@
+#include "vision_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "marker_setup.hpp"
+#include "visform/core/angles.hpp"
+#include "visform/core/error.hpp"
+
+namespace visform::vision_service {
+
+namespace {
+
+Eigen::Matrix3d intrinsicsOf(const scenario::CameraConfig& c) {
+  // Same pinhole as the world's cameras: fx = fy = (w/2) / tan(hfov/2),
+  // principal point at the image centre ((w−1)/2, (h−1)/2).
+  const double f = (c.width / 2.0) / std::tan(core::deg2rad(c.hfov_deg) / 2.0);
+  Eigen::Matrix3d K;
+  K << f, 0, (c.width - 1) / 2.0, 0, f, (c.height - 1) / 2.0, 0, 0, 1;
+  return K;
+}
+
+}  // namespace
+
+VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan)
+    : robot_(robot), observer_(world::markerGeometry(sc)), pan_(pan) {
+  const auto& r = sc.robot(robot);
+  if (world::markerFamily(sc) != markers::Family::Visform)
+    throw core::InputError(sc.path + ": markers.family: the vision service reads only the visform family");
+  leaders_ = sc.graph.leadersOf(robot);
+  camera_.K = intrinsicsOf(sc.camera);
+  camera_.d = r.limits.d;
+  camera_.height = sc.camera.mount_height;
+  camera_.tilt = 0.0;
+}
+
+std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, double pan) {
+  const vision::Detections& det = detector_.detect(image);
+  std::vector<vision::RobotObservation> seen = observer_.observe(det, camera_, pan);
+  seen.erase(std::remove_if(seen.begin(), seen.end(), [&](const auto& o) { return o.robot == robot_; }),
+             seen.end());
+  // Pan target: the leaders' bearings in the camera (eq 4.2), their middle for two.
+  std::vector<double> bearings;
+  for (int id : leaders_)
+    for (const auto& o : seen)
+      if (o.robot == id) bearings.push_back(o.vars.thetaT);
+  if (bearings.empty()) {
+    target_bearing_.reset();
+    ++unseen_frames_;
+  } else {
+    double sum = 0.0;
+    for (double b : bearings) sum += b;
+    target_bearing_ = sum / static_cast<double>(bearings.size());
+    unseen_frames_ = 0;
+  }
+  return seen;
+}
+
+double VisionCore::panCommand(double pan) const {
+  double cmd = pan;
+  if (target_bearing_) {
+    cmd = pan + pan_.gain * *target_bearing_;
+  } else if (unseen_frames_ > pan_.hold_frames) {
+    // Lost for a while: swing back toward straight ahead, where leaders usually are.
+    cmd = pan - std::clamp(pan, -pan_.return_step, pan_.return_step);
+  }
+  return std::clamp(cmd, -pan_.limit, pan_.limit);
+}
+
+}  // namespace visform::vision_service

@@ -1,0 +1,50 @@
+#pragma once
+// The pure part of robot k's vision service: one camera frame in, the robots
+// it shows out (libs/vision: detect → joint pose per robot → ell, alpha,
+// theta, eq 4.1–4.4), and the pan controller of §2.1 that keeps the robot's
+// leader(s) in view. No DDS here.
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "visform/scenario/scenario.hpp"
+#include "visform/vision/detector.hpp"
+#include "visform/vision/observation.hpp"
+
+namespace visform::vision_service {
+
+struct PanConfig {
+  double gain = 0.8;      // theta_p command = theta_p + gain · theta_t (bearing of the target)
+  double limit = 2.5;     // |theta_p command| ≤ limit [rad]
+  int hold_frames = 30;   // target unseen this many frames: pan returns toward 0
+  double return_step = 0.05;  // [rad per frame] while returning
+};
+
+class VisionCore {
+ public:
+  VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan = {});
+
+  // Every other robot seen in `image` (mono8 or rgb8) taken with pan angle `pan`.
+  std::vector<vision::RobotObservation> process(const cv::Mat& image, double pan);
+  // The pan angle to command after the last process() (§2.1 pan controller):
+  // toward the bearing of the leader, or of the middle of both leaders.
+  double panCommand(double pan) const;
+
+  void setIntrinsics(const Eigen::Matrix3d& K) { camera_.K = K; }
+  const vision::CameraModel& camera() const { return camera_; }
+  const std::vector<int>& leaders() const { return leaders_; }
+
+ private:
+  int robot_;
+  std::vector<int> leaders_;  // targets of the pan: leaders (and a declared fallback)
+  vision::CameraModel camera_;
+  vision::Detector detector_;
+  vision::RobotObserver observer_;
+  PanConfig pan_;
+  std::optional<double> target_bearing_;  // theta_t of the pan target in the last frame
+  int unseen_frames_ = 0;
+};
+
+}  // namespace visform::vision_service
