@@ -91,7 +91,7 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
 }
 
 Eigen::Vector3d SpecFollower::modelAccel(int i) const {
-  if (!est_[i].initialized()) return Eigen::Vector3d::Zero();
+  if (!cfg_.hgo_model || !est_[i].initialized()) return Eigen::Vector3d::Zero();
   // eq 5.44's model term over the last period: eq 5.15 rows (valid for d = 0 too,
   // the leader's velocity eliminated through theta'), driven by the applied
   // (v_k', omega_k'); the leader's acceleration is the unknown part.

@@ -182,3 +182,22 @@ TEST(LeaderFollowerLoopLimits, CommandsSaturatedAndConsistent) {
     }
   }
 }
+
+// Without eq 5.44's model term the HGO is a plain differentiator: eps = 0.1
+// then lags so much that the formation never settles, while eps = 0.001 still
+// does; the model term (the default) makes both settle.
+TEST(LeaderFollowerLoopEps, ModelFreeObserverNeedsSmallEps) {
+  for (double d : {0.0, 0.1}) {
+    auto run = [&](double eps, bool model) {
+      LoopSetup s = lfSetup(Law::OfbEps01, d, false, 0);
+      s.law.hgo_eps = eps;
+      s.law.hgo_model = model;
+      return runLoop(s);
+    };
+    SCOPED_TRACE("d=" + std::to_string(d));
+    expectAccepted(run(0.001, false), 8.0, 1.6);
+    const LoopTrace slow = run(0.1, false);
+    EXPECT_GT(slow.rms(10.0).maxCoeff(), 0.03);
+    expectAccepted(run(0.1, true), 8.0, 1.6);
+  }
+}

@@ -34,6 +34,7 @@ struct LawConfig {
   double hgo_eps = 0.01;            // HGO epsilon (eq 3.18, 5.44)
   std::vector<double> hgo_alpha = {2.0, 1.0};  // Hurwitz coefficients of the HGO
   double hgo_saturation = 10.0;     // bound on estimated rates (against peaking)
+  bool hgo_model = true;            // feed the HGO the known part of s'' (eq 5.44's model term)
   double kz = 30.0;                 // backstepping gain on omega for d = 0 (not in the thesis)
   double vmin = 0.05;               // d = 0: |v| kept above this (Remark 5.1.4) [m/s]
   double ell_min = 0.3;             // below this the law stops (collision guard) [m]
