@@ -12,7 +12,13 @@ void RelativeEstimator::update(const LeaderView& view, bool fresh, double dt,
                                const Eigen::Vector3d& accel) {
   measured_now_ = false;
   if (!view.valid) {  // keep predicting through the gap
-    if (hgo_.initialized()) hgo_.predict(dt, accel);
+    if (hgo_.initialized()) {
+      if (hgo_.order() == 2) {
+        hgo_.predict(dt, accel);
+      } else {
+        hgo_.predict(dt);
+      }
+    }
     tracking_ = false;
     return;
   }
@@ -24,7 +30,12 @@ void RelativeEstimator::update(const LeaderView& view, bool fresh, double dt,
     last_y_ = y;
     return;
   }
-  hgo_.predict(dt, accel);
+  // The known input drives the highest derivative: s'' only for relative degree 2.
+  if (hgo_.order() == 2) {
+    hgo_.predict(dt, accel);
+  } else {
+    hgo_.predict(dt);
+  }
   if (!fresh) return;
   // Angles enter the observer unwrapped next to its own estimate.
   const Eigen::VectorXd xhat = hgo_.rawEstimate().col(0);

@@ -48,6 +48,7 @@ SpecFollower::SpecFollower(const LawConfig& cfg, const RobotLimits& self, const 
   require(self.d > 0 || (cfg.vmin > 0 && cfg.vmin < self.vmax), "d = 0 needs 0 < vmin < vmax");
   require(cfg.ell_min > 0, "ell_min must be > 0");
   require(cfg.omega_max > 0, "omega_max must be > 0");
+  require(cfg.hgo_alpha.size() >= 2, "hgo alpha needs at least 2 coefficients (rates are estimated)");
   require(spec.ell_d > cfg.ell_min, "desired ell must exceed ell_min");
   require(spec.mode_leaders == 1 || spec.second_d > cfg.ell_min, "desired ell_jk must exceed ell_min");
 }

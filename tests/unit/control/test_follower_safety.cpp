@@ -169,4 +169,9 @@ TEST(FollowerSafety, RejectsBadConfiguration) {
   EXPECT_NO_THROW(makeFollowerController(bad, withD(0.1), FollowerSpec{}));  // d > 0: vmin unused
   EXPECT_THROW(makeFollowerController(LawConfig{}, RobotLimits{}, spec(1, 0.1, 0.0)),
                core::InputError);  // ell_d below ell_min
+  bad = LawConfig{};
+  bad.hgo_alpha = {1.0};
+  EXPECT_THROW(makeFollowerController(bad, RobotLimits{}, FollowerSpec{}), core::InputError);
+  bad.hgo_alpha = {3.0, 3.0, 1.0};  // relative degree 3 works too
+  EXPECT_NO_THROW(makeFollowerController(bad, RobotLimits{}, FollowerSpec{}));
 }

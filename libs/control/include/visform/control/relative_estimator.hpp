@@ -25,7 +25,8 @@ class RelativeEstimator {
   RelativeEstimator(const std::vector<double>& alpha, double eps, double rate_bound);
 
   // One control period of length dt. `accel` is the known part of
-  // (ell'', alpha'', theta'') over the period (phi_0 of eq 5.44; zero = none).
+  // (ell'', alpha'', theta'') over the period (phi_0 of eq 5.44; zero = none),
+  // used when the observer has relative degree 2 (alpha of size 2).
   void update(const LeaderView& view, bool fresh, double dt, const Eigen::Vector3d& accel);
 
   bool initialized() const { return hgo_.initialized(); }
