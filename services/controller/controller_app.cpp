@@ -17,14 +17,14 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
       dt_ns_(std::llround(sc.time.dt * 1e9)),
       ticks_per_frame_(std::max(1, static_cast<int>(std::lround(sc.camera.period / sc.time.dt)))),
       participant_(dds::Participant::forRobot(options.robot, "controller")),
-      odom_(participant_.makeReader<visform::msg::OdometryPubSubType>(dds::topics::odom(options.robot),
-                                                                      dds::qos::odom())),
+      odom_(participant_.makeReader<visform::msg::OdometryPubSubType>(
+          dds::topics::odom(options.robot), dds::qos::odom())),
       observations_(participant_.makeReader<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
       cmd_(participant_.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
           dds::topics::cmdVel(options.robot), dds::qos::cmdVel())),
-      status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(dds::topics::status(options.robot),
-                                                                             dds::qos::status())),
+      status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(
+          dds::topics::status(options.robot), dds::qos::status())),
       next_status_(Clock::now()) {}
 
 std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, bool camera_tick) {
@@ -33,26 +33,31 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, 
   // newest observation that arrived since the last tick.
   for (auto& m : observations_.takeAll()) pending_.push_back(std::move(m));
   if (opt_.lockstep && camera_tick && !core_.isLeader()) {
-    const auto deadline = Clock::now() + std::chrono::milliseconds(std::llround(opt_.observation_timeout * 1e3));
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(std::llround(opt_.observation_timeout * 1e3));
     auto has = [&] {
       return std::any_of(pending_.begin(), pending_.end(),
                          [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= stamp_ns; });
     };
     while (!has() && Clock::now() < deadline && !shutdown_.requested())
-      if (auto m = observations_.waitForSample(std::chrono::milliseconds(20))) pending_.push_back(std::move(*m));
+      if (auto m = observations_.waitForSample(std::chrono::milliseconds(20)))
+        pending_.push_back(std::move(*m));
   }
   std::optional<visform::msg::Observations> use;
   if (opt_.lockstep) {
     std::vector<visform::msg::Observations> later;
     for (auto& m : pending_) {
       const std::int64_t s = dds::toNanoseconds(m.stamp());
-      if (s > stamp_ns) later.push_back(std::move(m));  // a later frame's: keep for its tick
-      else if (camera_tick && s == stamp_ns) use = std::move(m);
+      if (s > stamp_ns)
+        later.push_back(std::move(m));  // a later frame's: keep for its tick
+      else if (camera_tick && s == stamp_ns)
+        use = std::move(m);
     }
     pending_ = std::move(later);
   } else {
     for (auto& m : pending_)
-      if (!use || dds::toNanoseconds(m.stamp()) >= dds::toNanoseconds(use->stamp())) use = std::move(m);
+      if (!use || dds::toNanoseconds(m.stamp()) >= dds::toNanoseconds(use->stamp()))
+        use = std::move(m);
     pending_.clear();
   }
   if (!use) return std::nullopt;
@@ -75,7 +80,8 @@ void ControllerApp::publishStatus(std::int64_t stamp_ns, const std::string& mess
 
 int ControllerApp::run() {
   std::cout << "controller robot" << opt_.robot << ": " << core_.mode() << ", "
-            << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain() << std::endl;
+            << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain()
+            << std::endl;
   std::int64_t last_stamp = -1;
   std::string last_status = "ok";
   std::string last_mode = core_.mode();
@@ -86,20 +92,24 @@ int ControllerApp::run() {
       next_status_ = Clock::now() + std::chrono::milliseconds(500);
     }
     if (!odom) continue;
-    if (last_stamp < 0 && !core_.isLeader() && !observations_.waitForWriters(1, std::chrono::seconds(10)))
-      std::cerr << "controller robot" << opt_.robot << ": no observations writer yet (vision not up?)\n";
+    if (last_stamp < 0 && !core_.isLeader() &&
+        !observations_.waitForWriters(1, std::chrono::seconds(10)))
+      std::cerr << "controller robot" << opt_.robot
+                << ": no observations writer yet (vision not up?)\n";
     const std::int64_t stamp_ns = dds::toNanoseconds(odom->stamp());
     if (stamp_ns <= last_stamp) continue;  // duplicate or out of order
     last_stamp = stamp_ns;
     const bool camera_tick = (stamp_ns / dt_ns_) % ticks_per_frame_ == 0;
     const auto frame = frameFor(stamp_ns, camera_tick);
     const int corrections_before = core_.corrections();
-    const control::Command c = core_.step(static_cast<double>(stamp_ns) * 1e-9, odom->v(), odom->omega(), frame);
+    const control::Command c =
+        core_.step(static_cast<double>(stamp_ns) * 1e-9, odom->v(), odom->omega(), frame);
     if (core_.corrections() != corrections_before)
-      std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: " << c.status << '\n';
+      std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9
+                << " s: " << c.status << '\n';
     if (core_.mode() != last_mode || (opt_.verbose && c.status != last_status)) {
-      std::cout << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: mode " << core_.mode()
-                << ", " << c.status << std::endl;
+      std::cout << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: mode "
+                << core_.mode() << ", " << c.status << std::endl;
       last_mode = core_.mode();
     }
     last_status = c.status;

@@ -2,16 +2,16 @@
 // The controller service's application class: robot k's DDS endpoints around
 // ControllerCore. One cmd_vel per odometry sample (= per world control tick).
 
+#include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
+#include <visform/msg/ObservationsPubSubTypes.h>
+#include <visform/msg/OdometryPubSubTypes.h>
+#include <visform/msg/ServiceStatusPubSubTypes.h>
+
 #include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
-#include <visform/msg/ObservationsPubSubTypes.h>
-#include <visform/msg/OdometryPubSubTypes.h>
-#include <visform/msg/ServiceStatusPubSubTypes.h>
 
 #include "controller_core.hpp"
 #include "visform/dds/dds.hpp"
@@ -29,7 +29,8 @@ struct ControllerOptions {
 
 class ControllerApp {
  public:
-  ControllerApp(const scenario::Scenario& sc, ControllerOptions options, const dds::ShutdownSignal& shutdown);
+  ControllerApp(const scenario::Scenario& sc, ControllerOptions options,
+                const dds::ShutdownSignal& shutdown);
   int run();
 
  private:

@@ -27,7 +27,9 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     mode_ = "leader";
     return;
   }
-  if (!robot_.follow) throw core::InputError(sc.path + ": robot" + std::to_string(robot) + ": no trajectory and no follow spec");
+  if (!robot_.follow)
+    throw core::InputError(sc.path + ": robot" + std::to_string(robot) +
+                           ": no trajectory and no follow spec");
   const formation::Spec& spec = *robot_.follow;
   leaders_ = spec.leaders;
   declared_fallback_ = spec.fallback;
@@ -51,7 +53,8 @@ bool ControllerCore::visible(int id, double t) const {
   return t - tr.last_seen <= kLeaderLostAfter + 1e-9;
 }
 
-control::Command ControllerCore::step(double t, double v, double w, const std::optional<std::vector<Seen>>& frame) {
+control::Command ControllerCore::step(double t, double v, double w,
+                                      const std::optional<std::vector<Seen>>& frame) {
   // Dead reckoning of the own pose from odometry (exact for constant v, w over dt).
   const double th = pose_.theta;
   if (std::abs(w) > 1e-9) {
@@ -70,9 +73,11 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
                                               const std::optional<std::vector<Seen>>& frame) {
   if (frame) {
     for (auto& [id, tr] : tracks_) {
-      auto it = std::find_if(frame->begin(), frame->end(), [&](const Seen& s) { return s.id == id; });
+      auto it =
+          std::find_if(frame->begin(), frame->end(), [&](const Seen& s) { return s.id == id; });
       tr.view = {};
-      if (it != frame->end() && std::isfinite(it->ell) && std::isfinite(it->alpha) && std::isfinite(it->theta)) {
+      if (it != frame->end() && std::isfinite(it->ell) && std::isfinite(it->alpha) &&
+          std::isfinite(it->theta)) {
         tr.view.valid = true;
         tr.view.ell = it->ell;
         tr.view.alpha = it->alpha;
@@ -91,11 +96,13 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   sample.fresh = frame.has_value();
   sample.v = v;
   sample.w = w;
-  for (std::size_t i = 0; i < leaders_.size() && i < 2; ++i) sample.leaders[i] = tracks_[leaders_[i]].view;
+  for (std::size_t i = 0; i < leaders_.size() && i < 2; ++i)
+    sample.leaders[i] = tracks_[leaders_[i]].view;
   // The spec's law runs every tick so its observer stays in step with time.
   const control::Command primary = law_->step(sample, dt_);
 
-  const bool all_visible = std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return visible(id, t); });
+  const bool all_visible =
+      std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return visible(id, t); });
   int alternative = -1;
   if (!all_visible) {
     if (declared_fallback_ && visible(*declared_fallback_, t)) {
@@ -125,7 +132,8 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   fs.leaders = {tracks_[alternative].view, control::LeaderView{}};
   mode_ = "lf-fallback";
   control::Command c = fallback_->step(fs, dt_);
-  c.status = "fallback to robot" + std::to_string(alternative) + (c.status == "ok" ? "" : ": " + c.status);
+  c.status =
+      "fallback to robot" + std::to_string(alternative) + (c.status == "ok" ? "" : ": " + c.status);
   return c;
 }
 

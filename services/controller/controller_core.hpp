@@ -34,7 +34,8 @@ class ControllerCore {
 
   // One control tick at sim time t [s] with own odometry (v, w). `frame` is
   // the frame taken at this tick (nullopt: no new frame, predict only).
-  control::Command step(double t, double v, double w, const std::optional<std::vector<Seen>>& frame);
+  control::Command step(double t, double v, double w,
+                        const std::optional<std::vector<Seen>>& frame);
 
   bool isLeader() const { return leader_ != nullptr; }
   // "leader", "lf", "2lf", "lf-fallback" (a two-leader follower that lost one
@@ -45,7 +46,8 @@ class ControllerCore {
   const core::Pose2& deadReckoned() const { return pose_; }
 
  private:
-  control::Command followerStep(double t, double v, double w, const std::optional<std::vector<Seen>>& frame);
+  control::Command followerStep(double t, double v, double w,
+                                const std::optional<std::vector<Seen>>& frame);
   control::Command sanitize(control::Command c);
 
   const scenario::RobotConfig& robot_;
@@ -54,16 +56,16 @@ class ControllerCore {
   std::unique_ptr<control::FollowerController> law_;       // the scenario's spec
   std::unique_ptr<control::FollowerController> fallback_;  // 2lf lost one leader: lf on the other
   struct Track {
-    control::LeaderView view;  // from the last frame (valid = seen in it)
+    control::LeaderView view;   // from the last frame (valid = seen in it)
     double last_seen = -1e300;  // [s]
     std::unique_ptr<estimation::LeaderVelocityDukf> dukf;  // PSFB only
   };
   bool visible(int id, double t) const;
 
-  std::vector<int> leaders_;            // i (and j) of the spec
+  std::vector<int> leaders_;              // i (and j) of the spec
   std::optional<int> declared_fallback_;  // formation::Spec::fallback
-  int fallback_leader_ = -1;            // the robot fallback_ follows
-  std::map<int, Track> tracks_;         // leaders and the declared fallback
+  int fallback_leader_ = -1;              // the robot fallback_ follows
+  std::map<int, Track> tracks_;           // leaders and the declared fallback
   bool needs_leader_velocity_ = false;
   core::Pose2 pose_;  // dead-reckoned from odometry (leader waypoints)
   std::string mode_;

@@ -4,9 +4,8 @@
 // in, its cmd_vel out, one per world control tick. A formation leader runs its
 // reference trajectory; a follower its law (PSFB / RSFB / OFB) from the scenario.
 
-#include <iostream>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 
 #include "controller_app.hpp"
 #include "visform/core/error.hpp"
@@ -24,7 +23,8 @@ int main(int argc, char** argv) {
   cli.add_option("scenario", scenario_path, "scenario YAML file")->required();
   cli.add_option("--mode", mode, "lockstep or realtime (default: the scenario's world.mode)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  cli.add_option("--observation-timeout", obs_timeout, "lockstep: wall seconds to wait for a frame's observations")
+  cli.add_option("--observation-timeout", obs_timeout,
+                 "lockstep: wall seconds to wait for a frame's observations")
       ->check(CLI::PositiveNumber);
   cli.add_flag("-v,--verbose", verbose, "print every change of the law's status");
   CLI11_PARSE(cli, argc, argv);

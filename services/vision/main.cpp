@@ -4,9 +4,8 @@
 // per frame out (every robot it sees: ell, alpha, theta of eq 4.1–4.4, named
 // by marker ID; empty when nothing is seen), and its camera's pan command.
 
-#include <iostream>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 
 #include "visform/core/error.hpp"
 #include "vision_app.hpp"

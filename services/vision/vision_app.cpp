@@ -1,42 +1,44 @@
 #include "vision_app.hpp"
 
 #include <iostream>
-
 #include <opencv2/core.hpp>
 
 namespace visform::vision_service {
 
 using Clock = std::chrono::steady_clock;
 
-VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options, const dds::ShutdownSignal& shutdown)
+VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
+                     const dds::ShutdownSignal& shutdown)
     : opt_(options),
       shutdown_(shutdown),
       core_(sc, options.robot),
       participant_(dds::Participant::forRobot(options.robot, "vision")),
-      image_(participant_.makeReader<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(options.robot),
-                                                                               dds::qos::image(options.lockstep))),
+      image_(participant_.makeReader<sensor_msgs::msg::dds_::Image_PubSubType>(
+          dds::topics::image(options.robot), dds::qos::image(options.lockstep))),
       info_(participant_.makeReader<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
           dds::topics::cameraInfo(options.robot), dds::qos::cameraInfo())),
-      pan_state_(participant_.makeReader<visform::msg::PanPubSubType>(dds::topics::pan(options.robot),
-                                                                      dds::qos::pan())),
+      pan_state_(participant_.makeReader<visform::msg::PanPubSubType>(
+          dds::topics::pan(options.robot), dds::qos::pan())),
       observations_(participant_.makeWriter<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
-      pan_cmd_(participant_.makeWriter<visform::msg::PanPubSubType>(dds::topics::panCommand(options.robot),
-                                                                    dds::qos::pan())),
-      status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(dds::topics::status(options.robot),
-                                                                             dds::qos::status())) {}
+      pan_cmd_(participant_.makeWriter<visform::msg::PanPubSubType>(
+          dds::topics::panCommand(options.robot), dds::qos::pan())),
+      status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(
+          dds::topics::status(options.robot), dds::qos::status())) {}
 
 double VisionApp::panAt(std::int64_t stamp_ns) {
   // The world publishes its pan state every tick; a frame uses the state of
   // its own tick (lockstep: wait for it briefly; realtime: the newest).
-  const auto deadline = Clock::now() + std::chrono::milliseconds(std::llround(opt_.pan_timeout * 1e3));
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(std::llround(opt_.pan_timeout * 1e3));
   for (;;) {
     for (const auto& m : pan_state_.takeAll()) {
       pan_by_stamp_[dds::toNanoseconds(m.stamp())] = m.angle();
       last_pan_ = m.angle();
     }
     auto it = pan_by_stamp_.find(stamp_ns);
-    if (it != pan_by_stamp_.end() || !opt_.lockstep || Clock::now() >= deadline || shutdown_.requested()) {
+    if (it != pan_by_stamp_.end() || !opt_.lockstep || Clock::now() >= deadline ||
+        shutdown_.requested()) {
       const double pan = it != pan_by_stamp_.end() ? it->second : last_pan_;
       pan_by_stamp_.erase(pan_by_stamp_.begin(), pan_by_stamp_.upper_bound(stamp_ns));
       return pan;
@@ -118,13 +120,14 @@ void VisionApp::publishStatus(std::int64_t stamp_ns, const std::string& message)
 }
 
 int VisionApp::run() {
-  std::cout << "vision robot" << opt_.robot << ": " << (opt_.lockstep ? "lockstep" : "realtime") << ", domain "
-            << participant_.domain() << std::endl;
+  std::cout << "vision robot" << opt_.robot << ": " << (opt_.lockstep ? "lockstep" : "realtime")
+            << ", domain " << participant_.domain() << std::endl;
   auto next_status = Clock::now();
   std::int64_t last_stamp = 0;
   while (!shutdown_.requested()) {
     if (Clock::now() >= next_status) {
-      publishStatus(last_stamp, std::to_string(frames_) + " frames, " + std::to_string(processing_ms_) + " ms/frame");
+      publishStatus(last_stamp, std::to_string(frames_) + " frames, " +
+                                    std::to_string(processing_ms_) + " ms/frame");
       next_status = Clock::now() + std::chrono::milliseconds(500);
     }
     // Lockstep answers every frame in order; realtime only the newest.
@@ -140,8 +143,8 @@ int VisionApp::run() {
     handleFrame(*frame);
   }
   publishStatus(last_stamp, "shutting down");
-  std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames, " << processing_ms_ << " ms/frame"
-            << std::endl;
+  std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames, " << processing_ms_
+            << " ms/frame" << std::endl;
   return 0;
 }
 

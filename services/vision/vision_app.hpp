@@ -3,16 +3,16 @@
 // Observations per frame out (empty when nothing is seen), and the pan command
 // that keeps its leader(s) in view.
 
-#include <chrono>
-#include <cstdint>
-#include <map>
-#include <optional>
-
 #include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
 #include <visform/msg/ServiceStatusPubSubTypes.h>
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <optional>
 
 #include "visform/dds/dds.hpp"
 #include "vision_core.hpp"
@@ -27,7 +27,8 @@ struct VisionOptions {
 
 class VisionApp {
  public:
-  VisionApp(const scenario::Scenario& sc, VisionOptions options, const dds::ShutdownSignal& shutdown);
+  VisionApp(const scenario::Scenario& sc, VisionOptions options,
+            const dds::ShutdownSignal& shutdown);
   int run();
 
  private:

@@ -26,7 +26,8 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan)
     : robot_(robot), observer_(world::markerGeometry(sc)), pan_(pan) {
   const auto& r = sc.robot(robot);
   if (world::markerFamily(sc) != markers::Family::Visform)
-    throw core::InputError(sc.path + ": markers.family: the vision service reads only the visform family");
+    throw core::InputError(sc.path +
+                           ": markers.family: the vision service reads only the visform family");
   leaders_ = sc.graph.leadersOf(robot);
   camera_.K = intrinsicsOf(sc.camera);
   camera_.d = r.limits.d;
@@ -37,8 +38,9 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan)
 std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, double pan) {
   const vision::Detections& det = detector_.detect(image);
   std::vector<vision::RobotObservation> seen = observer_.observe(det, camera_, pan);
-  seen.erase(std::remove_if(seen.begin(), seen.end(), [&](const auto& o) { return o.robot == robot_; }),
-             seen.end());
+  seen.erase(
+      std::remove_if(seen.begin(), seen.end(), [&](const auto& o) { return o.robot == robot_; }),
+      seen.end());
   // Pan target: the leaders' bearings in the camera (eq 4.2), their middle for two.
   std::vector<double> bearings;
   for (int id : leaders_)

@@ -4,10 +4,9 @@
 // theta, eq 4.1–4.4), and the pan controller of §2.1 that keeps the robot's
 // leader(s) in view. No DDS here.
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "visform/scenario/scenario.hpp"
 #include "visform/vision/detector.hpp"
@@ -16,9 +15,9 @@
 namespace visform::vision_service {
 
 struct PanConfig {
-  double gain = 0.8;      // theta_p command = theta_p + gain · theta_t (bearing of the target)
-  double limit = 2.5;     // |theta_p command| ≤ limit [rad]
-  int hold_frames = 30;   // target unseen this many frames: pan returns toward 0
+  double gain = 0.8;          // theta_p command = theta_p + gain · theta_t (bearing of the target)
+  double limit = 2.5;         // |theta_p command| ≤ limit [rad]
+  int hold_frames = 30;       // target unseen this many frames: pan returns toward 0
   double return_step = 0.05;  // [rad per frame] while returning
 };
 

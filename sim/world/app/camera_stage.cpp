@@ -27,7 +27,8 @@ struct CameraStage::Impl {
 
   explicit Impl(const scenario::Scenario& sc)
       : renderer(render::RendererConfig{sc.camera.width, sc.camera.height}),
-        intrinsics(render::Intrinsics::fromFov(sc.camera.width, sc.camera.height, core::deg2rad(sc.camera.hfov_deg))),
+        intrinsics(render::Intrinsics::fromFov(sc.camera.width, sc.camera.height,
+                                               core::deg2rad(sc.camera.hfov_deg))),
         rng(core::Rng(sc.seed).fork(0xCA3E7A)) {
     const markers::OctagonGeometry geometry = markerGeometry(sc);
     const markers::Family family = markerFamily(sc);
@@ -51,7 +52,8 @@ struct CameraStage::Impl {
   }
 };
 
-CameraStage::CameraStage(const scenario::Scenario& sc) : sc_(sc), impl_(std::make_unique<Impl>(sc)) {}
+CameraStage::CameraStage(const scenario::Scenario& sc)
+    : sc_(sc), impl_(std::make_unique<Impl>(sc)) {}
 
 sensor_msgs::msg::dds_::Image_ CameraStage::render(int id, const std::vector<RobotTruth>& truth,
                                                    std::int64_t stamp_ns) {
@@ -92,7 +94,8 @@ CameraStage::CameraStage(const scenario::Scenario& sc) : sc_(sc) {
   throw core::Error("world: this build has no renderer (libs/render); use --measure oracle");
 }
 
-sensor_msgs::msg::dds_::Image_ CameraStage::render(int, const std::vector<RobotTruth>&, std::int64_t) {
+sensor_msgs::msg::dds_::Image_ CameraStage::render(int, const std::vector<RobotTruth>&,
+                                                   std::int64_t) {
   throw core::Error("world: no renderer");
 }
 #endif

@@ -4,12 +4,12 @@
 // of the axle at camera.mount_height on the pan joint; frames drawn by
 // libs/render.
 
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
-#include <sensor_msgs/msg/ImagePubSubTypes.h>
 
 #include "visform/scenario/scenario.hpp"
 #include "visform/world/world.hpp"
@@ -23,7 +23,8 @@ class CameraStage {
   ~CameraStage();
 
   // Robot `id`'s frame of the scene `truth` (all robots, dead ones included).
-  sensor_msgs::msg::dds_::Image_ render(int id, const std::vector<RobotTruth>& truth, std::int64_t stamp_ns);
+  sensor_msgs::msg::dds_::Image_ render(int id, const std::vector<RobotTruth>& truth,
+                                        std::int64_t stamp_ns);
   // K = [fx 0 cx; 0 fy cy; 0 0 1] of §4.3.1 with fx = fy = (width / 2) / tan(hfov / 2).
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const;
 

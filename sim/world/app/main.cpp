@@ -6,9 +6,8 @@
 // and pan state, and a run folder: ground_truth.csv, events.json, world.log,
 // errors.csv, summary.json, run.json, status.json.
 
-#include <iostream>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 
 #include "visform/core/error.hpp"
 #include "visform/dds/dds.hpp"
@@ -26,9 +25,11 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out_dir, "run folder (default runs/<scenario name>)");
   cli.add_option("--mode", mode, "lockstep (default: the scenario's world.mode) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  cli.add_option("--measure", measure, "vision (render frames for the vision services) or oracle (exact observations)")
+  cli.add_option("--measure", measure,
+                 "vision (render frames for the vision services) or oracle (exact observations)")
       ->check(CLI::IsMember({"vision", "oracle"}));
-  cli.add_option("--command-timeout", timeout, "wall seconds before a silent robot is declared dead (default: scenario)");
+  cli.add_option("--command-timeout", timeout,
+                 "wall seconds before a silent robot is declared dead (default: scenario)");
   cli.add_option("--startup-timeout", startup, "wall seconds to wait for the robots' services")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(cli, argc, argv);

@@ -5,10 +5,9 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "scenario_setup.hpp"
 #include "visform/core/error.hpp"
@@ -27,31 +26,32 @@ struct WorldApp::RobotIo {
   dds::Writer<visform::msg::PanPubSubType> pan;
   dds::Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd;
   dds::Reader<visform::msg::PanPubSubType> pan_cmd;
-  std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;  // oracle
-  std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;     // vision
+  std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;   // oracle
+  std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;      // vision
   std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
   Clock::time_point last_command = Clock::now();
   std::int64_t commands = 0;
 
   RobotIo(dds::Participant& p, int robot, bool lockstep, bool oracle)
       : id(robot),
-        odom(p.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(robot), dds::qos::odom(),
-                                                            {dds::topics::robotPartition(robot)})),
+        odom(p.makeWriter<visform::msg::OdometryPubSubType>(
+            dds::topics::odom(robot), dds::qos::odom(), {dds::topics::robotPartition(robot)})),
         pan(p.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(robot), dds::qos::pan(),
                                                       {dds::topics::robotPartition(robot)})),
         cmd(p.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
             dds::topics::cmdVel(robot), dds::qos::cmdVel(), {dds::topics::robotPartition(robot)})),
-        pan_cmd(p.makeReader<visform::msg::PanPubSubType>(dds::topics::panCommand(robot), dds::qos::pan(),
+        pan_cmd(p.makeReader<visform::msg::PanPubSubType>(dds::topics::panCommand(robot),
+                                                          dds::qos::pan(),
                                                           {dds::topics::robotPartition(robot)})) {
     const std::vector<std::string> part{dds::topics::robotPartition(robot)};
     if (oracle) {
-      observations.emplace(p.makeWriter<visform::msg::ObservationsPubSubType>(dds::topics::observations(robot),
-                                                                              dds::qos::observations(), part));
+      observations.emplace(p.makeWriter<visform::msg::ObservationsPubSubType>(
+          dds::topics::observations(robot), dds::qos::observations(), part));
     } else {
-      image.emplace(p.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(robot),
-                                                                           dds::qos::image(lockstep), part));
-      info.emplace(p.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(dds::topics::cameraInfo(robot),
-                                                                               dds::qos::cameraInfo(), part));
+      image.emplace(p.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(
+          dds::topics::image(robot), dds::qos::image(lockstep), part));
+      info.emplace(p.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
+          dds::topics::cameraInfo(robot), dds::qos::cameraInfo(), part));
     }
   }
 };
@@ -72,7 +72,8 @@ std::string fmt(double x, int digits) {
 
 }  // namespace
 
-WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options, const dds::ShutdownSignal& shutdown)
+WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
+                   const dds::ShutdownSignal& shutdown)
     : sc_(sc),
       opt_(std::move(options)),
       shutdown_(shutdown),
@@ -80,21 +81,23 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options, const dds
       ticks_per_frame_(ticksPerFrame(sc)),
       dt_ns_(std::llround(sc.time.dt * 1e9)),
       participant_(dds::Participant::named("world", allPartitions(sc))),
-      clock_(participant_.makeWriter<rosgraph_msgs::msg::dds_::Clock_PubSubType>(std::string(dds::topics::kClock),
-                                                                                 dds::qos::clock())),
+      clock_(participant_.makeWriter<rosgraph_msgs::msg::dds_::Clock_PubSubType>(
+          std::string(dds::topics::kClock), dds::qos::clock())),
       ground_truth_(participant_.makeWriter<visform::msg::GroundTruthPubSubType>(
           std::string(dds::topics::kGroundTruth), dds::qos::groundTruth(),
           {std::string(dds::topics::kWorldPartition)})) {
   fs::create_directories(opt_.out_dir);
   log_file_.open(fs::path(opt_.out_dir) / "world.log");
-  if (!log_file_) throw core::Error("cannot write " + (fs::path(opt_.out_dir) / "world.log").string());
+  if (!log_file_)
+    throw core::Error("cannot write " + (fs::path(opt_.out_dir) / "world.log").string());
   for (const auto& r : sc.robots) {
     auto io = std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle);
     io->leaders = sc.graph.leadersOf(r.id);
     robots_.push_back(std::move(io));
   }
   if (!opt_.oracle) cameras_ = std::make_unique<CameraStage>(sc);
-  csv_ = std::make_unique<GroundTruthCsv>((fs::path(opt_.out_dir) / "ground_truth.csv").string(), world_.ids());
+  csv_ = std::make_unique<GroundTruthCsv>((fs::path(opt_.out_dir) / "ground_truth.csv").string(),
+                                          world_.ids());
   trajectory_.ids = world_.ids();
 
   nlohmann::json run{{"scenario", sc.name},
@@ -107,11 +110,13 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options, const dds
                      {"physics_rate", sc.world.physics_rate},
                      {"duration", sc.time.duration}};
   if (opt_.oracle)
-    run["note"] = "ORACLE MEASUREMENTS: observations computed by the world from true poses, no vision in the loop";
+    run["note"] =
+        "ORACLE MEASUREMENTS: observations computed by the world from true poses, no vision in the "
+        "loop";
   std::ofstream(fs::path(opt_.out_dir) / "run.json") << run.dump(2) << '\n';
   log("world: scenario " + sc.name + ", " + std::to_string(sc.robots.size()) + " robots, " +
-      (opt_.lockstep ? "lockstep" : "realtime") + ", measure " + (opt_.oracle ? "ORACLE" : "vision") +
-      ", domain " + std::to_string(participant_.domain()));
+      (opt_.lockstep ? "lockstep" : "realtime") + ", measure " +
+      (opt_.oracle ? "ORACLE" : "vision") + ", domain " + std::to_string(participant_.domain()));
 }
 
 WorldApp::~WorldApp() = default;
@@ -125,7 +130,8 @@ void WorldApp::log(const std::string& line) {
 void WorldApp::waitForServices() {
   // A robot is ready when its controller reads odometry and writes cmd_vel
   // (and, with vision, its vision service reads the camera).
-  const auto deadline = Clock::now() + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
   for (auto& io : robots_) {
     auto left = [&] {
       return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -133,10 +139,12 @@ void WorldApp::waitForServices() {
     };
     bool ok = io->odom.waitForReaders(1, left()) && io->cmd.waitForWriters(1, left());
     if (ok && io->observations) ok = io->observations->waitForReaders(1, left());
-    if (ok && io->image) ok = io->image->waitForReaders(1, left()) && io->pan.waitForReaders(1, left());
+    if (ok && io->image)
+      ok = io->image->waitForReaders(1, left()) && io->pan.waitForReaders(1, left());
     if (ok && io->image) ok = io->pan_cmd.waitForWriters(1, left());
     if (!ok) {
-      log("world: robot" + std::to_string(io->id) + " services not up after " + fmt(opt_.startup_timeout, 1) + " s");
+      log("world: robot" + std::to_string(io->id) + " services not up after " +
+          fmt(opt_.startup_timeout, 1) + " s");
       continue;
     }
     io->last_command = Clock::now();
@@ -147,9 +155,11 @@ void WorldApp::waitForServices() {
   for (auto& io : robots_) io->last_command = Clock::now();
 }
 
-void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns, const std::vector<RobotTruth>& truth) {
+void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns,
+                                   const std::vector<RobotTruth>& truth) {
   auto find = [&](int id) -> const RobotTruth& {
-    return *std::find_if(truth.begin(), truth.end(), [&](const RobotTruth& t) { return t.id == id; });
+    return *std::find_if(truth.begin(), truth.end(),
+                         [&](const RobotTruth& t) { return t.id == id; });
   };
   const RobotTruth& self = find(io.id);
   visform::msg::Observations msg;
@@ -159,7 +169,8 @@ void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns, const std
   for (int leader : io.leaders) {
     const RobotTruth& l = find(leader);
     if (!l.alive) continue;  // a dead leader's process is gone: treat as not seen
-    const OracleObservation o = oracleObservation(leader, l.pose, self.pose, world_.cameraOffset(io.id), self.pan);
+    const OracleObservation o =
+        oracleObservation(leader, l.pose, self.pose, world_.cameraOffset(io.id), self.pan);
     visform::msg::RobotObservation r;
     r.robot_id(static_cast<std::uint32_t>(leader));
     r.ell(o.ell);
@@ -264,16 +275,17 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
       if (got_cmd && got_pan) break;
       const auto now = Clock::now();
       if (now >= deadline) {
-        const std::string why = std::string("no ") + (got_cmd ? "pan command" : "cmd_vel") + " for t=" +
-                                fmt(static_cast<double>(stamp_ns) * 1e-9, 3) + " s within " +
-                                fmt(opt_.command_timeout, 1) + " s";
+        const std::string why = std::string("no ") + (got_cmd ? "pan command" : "cmd_vel") +
+                                " for t=" + fmt(static_cast<double>(stamp_ns) * 1e-9, 3) +
+                                " s within " + fmt(opt_.command_timeout, 1) + " s";
         world_.kill(io->id, why);
         break;
       }
       // Whichever arrives first wakes us; the other reader is polled right after.
       if (!got_cmd) {
         const auto wait = std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(5));
-        if (auto m = io->cmd.waitForSample(wait); m && dds::toNanoseconds(m->header().stamp()) == stamp_ns) {
+        if (auto m = io->cmd.waitForSample(wait);
+            m && dds::toNanoseconds(m->header().stamp()) == stamp_ns) {
           applyCommand(*io, *m);
           got_cmd = true;
         }
@@ -305,9 +317,14 @@ void WorldApp::drainEvents() {
 void WorldApp::writeStatus(const std::string& state, double rtf) {
   nlohmann::json alive = nlohmann::json::array(), dead = nlohmann::json::array();
   for (int id : world_.ids()) (world_.alive(id) ? alive : dead).push_back(id);
-  nlohmann::json s{{"state", state},   {"t", world_.time()}, {"duration", sc_.time.duration},
-                   {"tick", world_.tick()}, {"rtf", rtf},   {"alive", alive},
-                   {"dead", dead},      {"events", events_.size()}};
+  nlohmann::json s{{"state", state},
+                   {"t", world_.time()},
+                   {"duration", sc_.time.duration},
+                   {"tick", world_.tick()},
+                   {"rtf", rtf},
+                   {"alive", alive},
+                   {"dead", dead},
+                   {"events", events_.size()}};
   const fs::path dir(opt_.out_dir);
   {
     std::ofstream f(dir / "status.json.tmp");
@@ -362,16 +379,16 @@ int WorldApp::run() {
     if (now >= next_progress) {
       const double wall = std::chrono::duration<double>(now - wall_start_).count();
       const double rtf = wall > 0 ? world_.time() / wall : 0.0;
-      log("world: t=" + fmt(world_.time(), 2) + " s / " + fmt(sc_.time.duration, 1) + " s, real-time factor " +
-          fmt(rtf, 2));
+      log("world: t=" + fmt(world_.time(), 2) + " s / " + fmt(sc_.time.duration, 1) +
+          " s, real-time factor " + fmt(rtf, 2));
       writeStatus("running", rtf);
       next_progress = now + std::chrono::milliseconds(std::llround(opt_.progress_period * 1e3));
     }
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start_).count();
   const double rtf = wall > 0 ? world_.time() / wall : 0.0;
-  log("world: " + std::string(interrupted ? "interrupted" : "done") + " at t=" + fmt(world_.time(), 2) +
-      " s, wall " + fmt(wall, 2) + " s, real-time factor " + fmt(rtf, 2));
+  log("world: " + std::string(interrupted ? "interrupted" : "done") + " at t=" +
+      fmt(world_.time(), 2) + " s, wall " + fmt(wall, 2) + " s, real-time factor " + fmt(rtf, 2));
   finish(interrupted);
   writeStatus(interrupted ? "interrupted" : "done", rtf);
   return 0;

@@ -3,14 +3,6 @@
 // DDS endpoints of every robot and the run folder, and runs the experiment in
 // lockstep or in realtime.
 
-#include <chrono>
-#include <cstdint>
-#include <fstream>
-#include <memory>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <rosgraph_msgs/msg/ClockPubSubTypes.h>
 #include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
@@ -19,6 +11,14 @@
 #include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/OdometryPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
+
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "camera_stage.hpp"
 #include "visform/dds/dds.hpp"
@@ -30,7 +30,7 @@
 namespace visform::world {
 
 struct WorldOptions {
-  std::string out_dir;            // run folder
+  std::string out_dir;  // run folder
   bool lockstep = true;
   bool oracle = false;            // --measure oracle: exact observations, no vision service
   double command_timeout = 2.0;   // lockstep: wall seconds before a silent robot is dead
@@ -51,7 +51,8 @@ class WorldApp {
   void log(const std::string& line);
   void waitForServices();
   void publishTick(std::int64_t stamp_ns, bool camera_tick);
-  void publishObservations(RobotIo& io, std::int64_t stamp_ns, const std::vector<RobotTruth>& truth);
+  void publishObservations(RobotIo& io, std::int64_t stamp_ns,
+                           const std::vector<RobotTruth>& truth);
   void recordTruth(std::int64_t stamp_ns);
   void gatherLockstep(std::int64_t stamp_ns, bool camera_tick);
   void gatherRealtime();

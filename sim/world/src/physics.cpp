@@ -1,10 +1,10 @@
 #include "visform/world/physics.hpp"
 
+#include <btBulletDynamicsCommon.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <btBulletDynamicsCommon.h>
 
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
@@ -17,7 +17,9 @@ constexpr double kTouchTolerance = 1e-3;
 
 double clampAbs(double x, double limit) { return std::clamp(x, -limit, limit); }
 
-btVector3 headingOf(const btRigidBody& body) { return body.getWorldTransform().getBasis().getColumn(0); }
+btVector3 headingOf(const btRigidBody& body) {
+  return body.getWorldTransform().getBasis().getColumn(0);
+}
 
 double yawOf(const btRigidBody& body) {
   const btVector3 h = headingOf(body);
@@ -127,8 +129,9 @@ struct Physics::Impl {
       }
       if (touching) contacts.push_back(c);
     }
-    std::sort(contacts.begin(), contacts.end(),
-              [](const Contact& p, const Contact& q) { return p.a != q.a ? p.a < q.a : p.b < q.b; });
+    std::sort(contacts.begin(), contacts.end(), [](const Contact& p, const Contact& q) {
+      return p.a != q.a ? p.a < q.a : p.b < q.b;
+    });
   }
 };
 

@@ -1,9 +1,8 @@
 #include "visform/world/run_record.hpp"
 
 #include <cstdio>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "visform/core/error.hpp"
 

@@ -14,7 +14,8 @@ World::World(const WorldSetup& setup) : setup_(setup), physics_(setup.physics) {
     throw core::InputError("world: control period must be a whole number of physics steps");
   core::Rng root(setup.seed);
   for (const auto& r : setup.robots) {
-    if (index_.count(r.id)) throw core::InputError("world: robot " + std::to_string(r.id) + " twice");
+    if (index_.count(r.id))
+      throw core::InputError("world: robot " + std::to_string(r.id) + " twice");
     const int k = physics_.addRobot(r.body, r.pose, r.v0);
     index_[r.id] = k;
     ids_.push_back(r.id);
@@ -65,7 +66,8 @@ void World::advance() {
     }
   }
   for (const auto& pair : touching_)
-    if (!now.count(pair)) events_.push_back({time(), "collision_end", {pair.first, pair.second}, ""});
+    if (!now.count(pair))
+      events_.push_back({time(), "collision_end", {pair.first, pair.second}, ""});
   touching_ = std::move(now);
 }
 

@@ -1,9 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
@@ -73,7 +72,8 @@ TEST(Physics, NoLateralDriftInFreeMotion) {
     // Robot 1 slaloms: sideways slip would show up when it turns hard.
     p.setCommand(1, 0.8, 2.5 * std::sin(i * 1e-3 * 3.0));
     p.step();
-    worst_lat = std::max({worst_lat, std::abs(p.state(0).v_lateral), std::abs(p.state(1).v_lateral)});
+    worst_lat =
+        std::max({worst_lat, std::abs(p.state(0).v_lateral), std::abs(p.state(1).v_lateral)});
     worst_y = std::max(worst_y, std::abs(p.state(0).pose.y));
   }
   EXPECT_LT(worst_lat, 1e-9);

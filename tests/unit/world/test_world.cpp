@@ -17,7 +17,9 @@ namespace {
 
 WorldSetup threeRobots() {
   WorldSetup s;
-  s.robots = {{1, {0, 0, 0}, 0.5, {}, 0.0}, {2, {-1, 0.5, 0}, 0.0, {}, 0.1}, {3, {-1, -0.5, 0}, 0.0, {}, 0.1}};
+  s.robots = {{1, {0, 0, 0}, 0.5, {}, 0.0},
+              {2, {-1, 0.5, 0}, 0.0, {}, 0.1},
+              {3, {-1, -0.5, 0}, 0.0, {}, 0.1}};
   s.odom_noise = {0.01, 0.02};
   s.seed = 7;
   return s;
@@ -35,9 +37,9 @@ TEST(Oracle, MatchesThePolarDefinitions) {
   // Follower at (0,0,0) with d = 0.2, leader at (1, 1) heading π/2.
   o = oracleObservation(1, {1, 1, core::kPi / 2}, {0, 0, 0}, 0.2, 0.3);
   const double zeta = std::atan2(1.0, 0.8);
-  EXPECT_NEAR(o.ell, std::hypot(0.8, 1.0), 1e-12);             // eq 5.1
+  EXPECT_NEAR(o.ell, std::hypot(0.8, 1.0), 1e-12);                     // eq 5.1
   EXPECT_NEAR(o.alpha, core::wrapAngle(zeta - core::kPi / 2), 1e-12);  // eq 5.2
-  EXPECT_NEAR(o.theta, core::kPi / 2, 1e-12);                  // eq 5.3
+  EXPECT_NEAR(o.theta, core::kPi / 2, 1e-12);                          // eq 5.3
   // eq 4.2–4.4 are consistent with the pan angle: theta_t − theta_m = alpha,
   // theta_p + theta_m = theta, theta_t = zeta − (theta_k + theta_p).
   EXPECT_NEAR(o.theta_t - o.theta_m, o.alpha, 1e-12);
@@ -127,7 +129,8 @@ TEST(World, SameSetupGivesIdenticalGroundTruthFiles) {
   EXPECT_GT(a.size(), 10000u);
   EXPECT_EQ(a, b);
   EXPECT_EQ(a.substr(0, a.find('\n')),
-            "t,x_1,y_1,theta_1,v_1,w_1,alive_1,x_2,y_2,theta_2,v_2,w_2,alive_2,x_3,y_3,theta_3,v_3,w_3,alive_3");
+            "t,x_1,y_1,theta_1,v_1,w_1,alive_1,x_2,y_2,theta_2,v_2,w_2,alive_2,x_3,y_3,theta_3,v_3,"
+            "w_3,alive_3");
 }
 
 TEST(World, OdometryNoiseHasTheConfiguredSpread) {

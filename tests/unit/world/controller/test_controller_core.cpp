@@ -110,7 +110,8 @@ TEST(ControllerCore, LeaderTracksItsTrajectory) {
 TEST(ControllerCore, FollowersConvergeThroughThePhysicsWithOracleFrames) {
   const auto sc = scenario::parseScenario(kThree);
   std::map<int, std::string> modes;
-  const auto err = closeLoop(sc, 8.0, [](double, int, int) { return false; }, &modes);
+  const auto err = closeLoop(
+      sc, 8.0, [](double, int, int) { return false; }, &modes);
   EXPECT_LT(err.at(2), 0.05) << "lf follower";
   EXPECT_LT(err.at(3), 0.05) << "2lf follower";
   EXPECT_EQ(modes.at(2), "lf");
@@ -121,8 +122,10 @@ TEST(ControllerCore, TwoLeaderFollowerFallsBackWhenOneLeaderIsLost) {
   const auto sc = scenario::parseScenario(kThree);
   std::map<int, std::string> modes;
   // From t = 4 s robot 3 no longer sees robot 2.
-  closeLoop(sc, 6.0, [](double t, int observer, int seen) { return t > 4.0 && observer == 3 && seen == 2; },
-            &modes);
+  closeLoop(
+      sc, 6.0,
+      [](double t, int observer, int seen) { return t > 4.0 && observer == 3 && seen == 2; },
+      &modes);
   EXPECT_EQ(modes.at(3), "lf-fallback");
   EXPECT_EQ(modes.at(2), "lf");
 }

@@ -18,8 +18,8 @@ struct BodyConfig {
   // F = m k_v (v_cmd − v), T = J k_w (w_cmd − w), then |F| ≤ Fmax, |T| ≤ Tmax.
   // With k = 1 / (control period) a command v_cmd = v + F dt — what the laws
   // of libs/control send for a force F — makes the body accelerate with F.
-  double k_v = 100.0;  // [1/s]
-  double k_w = 100.0;  // [1/s]
+  double k_v = 100.0;           // [1/s]
+  double k_w = 100.0;           // [1/s]
   control::RobotLimits limits;  // vmax, wmax, Fmax, Tmax (d is the camera's, unused here)
 };
 

@@ -14,8 +14,8 @@
 namespace visform::world {
 
 struct PhysicsConfig {
-  double dt = 1e-3;        // physics step [s] (1 kHz)
-  double gravity = 9.81;   // [m/s^2]
+  double dt = 1e-3;       // physics step [s] (1 kHz)
+  double gravity = 9.81;  // [m/s^2]
   // Largest lateral acceleration the wheels can resist [m/s^2]; the ideal
   // wheel of §2.1 (default) resists any. Collisions push only past this.
   double lateral_grip = 1e9;
@@ -24,15 +24,15 @@ struct PhysicsConfig {
 };
 
 struct BodyState {
-  core::Pose2 pose;  // axle midpoint and heading
-  double v = 0.0;    // forward speed along the heading [m/s]
-  double w = 0.0;    // yaw rate [rad/s]
+  core::Pose2 pose;        // axle midpoint and heading
+  double v = 0.0;          // forward speed along the heading [m/s]
+  double w = 0.0;          // yaw rate [rad/s]
   double v_lateral = 0.0;  // sideways speed (0 for ideal wheels in free motion)
 };
 
 struct Contact {
-  int a = 0, b = 0;       // robot indices, a < b
-  double depth = 0.0;     // deepest penetration [m] (> 0)
+  int a = 0, b = 0;         // robot indices, a < b
+  double depth = 0.0;       // deepest penetration [m] (> 0)
   double x = 0.0, y = 0.0;  // contact point on the ground plane [m]
 };
 

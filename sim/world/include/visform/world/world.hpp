@@ -4,14 +4,13 @@
 // the run's events (collisions, robots declared dead). The world process
 // (main.cpp) drives it one control tick at a time; so do the unit tests.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <map>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "visform/core/rng.hpp"
 #include "visform/core/se2.hpp"
@@ -23,7 +22,7 @@ namespace visform::world {
 struct RobotSetup {
   int id = 0;
   core::Pose2 pose;
-  double v0 = 0.0;        // initial forward speed [m/s]
+  double v0 = 0.0;  // initial forward speed [m/s]
   BodyConfig body;
   double camera_d = 0.0;  // camera ahead of the axle [m] (§2.1)
 };
@@ -52,7 +51,7 @@ struct Odometry {
 
 struct Event {
   double t = 0.0;
-  std::string kind;  // "collision", "collision_end", "dead"
+  std::string kind;         // "collision", "collision_end", "dead"
   std::vector<int> robots;  // robot ids involved
   std::string detail;
 };
