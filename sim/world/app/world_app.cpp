@@ -216,8 +216,8 @@ void WorldApp::recordTruth(std::int64_t stamp_ns) {
 void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
   const auto stamp = dds::toTime(stamp_ns);
   const auto truth = world_.truth();
+  // Dead robots keep their sensors: a restarted service finds its topics live.
   for (auto& io : robots_) {
-    if (!world_.alive(io->id)) continue;
     const Odometry o = world_.odometry(io->id);
     visform::msg::Odometry odom;
     odom.stamp(stamp);
@@ -258,7 +258,10 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
   const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
   const bool need_pan = camera_tick && !opt_.oracle;
   for (auto& io : robots_) {
-    if (!world_.alive(io->id)) continue;
+    if (!world_.alive(io->id)) {
+      reviveIfBack(*io, stamp_ns);
+      continue;
+    }
     const auto deadline = Clock::now() + timeout;
     bool got_cmd = false, got_pan = !need_pan;
     while (!(got_cmd && got_pan) && !shutdown_.requested()) {
@@ -296,10 +299,31 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
   }
 }
 
+void WorldApp::reviveIfBack(RobotIo& io, std::int64_t stamp_ns) {
+  // Lockstep: a dead robot is not waited for; it is alive again once it
+  // answers a recent tick (within kReviveTicks), i.e. its controller came back.
+  constexpr std::int64_t kReviveTicks = 10;
+  while (auto m = io.cmd.take()) {
+    const std::int64_t s = dds::toNanoseconds(m->header().stamp());
+    if (s + kReviveTicks * dt_ns_ >= stamp_ns && s <= stamp_ns) {
+      world_.revive(io.id, "cmd_vel for t=" + fmt(static_cast<double>(s) * 1e-9, 3) + " s");
+      applyCommand(io, *m);
+    }
+  }
+  while (io.pan_cmd.take()) {
+  }
+}
+
 void WorldApp::gatherRealtime() {
   const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
   for (auto& io : robots_) {
-    if (!world_.alive(io->id)) continue;
+    if (!world_.alive(io->id)) {
+      if (auto m = io->cmd.takeLatest()) {
+        world_.revive(io->id, "cmd_vel again (realtime)");
+        applyCommand(*io, *m);
+      }
+      continue;
+    }
     if (auto m = io->pan_cmd.takeLatest()) world_.setPanCommand(io->id, m->command());
     if (auto m = io->cmd.takeLatest()) applyCommand(*io, *m);
     if (Clock::now() - io->last_command > timeout)

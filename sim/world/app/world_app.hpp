@@ -56,6 +56,7 @@ class WorldApp {
   void recordTruth(std::int64_t stamp_ns);
   void gatherLockstep(std::int64_t stamp_ns, bool camera_tick);
   void gatherRealtime();
+  void reviveIfBack(RobotIo& io, std::int64_t stamp_ns);
   void applyCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistStamped_& cmd);
   void drainEvents();
   void writeStatus(const std::string& state, double rtf);

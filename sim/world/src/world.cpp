@@ -51,6 +51,13 @@ void World::kill(int id, const std::string& why) {
   events_.push_back({time(), "dead", {id}, why});
 }
 
+void World::revive(int id, const std::string& why) {
+  const int k = index(id);
+  if (alive_[k]) return;
+  alive_[k] = true;
+  events_.push_back({time(), "revived", {id}, why});
+}
+
 void World::advance() {
   for (int s = 0; s < steps_per_tick_; ++s) physics_.step();
   for (auto& p : pans_) p.step(setup_.control_dt);

@@ -85,6 +85,14 @@ TEST(World, DeadRobotBrakesAndIgnoresCommands) {
   EXPECT_EQ(ev[0].kind, "dead");
   EXPECT_EQ(ev[0].robots, std::vector<int>{2});
   EXPECT_NEAR(ev[0].t, 1.0, 1e-12);
+  w.revive(2, "cmd_vel again");
+  w.setCommand(2, 0.5, 0.0);
+  for (int i = 0; i < 100; ++i) w.advance();
+  EXPECT_TRUE(w.truth(2).alive);
+  EXPECT_NEAR(w.truth(2).v, 0.5, 1e-6);
+  ev = w.takeEvents();
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].kind, "revived");
 }
 
 TEST(World, CollisionEventsStartAndEnd) {

@@ -65,6 +65,8 @@ class World {
   void setPanCommand(int id, double angle);
   // Declares a robot dead: it brakes to a stop and its commands are ignored.
   void kill(int id, const std::string& why);
+  // A dead robot that speaks again (its controller was restarted) is alive again.
+  void revive(int id, const std::string& why);
   // One control tick: physics steps, pan joints, collision events.
   void advance();
 
