@@ -175,6 +175,9 @@ void applyEndpoint(EntityQos& q, const Qos& qos) {
                                                                         : fdds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = qos.durability == Qos::Durability::TransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
                                                                           : fdds::VOLATILE_DURABILITY_QOS;
+  // No data-sharing delivery: its /dev/shm segments outlive a kill -9'd
+  // process (fastdds shm clean does not remove them); SHM transport remains.
+  q.data_sharing().off();
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = qos.depth;
   if (qos.livelinessLease.count() > 0) {
