@@ -6,6 +6,7 @@
 // thread each. Prints tables; --out writes CSV and PNG plots; --json a summary.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <ctime>
 #include <cmath>
 #include <filesystem>
@@ -43,6 +44,9 @@ constexpr double kSpecMaxRange = 3.0;                   // m
 constexpr double kSpecMaxHeading = 80.0 * core::kPi / 180.0;
 
 // Scores one method's observations of one frame.
+bool verbose = false;
+int frameIndex = 0;
+
 void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::BenchCamera& cam,
            const vision::Detections& det, const std::vector<vision::RobotObservation>& obs,
            double frameMs) {
@@ -54,7 +58,15 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
     for (const auto& p : s.robots) {
       if (p.id == d.robot) r = &p;
     }
-    if (!r || !bench::faceTowardsCamera(*r, d.face, cam)) ++m.wrongIds;
+    if (!r || !bench::faceTowardsCamera(*r, d.face, cam)) {
+      ++m.wrongIds;
+      if (verbose) {
+        std::cerr << "wrong id: frame " << frameIndex << " " << m.name << " robot " << d.robot << " face "
+                  << d.face << (r ? " (face turned away)" : " (robot not in scene)") << " hamming "
+                  << d.hamming << " quality " << d.quality << " corners " << d.corners[0] << d.corners[2]
+                  << "\n";
+      }
+    }
   }
   if (s.layout != bench::Layout::Single) return;
   const bench::PlacedRobot& r = s.robots.front();
@@ -63,8 +75,10 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
   const bool spec = r.range <= kSpecMaxRange && std::abs(r.relativeHeading) <= kSpecMaxHeading;
   ++m.present[c][b];
   if (spec) ++m.specPresent[c];
+  bool found = false;
   for (const auto& o : obs) {
     if (o.robot != r.id) continue;
+    found = true;
     ++m.detected[c][b];
     const double ell = 100.0 * std::abs(o.vars.ell - r.ell) / r.ell;
     const double alpha = core::rad2deg(std::abs(core::angleDiff(o.vars.alpha, r.alpha)));
@@ -75,6 +89,13 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
       m.specErrors[c].add(ell, alpha, theta);
     }
     break;
+  }
+  if (verbose && !found && spec) {
+    std::cerr << "missed: frame " << frameIndex << " " << m.name << " robot " << r.id << " range "
+              << r.range << " heading " << core::rad2deg(r.relativeHeading) << " markers "
+              << det.markers.size();
+    for (const auto& d : det.markers) std::cerr << " " << d.robot << "/" << d.face << " " << d.corners[0] << d.corners[2];
+    std::cerr << "\n";
   }
 }
 
@@ -92,6 +113,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", outDir, "write detection.csv, pose.csv, timing.csv and PNG plots here");
   app.add_option("--json", jsonFile, "write the summary JSON here");
   app.add_option("--save-frames", framesDir, "also write the first 16 visform-dressed frames as PNG");
+  bool visformOnly = false;
+  std::vector<int> saveList;
+  app.add_flag("--visform-only", visformOnly, "skip the peers (quick runs)");
+  app.add_flag("--verbose", verbose, "print every wrong id and every in-spec miss to stderr");
+  app.add_option("--save", saveList, "frame numbers to save (visform-dressed) into --save-frames");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -122,6 +148,7 @@ int main(int argc, char** argv) {
     core::Rng rng(seed);
     for (int k = 0; k < frames; ++k) {
       const bench::BenchScene s = bench::makeScene(k, rng, cam, idRange);
+      frameIndex = k;
       render::CameraSpec spec;
       spec.intrinsics = cam.intrinsics;
       spec.worldFromCamera = render::cameraWorldPose(cam.follower, cam.mount, cam.pan);
@@ -130,9 +157,8 @@ int main(int argc, char** argv) {
         return renderer.render(bench::toRenderScene(s, f), spec, s.effects, noise);
       };
       const cv::Mat imgV = draw(markers::Family::Visform);
-      const cv::Mat imgA = draw(markers::Family::AprilTag36h11);
-      const cv::Mat imgR = draw(markers::Family::Aruco4x4_50);
-      if (!framesDir.empty() && k < 16) {
+      const bool wanted = std::find(saveList.begin(), saveList.end(), k) != saveList.end();
+      if (!framesDir.empty() && (wanted || (saveList.empty() && k < 16))) {
         cv::imwrite((std::filesystem::path(framesDir) / ("frame_" + std::to_string(k) + ".png")).string(), imgV);
       }
 
@@ -149,6 +175,9 @@ int main(int argc, char** argv) {
       score(stats[0], s, cam, dv, oL, detectMs + ms(t1, t2));
       score(stats[1], s, cam, dv, oP, detectMs + ms(t2, t3));
       score(stats[2], s, cam, dv, oR, detectMs + ms(t3, t4));
+      if (visformOnly) continue;
+      const cv::Mat imgA = draw(markers::Family::AprilTag36h11);
+      const cv::Mat imgR = draw(markers::Family::Aruco4x4_50);
 
       for (int a = 0; a < 2; ++a) {
         auto& det = a == 0 ? april1 : april2;
@@ -166,6 +195,7 @@ int main(int argc, char** argv) {
       if ((k + 1) % 500 == 0) std::cerr << "  " << k + 1 << "/" << frames << " frames\n";
     }
 
+    if (visformOnly) stats.resize(3);
     bench::printTables(stats, frames);
     if (!outDir.empty()) {
       std::filesystem::create_directories(outDir);

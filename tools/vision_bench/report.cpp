@@ -43,10 +43,7 @@ nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 double maxRange(const MethodStats& m) {
   double reach = 0.0;
   for (int b = 0; b < kBins; ++b) {
-    const double r = rate(m.detected[0][b], m.present[0][b]);
-    if (m.present[0][b] == 0) continue;
-    if (!(r >= 0.95)) break;
-    reach = (b + 1) * kBinWidth;
+    if (m.present[0][b] > 0 && rate(m.detected[0][b], m.present[0][b]) >= 0.95) reach = (b + 1) * kBinWidth;
   }
   return reach;
 }

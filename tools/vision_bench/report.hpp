@@ -39,8 +39,8 @@ struct MethodStats {
 
 double percentile(std::vector<double> v, double p);
 
-// Largest distance reached: upper edge of the last bin of the run of bins
-// from the nearest one with clean detection >= 95 %.
+// Largest distance reached: upper edge of the farthest bin whose clean
+// detection rate is >= 95 %.
 double maxRange(const MethodStats& m);
 
 nlohmann::json toJson(const std::vector<MethodStats>& methods, int frames);

@@ -111,6 +111,9 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
   out.match = codebook_.match(out.bits);
   if (!out.match) return fail(ReadFailure::NoMatch);
   if (2 * out.match->distance + out.erasures >= codebook_.dmin()) return fail(ReadFailure::Uncertain);
+  if (config_.maxHamming >= 0 && out.match->distance > config_.maxHamming) {
+    return fail(ReadFailure::Uncertain);
+  }
   return out;
 }
 

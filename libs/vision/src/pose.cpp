@@ -463,6 +463,16 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
         // A seed that already explains the image well is kept (previous-frame tracking).
         if (seed && reprojectionRms(points3d, points2d, K, p) < 2.0 * options.pixelSigma) break;
       }
+      // POSIT can stall on strong perspective (a robot 0.3 m away): when no
+      // start fits, refine PRA's solution from the weak-perspective guess.
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& r : refined) best = std::min(best, reprojectionRms(points3d, points2d, K, r.first));
+      if (!(best < 2.0 * options.pixelSigma)) {
+        const RigidPose p0 = pra(points3d, normalized, praStart(points3d, normalized),
+                                 options.maxPraIterations, 1e-9, nullptr);
+        int its = 0;
+        refined.emplace_back(lowe(points3d, points2d, K, p0, options.maxIterations, options.tolerance, &its), its);
+      }
       break;
     }
   }

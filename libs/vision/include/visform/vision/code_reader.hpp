@@ -19,8 +19,12 @@ struct CodeReaderConfig {
   int samplesPerAxis = 3;          // per cell: samplesPerAxis^2 samples (averaging filter)
   double sampleSpread = 0.5;       // sample grid span as a fraction of the cell
   double minContrast = 25.0;       // white panel - black border, grey levels
-  double minBorderDark = 0.85;     // fraction of border cells darker than the mid level
-  double minWhiteBright = 0.75;    // fraction of outside samples brighter than the mid level
+  // Occlusion guards: a quad closed by another robot's edge has light code
+  // cells where its border should be, or a dark body where its white panel
+  // should be. Every border cell must be darker than the mid level, and this
+  // fraction of the samples just outside the edge brighter.
+  double minBorderDark = 1.0;
+  double minWhiteBright = 0.9;
   double quietZoneOffset = 0.35;   // outside samples this many cells beyond the edge
   double minCellPx = 1.4;          // projected cell width/height in px; smaller: unreadable
   // Grazing views: the marker's apparent width/height over its true
@@ -31,6 +35,11 @@ struct CodeReaderConfig {
   // count as erasures; a read is accepted only when
   // 2 * distance + erasures < dmin (errors and erasures both correctable).
   double erasureMargin = 0.2;
+  // Largest accepted Hamming distance. The §4.2.5 rule (< dmin/2) allows 2
+  // for dmin = 6; partial occlusions by other robots produce distance-2
+  // reads now and then (visform-vision-bench, 7-robot scenes), so the
+  // default accepts at most 1. -1 = the plain dmin/2 rule.
+  int maxHamming = 1;
 };
 
 struct CodeRead {
