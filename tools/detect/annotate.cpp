@@ -1,8 +1,7 @@
 #include "annotate.hpp"
 
-#include <string>
-
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 namespace visform::tools {
 

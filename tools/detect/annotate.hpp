@@ -1,9 +1,8 @@
 #pragma once
 // Drawing of detections for visform-detect: quads, IDs and each robot's axes.
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "visform/vision/detector.hpp"
 #include "visform/vision/observation.hpp"

@@ -66,9 +66,10 @@ json frameJson(long frame, const vision::Detections& d,
                    {"theta_t", v.thetaT},
                    {"alpha", v.alpha},
                    {"theta", v.theta},
-                   {"cov", {{r.covariance(0, 0), r.covariance(0, 1), r.covariance(0, 2)},
-                            {r.covariance(1, 0), r.covariance(1, 1), r.covariance(1, 2)},
-                            {r.covariance(2, 0), r.covariance(2, 1), r.covariance(2, 2)}}},
+                   {"cov",
+                    {{r.covariance(0, 0), r.covariance(0, 1), r.covariance(0, 2)},
+                     {r.covariance(1, 0), r.covariance(1, 1), r.covariance(1, 2)},
+                     {r.covariance(2, 0), r.covariance(2, 1), r.covariance(2, 2)}}},
                    {"faces", r.faces},
                    {"reproj_px", r.reprojRms}});
   }
@@ -122,7 +123,8 @@ int main(int argc, char** argv) {
     cv::VideoCapture capture;
     cv::Mat still;
     if (isCameraIndex(input)) {
-      if (!capture.open(std::stoi(input))) throw core::InputError("camera " + input + ": cannot open");
+      if (!capture.open(std::stoi(input)))
+        throw core::InputError("camera " + input + ": cannot open");
     } else {
       if (!std::filesystem::exists(input)) throw core::InputError(input + ": no such file");
       still = cv::imread(input, cv::IMREAD_UNCHANGED);
@@ -160,7 +162,8 @@ int main(int argc, char** argv) {
         char name[64];
         std::snprintf(name, sizeof name, "frame_%06ld.png", n);
         const auto path = std::filesystem::path(outDir) / name;
-        if (!cv::imwrite(path.string(), tools::annotate(frame, detector.lastQuads(), det, robots, camera.K))) {
+        if (!cv::imwrite(path.string(),
+                         tools::annotate(frame, detector.lastQuads(), det, robots, camera.K))) {
           throw core::Error(path.string() + ": cannot write");
         }
       }

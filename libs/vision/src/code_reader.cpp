@@ -60,7 +60,8 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
   border_.clear();
   for (int c = 0; c < tc; ++c) {
     for (int r = 0; r < tr; ++r) {
-      const bool isBorder = c < L.border || r < L.border || c >= tc - L.border || r >= tr - L.border;
+      const bool isBorder =
+          c < L.border || r < L.border || c >= tc - L.border || r >= tr - L.border;
       if (isBorder) border_.push_back(cellMean(c, r));
     }
   }
@@ -89,7 +90,8 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
   out.contrast = out.white - out.black;
   if (out.contrast < config_.minContrast) return fail(ReadFailure::LowContrast);
   const double mid = 0.5 * (out.black + out.white);
-  const auto dark = std::count_if(border_.begin(), border_.end(), [mid](double v) { return v < mid; });
+  const auto dark =
+      std::count_if(border_.begin(), border_.end(), [mid](double v) { return v < mid; });
   if (dark < config_.minBorderDark * static_cast<double>(border_.size())) {
     return fail(ReadFailure::NoBorder);
   }
@@ -110,7 +112,8 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
   }
   out.match = codebook_.match(out.bits);
   if (!out.match) return fail(ReadFailure::NoMatch);
-  if (2 * out.match->distance + out.erasures >= codebook_.dmin()) return fail(ReadFailure::Uncertain);
+  if (2 * out.match->distance + out.erasures >= codebook_.dmin())
+    return fail(ReadFailure::Uncertain);
   if (config_.maxHamming >= 0 && out.match->distance > config_.maxHamming) {
     return fail(ReadFailure::Uncertain);
   }

@@ -1,9 +1,8 @@
 #include "visform/vision/observation.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "visform/core/angles.hpp"
 #include "visform/vision/so3.hpp"
@@ -30,12 +29,13 @@ FormationVariables formationVariables(const RigidPose& leaderInCamera, const Cam
   const Eigen::Vector3d pi = cr.R * leaderInCamera.t + cr.t;
   const Eigen::Vector3d xi = cr.R * leaderInCamera.R.col(0);
   const double dx = pi.x() - camera.d, dy = pi.y();
-  v.ell = std::hypot(dx, dy);                        // eq 4.1 / 5.1 (planar)
+  v.ell = std::hypot(dx, dy);                             // eq 4.1 / 5.1 (planar)
   v.theta = core::wrapAngle(std::atan2(xi.y(), xi.x()));  // theta_i - theta_k
-  const double bearing = std::atan2(dy, dx);        // zeta - theta_k
-  v.alpha = core::wrapAngle(bearing - v.theta);     // zeta - theta_i
-  v.thetaT = core::wrapAngle(bearing - pan);        // eq 4.2 (= atan2(-x_c, z_c) for a level camera)
-  v.thetaM = core::wrapAngle(v.theta - pan);        // so alpha = theta_t - theta_m, theta = theta_p + theta_m
+  const double bearing = std::atan2(dy, dx);              // zeta - theta_k
+  v.alpha = core::wrapAngle(bearing - v.theta);           // zeta - theta_i
+  v.thetaT = core::wrapAngle(bearing - pan);  // eq 4.2 (= atan2(-x_c, z_c) for a level camera)
+  v.thetaM =
+      core::wrapAngle(v.theta - pan);  // so alpha = theta_t - theta_m, theta = theta_p + theta_m
   return v;
 }
 

@@ -1,11 +1,10 @@
 #include "visform/vision/pose.hpp"
 
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Dense>
-#include <Eigen/Geometry>
 
 #include "visform/vision/so3.hpp"
 
@@ -194,7 +193,8 @@ RigidPose pra(std::span<const Eigen::Vector3d> points3d,
   std::vector<Eigen::Matrix3d> F(n);  // projection onto ray i: v v^T
   Eigen::Matrix3d Fsum = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
-    v[i] = Eigen::Vector3d(normalized[i].x(), normalized[i].y(), 1.0).normalized();  // v_i = M_i/|M_i|
+    v[i] =
+        Eigen::Vector3d(normalized[i].x(), normalized[i].y(), 1.0).normalized();  // v_i = M_i/|M_i|
     F[i] = v[i] * v[i].transpose();
     Fsum += F[i];
   }
@@ -358,8 +358,8 @@ Eigen::Vector3d planeNormal(std::span<const Eigen::Vector3d> points3d) {
 std::vector<RigidPose> positCandidates(std::span<const Eigen::Vector3d> points3d,
                                        std::span<const Eigen::Vector2d> normalized,
                                        const PoseOptions& options, int* iterations) {
-  std::vector<RigidPose> c = posit(points3d, normalized, options.maxIterations,
-                                   options.tolerance, iterations);
+  std::vector<RigidPose> c =
+      posit(points3d, normalized, options.maxIterations, options.tolerance, iterations);
   const Eigen::Vector3d n = planeNormal(points3d);
   if (n.squaredNorm() > 0.0) {
     const std::size_t k = c.size();
@@ -466,12 +466,14 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
       // POSIT can stall on strong perspective (a robot 0.3 m away): when no
       // start fits, refine PRA's solution from the weak-perspective guess.
       double best = std::numeric_limits<double>::infinity();
-      for (const auto& r : refined) best = std::min(best, reprojectionRms(points3d, points2d, K, r.first));
+      for (const auto& r : refined)
+        best = std::min(best, reprojectionRms(points3d, points2d, K, r.first));
       if (!(best < 2.0 * options.pixelSigma)) {
         const RigidPose p0 = pra(points3d, normalized, praStart(points3d, normalized),
                                  options.maxPraIterations, 1e-9, nullptr);
         int its = 0;
-        refined.emplace_back(lowe(points3d, points2d, K, p0, options.maxIterations, options.tolerance, &its), its);
+        refined.emplace_back(
+            lowe(points3d, points2d, K, p0, options.maxIterations, options.tolerance, &its), its);
       }
       break;
     }
@@ -487,7 +489,8 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
     // Drop duplicates (several starts reaching the same optimum).
     bool dup = false;
     for (const auto& o : out) {
-      if ((o.pose.R - pose.R).norm() < 1e-6 && (o.pose.t - pose.t).norm() < 1e-6 * (1 + pose.t.norm())) {
+      if ((o.pose.R - pose.R).norm() < 1e-6 &&
+          (o.pose.t - pose.t).norm() < 1e-6 * (1 + pose.t.norm())) {
         dup = true;
       }
     }
@@ -495,8 +498,9 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
     r.covariance = fitCovariance(points3d, K, pose, r.reprojRms, options.pixelSigma);
     out.push_back(r);
   }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const PoseResult& a, const PoseResult& b) { return a.reprojRms < b.reprojRms; });
+  std::stable_sort(out.begin(), out.end(), [](const PoseResult& a, const PoseResult& b) {
+    return a.reprojRms < b.reprojRms;
+  });
   return out;
 }
 

@@ -1,11 +1,9 @@
 #include "visform/vision/quad_detector.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
-
-#include <Eigen/Dense>
 
 #include "visform/core/angles.hpp"
 

@@ -1,8 +1,7 @@
 #include "visform/vision/so3.hpp"
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace visform::vision {
 

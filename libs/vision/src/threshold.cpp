@@ -1,7 +1,6 @@
 #include "visform/vision/threshold.hpp"
 
 #include <algorithm>
-
 #include <opencv2/imgproc.hpp>
 
 #include "visform/core/error.hpp"
@@ -54,7 +53,8 @@ OtsuResult otsu(const Histogram& h) {
 }
 
 Thresholder::Thresholder(const ThresholdConfig& config) : config_(config) {
-  if (config_.histogramStep < 1) throw core::InputError("ThresholdConfig.histogramStep must be >= 1");
+  if (config_.histogramStep < 1)
+    throw core::InputError("ThresholdConfig.histogramStep must be >= 1");
   if (config_.adaptiveBlockSize < 3 || config_.adaptiveBlockSize % 2 == 0) {
     throw core::InputError("ThresholdConfig.adaptiveBlockSize must be odd and >= 3");
   }

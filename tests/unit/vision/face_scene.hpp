@@ -4,7 +4,6 @@
 // exact image corners for checking detections.
 
 #include <array>
-
 #include <opencv2/imgproc.hpp>
 
 #include "synthetic.hpp"
@@ -30,13 +29,16 @@ inline PlacedFace drawFace(cv::Mat& canvas, const Eigen::Matrix3d& K, const Rigi
   const int pxCell = 24;
   const int W = L.totalCols() * pxCell, H = L.totalRows() * pxCell;
   const cv::Mat code = markers::codeImage(book.bits(robot, face), L, cv::Size(W, H));
-  const int mx = static_cast<int>(std::round(margin / w * W)), my = static_cast<int>(std::round(margin / h * H));
+  const int mx = static_cast<int>(std::round(margin / w * W)),
+            my = static_cast<int>(std::round(margin / h * H));
   cv::Mat panel;
   cv::copyMakeBorder(code, panel, my, my, mx, mx, cv::BORDER_CONSTANT, cv::Scalar(255));
-  const std::array<Eigen::Vector3d, 4> obj = {Eigen::Vector3d(-w / 2, -h / 2, 0), Eigen::Vector3d(w / 2, -h / 2, 0),
-                                              Eigen::Vector3d(w / 2, h / 2, 0), Eigen::Vector3d(-w / 2, h / 2, 0)};
-  const std::array<cv::Point2f, 4> src = {cv::Point2f(mx - 0.5f, my - 0.5f), cv::Point2f(mx + W - 0.5f, my - 0.5f),
-                                          cv::Point2f(mx + W - 0.5f, my + H - 0.5f), cv::Point2f(mx - 0.5f, my + H - 0.5f)};
+  const std::array<Eigen::Vector3d, 4> obj = {
+      Eigen::Vector3d(-w / 2, -h / 2, 0), Eigen::Vector3d(w / 2, -h / 2, 0),
+      Eigen::Vector3d(w / 2, h / 2, 0), Eigen::Vector3d(-w / 2, h / 2, 0)};
+  const std::array<cv::Point2f, 4> src = {
+      cv::Point2f(mx - 0.5f, my - 0.5f), cv::Point2f(mx + W - 0.5f, my - 0.5f),
+      cv::Point2f(mx + W - 0.5f, my + H - 0.5f), cv::Point2f(mx - 0.5f, my + H - 0.5f)};
   PlacedFace out{robot, face, {}};
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector2d m = project(K, pose, obj[i]);
@@ -47,8 +49,10 @@ inline PlacedFace drawFace(cv::Mat& canvas, const Eigen::Matrix3d& K, const Rigi
   // coverage. Hi-res pixel X maps to X' = kSuper * x + (kSuper - 1) / 2.
   constexpr int kSuper = 4;
   const cv::Mat Hp = cv::getPerspectiveTransform(src.data(), out.corners.data());
-  std::vector<cv::Point2f> panelSrc = {{-0.5f, -0.5f}, {panel.cols - 0.5f, -0.5f},
-                                       {panel.cols - 0.5f, panel.rows - 0.5f}, {-0.5f, panel.rows - 0.5f}};
+  std::vector<cv::Point2f> panelSrc = {{-0.5f, -0.5f},
+                                       {panel.cols - 0.5f, -0.5f},
+                                       {panel.cols - 0.5f, panel.rows - 0.5f},
+                                       {-0.5f, panel.rows - 0.5f}};
   std::vector<cv::Point2f> panelDst;
   cv::perspectiveTransform(panelSrc, panelDst, Hp);
   cv::Rect box = cv::boundingRect(panelDst);
@@ -61,8 +65,8 @@ inline PlacedFace drawFace(cv::Mat& canvas, const Eigen::Matrix3d& K, const Rigi
   cv::Mat hi, mask;
   const cv::Size hs(box.width * kSuper, box.height * kSuper);
   cv::warpPerspective(panel, hi, Hs, hs, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::warpPerspective(cv::Mat(panel.size(), CV_8UC1, cv::Scalar(255)), mask, Hs, hs, cv::INTER_NEAREST,
-                      cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::warpPerspective(cv::Mat(panel.size(), CV_8UC1, cv::Scalar(255)), mask, Hs, hs,
+                      cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
   cv::Mat lo, cov;
   cv::resize(hi, lo, box.size(), 0, 0, cv::INTER_AREA);
   cv::resize(mask, cov, box.size(), 0, 0, cv::INTER_AREA);
@@ -71,8 +75,8 @@ inline PlacedFace drawFace(cv::Mat& canvas, const Eigen::Matrix3d& K, const Rigi
     for (int x = 0; x < box.width; ++x) {
       const double c = cov.at<std::uint8_t>(y, x) / 255.0;
       // lo holds the panel premultiplied by coverage (black outside).
-      roi.at<std::uint8_t>(y, x) =
-          cv::saturate_cast<std::uint8_t>(roi.at<std::uint8_t>(y, x) * (1.0 - c) + lo.at<std::uint8_t>(y, x));
+      roi.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(
+          roi.at<std::uint8_t>(y, x) * (1.0 - c) + lo.at<std::uint8_t>(y, x));
     }
   }
   return out;

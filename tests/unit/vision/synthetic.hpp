@@ -2,10 +2,9 @@
 // Synthetic scenes shared by the vision tests: a camera K, marker-like point
 // sets and random poses in front of the camera.
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "visform/core/rng.hpp"
 #include "visform/vision/pose.hpp"

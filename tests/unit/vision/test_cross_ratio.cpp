@@ -25,7 +25,8 @@ TEST(CrossRatio, MatchesHomographyUnderRandomPerspective) {
                            {dst[3].x, dst[3].y});
     for (int j = 0; j < 20; ++j) {
       const double a = rng.uniform(-0.2, 1.2), b = rng.uniform(-0.2, 1.2);
-      std::vector<cv::Point2f> in = {cv::Point2f(static_cast<float>(a), static_cast<float>(b))}, out;
+      std::vector<cv::Point2f> in = {cv::Point2f(static_cast<float>(a), static_cast<float>(b))},
+                               out;
       cv::perspectiveTransform(in, out, H);
       const Eigen::Vector2d q = g.map(a, b);
       EXPECT_NEAR(q.x(), out[0].x, 1e-3 * s);

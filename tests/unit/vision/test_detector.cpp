@@ -29,7 +29,8 @@ bool inView(const PlacedFace& f, double margin = 8.0) {
 
 double cornerError(const Detection& d, const PlacedFace& f) {
   double e = 0.0;
-  for (int i = 0; i < 4; ++i) e = std::max(e, static_cast<double>(cv::norm(d.corners[i] - f.corners[i])));
+  for (int i = 0; i < 4; ++i)
+    e = std::max(e, static_cast<double>(cv::norm(d.corners[i] - f.corners[i])));
   return e;
 }
 
@@ -108,7 +109,8 @@ TEST(Detector, SeveralMarkersAndPartialOcclusion) {
     // Occlude the left half of the middle face.
     const PlacedFace& mid = faces[1];
     const float xm = 0.5f * (mid.corners[0].x + mid.corners[1].x);
-    cv::rectangle(img, cv::Point(0, 0), cv::Point(static_cast<int>(xm), 479), cv::Scalar(70), cv::FILLED);
+    cv::rectangle(img, cv::Point(0, 0), cv::Point(static_cast<int>(xm), 479), cv::Scalar(70),
+                  cv::FILLED);
     const Detections& d = det.detect(img);
     EXPECT_FALSE(find(d, mid.robot, mid.face));
     EXPECT_TRUE(find(d, faces[2].robot, faces[2].face));
@@ -153,7 +155,9 @@ TEST(Detector, NoFalsePositivesOnClutter) {
     }
     for (int y = 0; y < 8; ++y) {
       for (int x = 0; x < 8; ++x) {
-        if ((x + y) % 2) cv::rectangle(img, cv::Rect(400 + 12 * x, 300 + 12 * y, 12, 12), cv::Scalar(20), cv::FILLED);
+        if ((x + y) % 2)
+          cv::rectangle(img, cv::Rect(400 + 12 * x, 300 + 12 * y, 12, 12), cv::Scalar(20),
+                        cv::FILLED);
       }
     }
     testing::addNoise(img, rng, 5.0);

@@ -40,10 +40,12 @@ TEST(FormationVariables, MatchControlDefinitions) {
   for (int k = 0; k < 500; ++k) {
     const core::Pose2 follower{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-3.1, 3.1)};
     const core::Pose2 leader{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-3.1, 3.1)};
-    const render::CameraMount mount{rng.uniform(0.0, 0.2), rng.uniform(0.1, 0.4), rng.uniform(-0.3, 0.3)};
+    const render::CameraMount mount{rng.uniform(0.0, 0.2), rng.uniform(0.1, 0.4),
+                                    rng.uniform(-0.3, 0.3)};
     const double pan = rng.uniform(-1.5, 1.5);
     const CameraModel cam{Eigen::Matrix3d::Identity(), mount.d, mount.height, mount.tilt};
-    const FormationVariables v = formationVariables(leaderInCamera(leader, follower, mount, pan), cam, pan);
+    const FormationVariables v =
+        formationVariables(leaderInCamera(leader, follower, mount, pan), cam, pan);
     const Truth t = controlDefinitions(leader, follower, mount.d);
     EXPECT_NEAR(v.ell, t.ell, 1e-9);
     EXPECT_NEAR(core::angleDiff(v.alpha, t.alpha), 0.0, 1e-9);
@@ -78,7 +80,8 @@ RoundTripStats roundTrip(PoseMethod method, int frames, std::uint64_t seed) {
   const render::CameraMount mount{0.1, 0.28, 0.0};
   const CameraModel cam{intr.K(), mount.d, mount.height, mount.tilt};
   Detector det;
-  RobotObserver observer(markers::OctagonGeometry{}, ObserverConfig{.method = method, .seedFrames = 0});
+  RobotObserver observer(markers::OctagonGeometry{},
+                         ObserverConfig{.method = method, .seedFrames = 0});
   RoundTripStats s;
   for (int k = 0; k < frames; ++k) {
     const core::Pose2 follower{0, 0, rng.uniform(-3.1, 3.1)};

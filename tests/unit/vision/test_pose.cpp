@@ -1,10 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <vector>
-
 #include <opencv2/calib3d.hpp>
-
+#include <vector>
 
 #include "synthetic.hpp"
 #include "visform/core/angles.hpp"
@@ -29,8 +27,8 @@ TEST_P(CleanPose, RecoversTruthToOneInAMillion) {
   const auto [method, planar] = GetParam();
   core::Rng rng(planar ? 11 : 12);
   const auto K = testK();
-  const auto model = planar ? testing::faceCorners(0.1, 0.0, Eigen::Vector3d::Zero())
-                            : testing::twoFaces(0.1);
+  const auto model =
+      planar ? testing::faceCorners(0.1, 0.0, Eigen::Vector3d::Zero()) : testing::twoFaces(0.1);
   double worstT = 0.0, worstR = 0.0;
   std::vector<double> rotErr;
   for (int k = 0; k < 100; ++k) {
@@ -57,10 +55,11 @@ TEST_P(CleanPose, RecoversTruthToOneInAMillion) {
   EXPECT_LT(worstR, 1e-6) << toString(method);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, CleanPose,
-                         ::testing::Values(Case{PoseMethod::Posit, false}, Case{PoseMethod::Pra, false},
-                                           Case{PoseMethod::Lowe, false}, Case{PoseMethod::Posit, true},
-                                           Case{PoseMethod::Pra, true}, Case{PoseMethod::Lowe, true}));
+INSTANTIATE_TEST_SUITE_P(
+    Methods, CleanPose,
+    ::testing::Values(Case{PoseMethod::Posit, false}, Case{PoseMethod::Pra, false},
+                      Case{PoseMethod::Lowe, false}, Case{PoseMethod::Posit, true},
+                      Case{PoseMethod::Pra, true}, Case{PoseMethod::Lowe, true}));
 
 // Under 0.5 px corner noise Lowe is as accurate as OpenCV's SQPnP and the
 // two-face set gives a usable range at 2 m.

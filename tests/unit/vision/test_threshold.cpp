@@ -73,11 +73,13 @@ TEST(Threshold, AllMethodsSegmentAnEvenlyLitPage) {
   for (int y = 0; y < img.rows; ++y) {
     for (int x = 0; x < img.cols; ++x) {
       const bool ink = ((x / 20) % 3 == 1) && ((y / 20) % 3 == 1);
-      img.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>((ink ? 40 : 200) + rng.normal(0, 5));
+      img.at<std::uint8_t>(y, x) =
+          cv::saturate_cast<std::uint8_t>((ink ? 40 : 200) + rng.normal(0, 5));
       truth.at<std::uint8_t>(y, x) = ink ? 255 : 0;
     }
   }
-  for (auto m : {ThresholdMethod::ModifiedOtsu, ThresholdMethod::GlobalOtsu, ThresholdMethod::Adaptive}) {
+  for (auto m :
+       {ThresholdMethod::ModifiedOtsu, ThresholdMethod::GlobalOtsu, ThresholdMethod::Adaptive}) {
     Thresholder t(ThresholdConfig{.method = m, .adaptiveBlockSize = 51});
     const double e = errorRate(t.apply(img), truth);
     // Adaptive mean thresholding misses the inside of 20 px blobs near their

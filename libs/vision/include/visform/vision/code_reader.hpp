@@ -5,10 +5,9 @@
 // the white panel around it, and matched to the codebook with the Hamming
 // rule (accepted only when the distance is < dmin/2).
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "visform/markers/codebook.hpp"
 #include "visform/vision/quad_detector.hpp"
@@ -16,17 +15,17 @@
 namespace visform::vision {
 
 struct CodeReaderConfig {
-  int samplesPerAxis = 3;          // per cell: samplesPerAxis^2 samples (averaging filter)
-  double sampleSpread = 0.5;       // sample grid span as a fraction of the cell
-  double minContrast = 25.0;       // white panel - black border, grey levels
+  int samplesPerAxis = 3;     // per cell: samplesPerAxis^2 samples (averaging filter)
+  double sampleSpread = 0.5;  // sample grid span as a fraction of the cell
+  double minContrast = 25.0;  // white panel - black border, grey levels
   // Occlusion guards: a quad closed by another robot's edge has light code
   // cells where its border should be, or a dark body where its white panel
   // should be. Every border cell must be darker than the mid level, and this
   // fraction of the samples just outside the edge brighter.
   double minBorderDark = 1.0;
   double minWhiteBright = 0.9;
-  double quietZoneOffset = 0.35;   // outside samples this many cells beyond the edge
-  double minCellPx = 1.4;          // projected cell width/height in px; smaller: unreadable
+  double quietZoneOffset = 0.35;  // outside samples this many cells beyond the edge
+  double minCellPx = 1.4;         // projected cell width/height in px; smaller: unreadable
   // Grazing views: the marker's apparent width/height over its true
   // width/height (about cos of the view angle) must reach minAspectRatio.
   double markerAspect = 0.14 / 0.196;  // markers::OctagonGeometry{} faceWidth / faceHeight
@@ -45,8 +44,8 @@ struct CodeReaderConfig {
 struct CodeRead {
   markers::Bits bits = 0;
   std::optional<markers::Match> match;
-  double black = 0.0;      // border level
-  double white = 0.0;      // panel level
+  double black = 0.0;  // border level
+  double white = 0.0;  // panel level
   double contrast = 0.0;
   // Quality in [0, 1]: the smallest distance of a cell from the mid level,
   // relative to half the contrast (1 = every cell clearly black or white).
@@ -54,14 +53,24 @@ struct CodeRead {
   int erasures = 0;
 };
 
-enum class ReadFailure { None, TooSmall, Grazing, LowContrast, NoBorder, NoQuietZone, NoMatch, Uncertain };
+enum class ReadFailure {
+  None,
+  TooSmall,
+  Grazing,
+  LowContrast,
+  NoBorder,
+  NoQuietZone,
+  NoMatch,
+  Uncertain
+};
 
 class CodeReader {
  public:
   CodeReader(const markers::Codebook& codebook, const CodeReaderConfig& config = {});
 
   // Reads the code of `quad` in `gray`; `failure` says why nothing was read.
-  std::optional<CodeRead> read(const cv::Mat& gray, const Quad& quad, ReadFailure* failure = nullptr);
+  std::optional<CodeRead> read(const cv::Mat& gray, const Quad& quad,
+                               ReadFailure* failure = nullptr);
 
   const CodeReaderConfig& config() const { return config_; }
 

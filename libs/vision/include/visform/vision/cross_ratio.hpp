@@ -4,9 +4,8 @@
 // a, b in [0, 1] (a to the right, b downwards, from the top-left corner) is
 // found without forming the homography — it is the same map.
 
-#include <array>
-
 #include <Eigen/Core>
+#include <array>
 
 namespace visform::vision {
 

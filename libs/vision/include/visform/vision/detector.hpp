@@ -10,9 +10,8 @@
 // warmed up); it is not thread-safe, use one per thread.
 
 #include <array>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "visform/markers/codebook.hpp"
 #include "visform/vision/code_reader.hpp"
@@ -34,8 +33,8 @@ struct Detection {
   // order of markers::faceCorners().
   std::array<cv::Point2f, 4> corners;
   int robot = 0;
-  int face = 0;       // octagon side
-  int hamming = 0;    // distance of the read to its codeword (< dmin/2)
+  int face = 0;     // octagon side
+  int hamming = 0;  // distance of the read to its codeword (< dmin/2)
   markers::Bits bits = 0;
   double quality = 0.0;   // CodeRead::margin in [0, 1]
   double contrast = 0.0;  // grey levels
@@ -43,9 +42,9 @@ struct Detection {
 
 struct Detections {
   std::vector<Detection> markers;
-  int contours = 0;       // external contours in the binary image
-  int quads = 0;          // contours that passed the quad tests
-  int rejected = 0;       // quads whose code was not accepted
+  int contours = 0;  // external contours in the binary image
+  int quads = 0;     // contours that passed the quad tests
+  int rejected = 0;  // quads whose code was not accepted
 };
 
 class Detector {

@@ -13,11 +13,10 @@
 // theta_m the leader's heading relative to the camera's axis, so that
 // alpha = theta_t - theta_m (eq 4.3) and theta = theta_p + theta_m (eq 4.4).
 
+#include <Eigen/Core>
 #include <map>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "visform/markers/family.hpp"
 #include "visform/markers/octagon_geometry.hpp"
@@ -37,12 +36,13 @@ struct CameraModel {
 };
 
 struct FormationVariables {
-  Eigen::Vector3d pc = Eigen::Vector3d::Zero();  // (x_c, y_c, z_c): leader origin in the camera frame
-  double thetaM = 0.0;  // leader heading relative to the camera axis (eq 4.3–4.4)
-  double thetaT = 0.0;  // bearing in the camera's panned frame (eq 4.2)
-  double ell = 0.0;     // eq 4.1 (planar, per eq 5.1)
-  double alpha = 0.0;   // eq 4.3
-  double theta = 0.0;   // eq 4.4
+  Eigen::Vector3d pc =
+      Eigen::Vector3d::Zero();  // (x_c, y_c, z_c): leader origin in the camera frame
+  double thetaM = 0.0;          // leader heading relative to the camera axis (eq 4.3–4.4)
+  double thetaT = 0.0;          // bearing in the camera's panned frame (eq 4.2)
+  double ell = 0.0;             // eq 4.1 (planar, per eq 5.1)
+  double alpha = 0.0;           // eq 4.3
+  double theta = 0.0;           // eq 4.4
 };
 
 // The formation variables of a leader whose robot frame maps into the
@@ -58,9 +58,9 @@ struct RobotObservation {
   FormationVariables vars;
   // Covariance of (ell, alpha, theta) propagated from the pose fit.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  std::vector<int> faces;   // octagon sides used
-  double reprojRms = 0.0;   // px
-  PoseResult pose;          // the leader's robot frame in the camera frame
+  std::vector<int> faces;  // octagon sides used
+  double reprojRms = 0.0;  // px
+  PoseResult pose;         // the leader's robot frame in the camera frame
 };
 
 struct ObserverConfig {

@@ -8,11 +8,10 @@
 // X_c = R p + t and pixels are m = K X_c / z_c with the intrinsic matrix K of
 // eq 4.20 (the thesis' -beta in K flips y because its camera y points up).
 
+#include <Eigen/Core>
 #include <optional>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace visform::vision {
 
@@ -26,10 +25,10 @@ struct RigidPose {
 };
 
 struct PoseOptions {
-  int maxIterations = 100;       // POSIT / Lowe outer iterations
-  int maxPraIterations = 2000;   // PRA converges linearly
-  double tolerance = 1e-12;      // relative parameter change that stops an iteration
-  double pixelSigma = 0.3;       // assumed corner noise [px] when the fit has no redundancy
+  int maxIterations = 100;      // POSIT / Lowe outer iterations
+  int maxPraIterations = 2000;  // PRA converges linearly
+  double tolerance = 1e-12;     // relative parameter change that stops an iteration
+  double pixelSigma = 0.3;      // assumed corner noise [px] when the fit has no redundancy
 };
 
 struct PoseResult {

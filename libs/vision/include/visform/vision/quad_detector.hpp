@@ -4,9 +4,8 @@
 // corners; corners refined to sub-pixel accuracy on the grey image.
 
 #include <array>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace visform::vision {
 

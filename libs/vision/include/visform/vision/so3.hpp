@@ -2,9 +2,8 @@
 // Rotations as exponential maps (§4.3.1, eq 4.21–4.23): a rotation vector
 // w = theta * omega (unit axis omega, angle theta) and R = exp([w]x).
 
-#include <array>
-
 #include <Eigen/Core>
+#include <array>
 
 namespace visform::vision {
 

@@ -8,7 +8,6 @@
 
 #include <array>
 #include <cstdint>
-
 #include <opencv2/core.hpp>
 
 namespace visform::vision {
@@ -20,10 +19,10 @@ const char* toString(ThresholdMethod m);
 using Histogram = std::array<std::uint32_t, 256>;
 
 struct OtsuResult {
-  int threshold = 127;       // t*: pixels <= t are dark (group A)
-  double darkMean = 0.0;     // M1(t*)
-  double brightMean = 0.0;   // M2(t*)
-  std::uint64_t count = 0;   // pixels in the histogram
+  int threshold = 127;      // t*: pixels <= t are dark (group A)
+  double darkMean = 0.0;    // M1(t*)
+  double brightMean = 0.0;  // M2(t*)
+  std::uint64_t count = 0;  // pixels in the histogram
 };
 
 // t* = argmax sigma_B^2(j) = w1 w2 (M1 - M2)^2 / (w1 + w2) (§4.2.3).
