@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -40,7 +40,7 @@ struct Clock {
 
 double ms(Clock::time_point a, Clock::time_point b) { return b - a; }
 
-constexpr double kSpecMaxRange = 3.0;                   // m
+constexpr double kSpecMaxRange = 3.0;  // m
 constexpr double kSpecMaxHeading = 80.0 * core::kPi / 180.0;
 
 // Scores one method's observations of one frame.
@@ -61,10 +61,10 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
     if (!r || !bench::faceTowardsCamera(*r, d.face, cam)) {
       ++m.wrongIds;
       if (verbose) {
-        std::cerr << "wrong id: frame " << frameIndex << " " << m.name << " robot " << d.robot << " face "
-                  << d.face << (r ? " (face turned away)" : " (robot not in scene)") << " hamming "
-                  << d.hamming << " quality " << d.quality << " corners " << d.corners[0] << d.corners[2]
-                  << "\n";
+        std::cerr << "wrong id: frame " << frameIndex << " " << m.name << " robot " << d.robot
+                  << " face " << d.face << (r ? " (face turned away)" : " (robot not in scene)")
+                  << " hamming " << d.hamming << " quality " << d.quality << " corners "
+                  << d.corners[0] << d.corners[2] << "\n";
       }
     }
   }
@@ -94,7 +94,8 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
     std::cerr << "missed: frame " << frameIndex << " " << m.name << " robot " << r.id << " range "
               << r.range << " heading " << core::rad2deg(r.relativeHeading) << " markers "
               << det.markers.size();
-    for (const auto& d : det.markers) std::cerr << " " << d.robot << "/" << d.face << " " << d.corners[0] << d.corners[2];
+    for (const auto& d : det.markers)
+      std::cerr << " " << d.robot << "/" << d.face << " " << d.corners[0] << d.corners[2];
     std::cerr << "\n";
   }
 }
@@ -112,7 +113,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "scene seed");
   app.add_option("--out", outDir, "write detection.csv, pose.csv, timing.csv and PNG plots here");
   app.add_option("--json", jsonFile, "write the summary JSON here");
-  app.add_option("--save-frames", framesDir, "also write the first 16 visform-dressed frames as PNG");
+  app.add_option("--save-frames", framesDir,
+                 "also write the first 16 visform-dressed frames as PNG");
   bool visformOnly = false;
   std::vector<int> saveList;
   app.add_flag("--visform-only", visformOnly, "skip the peers (quick runs)");
@@ -124,10 +126,12 @@ int main(int argc, char** argv) {
     cv::setNumThreads(1);
     bench::BenchCamera cam;
     render::Renderer renderer(render::RendererConfig{cam.width, cam.height});
-    const vision::CameraModel model{cam.intrinsics.K(), cam.mount.d, cam.mount.height, cam.mount.tilt};
+    const vision::CameraModel model{cam.intrinsics.K(), cam.mount.d, cam.mount.height,
+                                    cam.mount.tilt};
     const markers::OctagonGeometry geometry;
     auto observer = [&geometry](vision::PoseMethod m, markers::Family f) {
-      return vision::RobotObserver(geometry, vision::ObserverConfig{.method = m, .seedFrames = 0, .family = f});
+      return vision::RobotObserver(
+          geometry, vision::ObserverConfig{.method = m, .seedFrames = 0, .family = f});
     };
     vision::Detector visform;
     bench::AprilTagDetector april1(1.0), april2(2.0);
@@ -139,7 +143,8 @@ int main(int argc, char** argv) {
     auto arucoObs = observer(vision::PoseMethod::Lowe, markers::Family::Aruco4x4_50);
 
     std::vector<bench::MethodStats> stats(6);
-    const char* names[] = {"visform", "visform_posit", "visform_pra", "apriltag_d1", "apriltag_d2", "aruco"};
+    const char* names[] = {"visform",     "visform_posit", "visform_pra",
+                           "apriltag_d1", "apriltag_d2",   "aruco"};
     for (int i = 0; i < 6; ++i) stats[i].name = names[i];
     if (!framesDir.empty()) std::filesystem::create_directories(framesDir);
 
@@ -159,7 +164,9 @@ int main(int argc, char** argv) {
       const cv::Mat imgV = draw(markers::Family::Visform);
       const bool wanted = std::find(saveList.begin(), saveList.end(), k) != saveList.end();
       if (!framesDir.empty() && (wanted || (saveList.empty() && k < 16))) {
-        cv::imwrite((std::filesystem::path(framesDir) / ("frame_" + std::to_string(k) + ".png")).string(), imgV);
+        cv::imwrite(
+            (std::filesystem::path(framesDir) / ("frame_" + std::to_string(k) + ".png")).string(),
+            imgV);
       }
 
       auto t0 = Clock::now();

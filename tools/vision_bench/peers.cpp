@@ -45,7 +45,8 @@ AprilTagDetector::~AprilTagDetector() {
 
 const vision::Detections& AprilTagDetector::detect(const cv::Mat& gray) {
   out_.markers.clear();
-  image_u8_t im{gray.cols, gray.rows, static_cast<int32_t>(gray.step[0]), const_cast<uint8_t*>(gray.data)};
+  image_u8_t im{gray.cols, gray.rows, static_cast<int32_t>(gray.step[0]),
+                const_cast<uint8_t*>(gray.data)};
   zarray_t* dets = apriltag_detector_detect(impl_->detector, &im);
   for (int i = 0; i < zarray_size(dets); ++i) {
     apriltag_detection_t* det = nullptr;

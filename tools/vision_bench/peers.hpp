@@ -4,7 +4,6 @@
 // robot and face from the family's tag-id mapping), one thread each.
 
 #include <memory>
-
 #include <opencv2/core.hpp>
 
 #include "visform/vision/detector.hpp"

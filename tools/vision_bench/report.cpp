@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -36,14 +35,17 @@ double visformMedian(const std::vector<MethodStats>& methods) {
   return std::nan("");
 }
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
 double maxRange(const MethodStats& m) {
   double reach = 0.0;
   for (int b = 0; b < kBins; ++b) {
-    if (m.present[0][b] > 0 && rate(m.detected[0][b], m.present[0][b]) >= 0.95) reach = (b + 1) * kBinWidth;
+    if (m.present[0][b] > 0 && rate(m.detected[0][b], m.present[0][b]) >= 0.95)
+      reach = (b + 1) * kBinWidth;
   }
   return reach;
 }
@@ -78,13 +80,14 @@ nlohmann::json toJson(const std::vector<MethodStats>& methods, int frames) {
 
 void printTables(const std::vector<MethodStats>& methods, int frames) {
   const double base = visformMedian(methods);
-  std::printf("\nvisform-vision-bench: %d frames (640x480, one thread; ms = thread CPU time)\n\n", frames);
-  std::printf("%-14s %9s %9s %9s %8s %8s %9s\n", "method", "med ms(3)", "p99 ms(3)", "med ms", "x visf",
-              "wrongID", "reach m");
+  std::printf("\nvisform-vision-bench: %d frames (640x480, one thread; ms = thread CPU time)\n\n",
+              frames);
+  std::printf("%-14s %9s %9s %9s %8s %8s %9s\n", "method", "med ms(3)", "p99 ms(3)", "med ms",
+              "x visf", "wrongID", "reach m");
   for (const auto& m : methods) {
-    std::printf("%-14s %9.3f %9.3f %9.3f %8.2f %8ld %9.1f\n", m.name.c_str(), percentile(m.ms3, 0.5),
-                percentile(m.ms3, 0.99), percentile(m.msAll, 0.5), percentile(m.ms3, 0.5) / base,
-                m.wrongIds, maxRange(m));
+    std::printf("%-14s %9.3f %9.3f %9.3f %8.2f %8ld %9.1f\n", m.name.c_str(),
+                percentile(m.ms3, 0.5), percentile(m.ms3, 0.99), percentile(m.msAll, 0.5),
+                percentile(m.ms3, 0.5) / base, m.wrongIds, maxRange(m));
   }
   std::printf("\nIn spec (one robot fully in view, 0.3-3 m, |heading| <= 80 deg):\n");
   std::printf("%-14s %-9s %7s %6s %9s %9s %9s %9s\n", "method", "condition", "robots", "det %",
@@ -95,15 +98,19 @@ void printTables(const std::vector<MethodStats>& methods, int frames) {
       std::printf("%-14s %-9s %7ld %6.2f %9.3f %9.3f %9.3f %9.3f\n", m.name.c_str(),
                   conditionName(static_cast<Condition>(c)), m.specPresent[c],
                   100.0 * rate(m.specDetected[c], m.specPresent[c]), percentile(e.ellPct, 0.5),
-                  percentile(e.ellPct, 0.95), percentile(e.alphaDeg, 0.5), percentile(e.thetaDeg, 0.5));
+                  percentile(e.ellPct, 0.95), percentile(e.alphaDeg, 0.5),
+                  percentile(e.thetaDeg, 0.5));
     }
   }
-  std::printf("\nDetection rate %% per distance bin (clean, one robot, |heading| <= 90 deg):\n%-14s", "method");
+  std::printf(
+      "\nDetection rate %% per distance bin (clean, one robot, |heading| <= 90 deg):\n%-14s",
+      "method");
   for (int b = 0; b < kBins; ++b) std::printf(" %4.1f-%-4.1f", b * kBinWidth, (b + 1) * kBinWidth);
   std::printf("\n");
   for (const auto& m : methods) {
     std::printf("%-14s", m.name.c_str());
-    for (int b = 0; b < kBins; ++b) std::printf(" %9.1f", 100.0 * rate(m.detected[0][b], m.present[0][b]));
+    for (int b = 0; b < kBins; ++b)
+      std::printf(" %9.1f", 100.0 * rate(m.detected[0][b], m.present[0][b]));
     std::printf("\n");
   }
   std::printf("\nMedian |ell error| %% per distance bin (clean):\n");
@@ -123,22 +130,24 @@ void writeCsv(const std::vector<MethodStats>& methods, const std::filesystem::pa
   auto det = open("detection.csv");
   det << "method,condition,bin_lo_m,bin_hi_m,present,detected,rate\n";
   auto pose = open("pose.csv");
-  pose << "method,bin_lo_m,bin_hi_m,n,ell_err_pct_median,ell_err_pct_p95,alpha_err_deg_median,theta_err_deg_median\n";
+  pose << "method,bin_lo_m,bin_hi_m,n,ell_err_pct_median,ell_err_pct_p95,alpha_err_deg_median,"
+          "theta_err_deg_median\n";
   auto timing = open("timing.csv");
-  timing << "method,median_ms_3robots,p99_ms_3robots,median_ms_all,ratio_to_visform,wrong_ids,max_range_m\n";
+  timing << "method,median_ms_3robots,p99_ms_3robots,median_ms_all,ratio_to_visform,wrong_ids,max_"
+            "range_m\n";
   const double base = visformMedian(methods);
   for (const auto& m : methods) {
     for (int c = 0; c < kConditionCount; ++c) {
       for (int b = 0; b < kBins; ++b) {
-        det << m.name << "," << conditionName(static_cast<Condition>(c)) << "," << b * kBinWidth << ","
-            << (b + 1) * kBinWidth << "," << m.present[c][b] << "," << m.detected[c][b] << ","
-            << rate(m.detected[c][b], m.present[c][b]) << "\n";
+        det << m.name << "," << conditionName(static_cast<Condition>(c)) << "," << b * kBinWidth
+            << "," << (b + 1) * kBinWidth << "," << m.present[c][b] << "," << m.detected[c][b]
+            << "," << rate(m.detected[c][b], m.present[c][b]) << "\n";
       }
     }
     for (int b = 0; b < kBins; ++b) {
       const ErrorSet& e = m.binErrors[b];
-      pose << m.name << "," << b * kBinWidth << "," << (b + 1) * kBinWidth << "," << e.ellPct.size() << ","
-           << percentile(e.ellPct, 0.5) << "," << percentile(e.ellPct, 0.95) << ","
+      pose << m.name << "," << b * kBinWidth << "," << (b + 1) * kBinWidth << "," << e.ellPct.size()
+           << "," << percentile(e.ellPct, 0.5) << "," << percentile(e.ellPct, 0.95) << ","
            << percentile(e.alphaDeg, 0.5) << "," << percentile(e.thetaDeg, 0.5) << "\n";
     }
     timing << m.name << "," << percentile(m.ms3, 0.5) << "," << percentile(m.ms3, 0.99) << ","
@@ -155,9 +164,9 @@ const std::array<cv::Scalar, 8> kColours = {cv::Scalar(200, 80, 0),  cv::Scalar(
                                             cv::Scalar(60, 60, 60),  cv::Scalar(0, 200, 200)};
 
 // A line chart of series[method][bin] over the distance bins.
-void lineChart(const std::vector<MethodStats>& methods, const std::vector<std::vector<double>>& series,
-               const std::string& title, const std::string& yLabel, double yMax,
-               const std::filesystem::path& file) {
+void lineChart(const std::vector<MethodStats>& methods,
+               const std::vector<std::vector<double>>& series, const std::string& title,
+               const std::string& yLabel, double yMax, const std::filesystem::path& file) {
   const int W = 820, H = 480, L = 70, R = 170, T = 40, B = 50;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const int pw = W - L - R, ph = H - T - B;
@@ -177,10 +186,12 @@ void lineChart(const std::vector<MethodStats>& methods, const std::vector<std::v
     cv::putText(img, t, cv::Point(X(b * kBinWidth) - 8, T + ph + 18), cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 cv::Scalar(0, 0, 0));
   }
-  cv::putText(img, title, cv::Point(L, 25), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, title, cv::Point(L, 25), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   cv::putText(img, "distance to marker plane (m)", cv::Point(L + pw / 2 - 100, H - 10),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, yLabel, cv::Point(L + 5, T + 15), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+  cv::putText(img, yLabel, cv::Point(L + 5, T + 15), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(0, 0, 0));
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const cv::Scalar c = kColours[m % kColours.size()];
     cv::Point prev(-1, -1);
@@ -197,8 +208,8 @@ void lineChart(const std::vector<MethodStats>& methods, const std::vector<std::v
     }
     const int ly = T + 20 + 20 * static_cast<int>(m);
     cv::line(img, cv::Point(L + pw + 10, ly), cv::Point(L + pw + 30, ly), c, 2);
-    cv::putText(img, methods[m].name, cv::Point(L + pw + 35, ly + 4), cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1,
-                cv::LINE_AA);
+    cv::putText(img, methods[m].name, cv::Point(L + pw + 35, ly + 4), cv::FONT_HERSHEY_SIMPLEX,
+                0.45, c, 1, cv::LINE_AA);
   }
   cv::imwrite(file.string(), img);
 }
@@ -211,18 +222,22 @@ void timingChart(const std::vector<MethodStats>& methods, const std::filesystem:
   if (!(maxV > 0)) maxV = 1.0;
   const int pw = W - L - R;
   cv::putText(img, "ms per 640x480 frame, 3 robots in view, one thread (bar: median, tick: p99)",
-              cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+              cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const int y = T + 20 + 50 * static_cast<int>(m);
     const double med = percentile(methods[m].ms3, 0.5), p99 = percentile(methods[m].ms3, 0.99);
     const cv::Scalar c = kColours[m % kColours.size()];
-    cv::rectangle(img, cv::Point(L, y), cv::Point(L + static_cast<int>(pw * med / maxV), y + 28), c, cv::FILLED);
+    cv::rectangle(img, cv::Point(L, y), cv::Point(L + static_cast<int>(pw * med / maxV), y + 28), c,
+                  cv::FILLED);
     const int px = L + static_cast<int>(pw * p99 / maxV);
     cv::line(img, cv::Point(px, y - 4), cv::Point(px, y + 32), cv::Scalar(0, 0, 0), 2);
-    cv::putText(img, methods[m].name, cv::Point(10, y + 19), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0));
+    cv::putText(img, methods[m].name, cv::Point(10, y + 19), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(0, 0, 0));
     char t[48];
     std::snprintf(t, sizeof t, "%.2f / %.2f", med, p99);
-    cv::putText(img, t, cv::Point(L + 5, y + 19), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255));
+    cv::putText(img, t, cv::Point(L + 5, y + 19), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(255, 255, 255));
   }
   cv::imwrite(file.string(), img);
 }

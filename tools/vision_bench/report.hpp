@@ -3,16 +3,15 @@
 
 #include <array>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "scenes.hpp"
 
 namespace visform::bench {
 
-inline constexpr int kBins = 10;        // 0.5 m distance bins over 0..5 m
+inline constexpr int kBins = 10;  // 0.5 m distance bins over 0..5 m
 inline constexpr double kBinWidth = 0.5;
 int distanceBin(double range);
 

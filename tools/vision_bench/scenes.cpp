@@ -73,7 +73,8 @@ double maxBearing(double range, const BenchCamera& cam) {
 
 BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRange) {
   BenchScene s;
-  static constexpr Layout kCycle[4] = {Layout::Single, Layout::Single, Layout::Three, Layout::Seven};
+  static constexpr Layout kCycle[4] = {Layout::Single, Layout::Single, Layout::Three,
+                                       Layout::Seven};
   s.layout = kCycle[frame % 4];
   s.condition = static_cast<Condition>((frame / 4) % kConditionCount);
   s.noiseSeed = rng.engine()();
@@ -97,7 +98,8 @@ BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRa
   if (s.layout == Layout::Single) {
     const double range = rng.uniform(kMinRange, kMaxRange);
     const double b = maxBearing(range, cam);
-    s.robots.push_back(place(ids[0], range, rng.uniform(-b, b), rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam));
+    s.robots.push_back(place(ids[0], range, rng.uniform(-b, b),
+                             rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam));
   } else if (s.layout == Layout::Three) {
     // Three robots side by side across the view, 1.2–4 m away.
     for (int i = 0; i < n; ++i) {
@@ -111,7 +113,8 @@ BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRa
     for (int i = 0; i < n; ++i) {
       const double range = rng.uniform(0.8, kMaxRange);
       const double b = maxBearing(range, cam);
-      s.robots.push_back(place(ids[i], range, rng.uniform(-b, b), rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam));
+      s.robots.push_back(place(ids[i], range, rng.uniform(-b, b),
+                               rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam));
     }
   }
   return s;
@@ -135,7 +138,8 @@ bool faceTowardsCamera(const PlacedRobot& robot, int face, const BenchCamera& ca
   const Eigen::Isometry3d world = render::robotToWorld(robot.pose);
   const Eigen::Vector3d c = world * f.centre;
   const Eigen::Vector3d n = world.linear() * f.normal;
-  const Eigen::Vector3d eye = render::cameraWorldPose(cam.follower, cam.mount, cam.pan).translation();
+  const Eigen::Vector3d eye =
+      render::cameraWorldPose(cam.follower, cam.mount, cam.pan).translation();
   return n.dot(eye - c) > 0.0;
 }
 

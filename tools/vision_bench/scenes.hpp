@@ -23,8 +23,8 @@ const char* layoutName(Layout l);
 struct PlacedRobot {
   int id = 0;
   core::Pose2 pose;
-  double range = 0.0;          // camera to the octagon's nearest face plane (m)
-  double relativeHeading = 0;  // theta_i - theta_k (rad)
+  double range = 0.0;                    // camera to the octagon's nearest face plane (m)
+  double relativeHeading = 0;            // theta_i - theta_k (rad)
   double ell = 0, alpha = 0, theta = 0;  // eq 5.1–5.3 ground truth
 };
 
