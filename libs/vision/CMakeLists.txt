@@ -5,6 +5,9 @@ visform_library(vision
   SOURCES
     src/so3.cpp
     src/pose.cpp
+    src/posit.cpp
+    src/pra.cpp
+    src/lowe.cpp
     src/threshold.cpp
     src/cross_ratio.cpp
     src/quad_detector.cpp
