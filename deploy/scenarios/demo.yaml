@@ -1,6 +1,8 @@
 # The default scenario of scripts/demo: three robots, the leader drives a
 # circle, two followers hold 2 m at +-45 deg behind it with the output-feedback
-# law (OFB, eq 5.52) fed only by relative measurements every 30 ms (the camera rate).
+# law (OFB, eq 5.52) fed only by what their cameras see, every 30 ms (the
+# camera rate). Run it as a swarm (deploy/swarm up, vision in the loop) or
+# with ideal sensing (build/bin/visform-sim).
 name: demo
 seed: 1
 time: {dt: 0.01, duration: 20, substeps: 10, measurement_period: 0.03}

@@ -34,7 +34,9 @@ struct MeasurementConfig {
 };
 
 struct BodyConfig {
-  double length = 0.30, width = 0.25, height = 0.15;  // [m], box around the axle centre
+  // [m], box around the axle centre; wide enough to hold the default marker
+  // octagon (libs/markers: apothem 0.22 m), so bodies collide before octagons overlap.
+  double length = 0.50, width = 0.46, height = 0.15;
 };
 
 struct RobotConfig {
@@ -56,7 +58,7 @@ struct RobotConfig {
 struct CameraConfig {
   int width = 640, height = 480;
   double hfov_deg = 60.0;
-  double mount_height = 0.30;  // [m] above the floor
+  double mount_height = 0.28;  // [m] above the floor (= the default marker centre height)
   double period = 0.03;        // frame period of the world's cameras [s]
   bool pan = true;             // pan joint driven by the vision service
   double pan_rate = 3.0;       // pan joint rate limit [rad/s]
@@ -66,9 +68,10 @@ struct CameraConfig {
 };
 
 struct MarkerConfig {
-  double face_width = 0.10, face_height = 0.125;  // [m]
-  double radius = 0.12;                            // octagon apothem [m]
-  double mount_height = 0.16;                      // bottom of the faces above the floor [m]
+  // Defaults = libs/markers' OctagonGeometry (sized for a 640x480, 60 deg camera at 0.3-4 m).
+  double face_width = 0.14, face_height = 0.196;  // [m], outer edge of the black border
+  double radius = 0.22;                           // octagon apothem [m]
+  double mount_height = 0.18;                     // bottom of the faces above the floor [m]
   std::string family = "visform";                  // visform | apriltag | aruco
 };
 
