@@ -10,7 +10,9 @@ defaults:
   d: 0.1
   vmax: 1.6
   wmax: 11.5
-  law: {type: ofb, hgo: {eps: 0.01}}
+  # eps = 0.1: vision noise through eps = 0.01 makes the followers weave
+  # (measured: settle 19 s vs 4.4 s; visform-eps-sweep shows the trade-off).
+  law: {type: ofb, hgo: {eps: 0.1}}
 robots:
   - {id: 1, pose: [0, 0, 0], speed: 0.01, trajectory: {type: circle, v: 1.0, w: 0.3}}
   - {id: 2, pose: [-2, -1, 0], speed: 0.01, follow: {leader: 1, ell: 2.0, alpha_deg: 45}}
