@@ -54,17 +54,20 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
     for (double b : bearings) sum += b;
     target_bearing_ = sum / static_cast<double>(bearings.size());
     unseen_frames_ = 0;
+    ever_seen_ = true;
   }
   return seen;
 }
 
-double VisionCore::panCommand(double pan) const {
+double VisionCore::panCommand(double pan) {
   double cmd = pan;
   if (target_bearing_) {
     cmd = pan + pan_.gain * *target_bearing_;
-  } else if (unseen_frames_ > pan_.hold_frames) {
-    // Lost for a while: swing back toward straight ahead, where leaders usually are.
-    cmd = pan - std::clamp(pan, -pan_.return_step, pan_.return_step);
+  } else if (!ever_seen_ || unseen_frames_ > pan_.hold_frames) {
+    // Search: a triangle sweep; frame-driven, so lockstep runs stay deterministic.
+    if (pan >= pan_.sweep_limit) sweep_dir_ = -1.0;
+    if (pan <= -pan_.sweep_limit) sweep_dir_ = 1.0;
+    cmd = pan + sweep_dir_ * pan_.sweep_step;
   }
   return std::clamp(cmd, -pan_.limit, pan_.limit);
 }

@@ -17,8 +17,9 @@ namespace visform::vision_service {
 struct PanConfig {
   double gain = 0.8;          // theta_p command = theta_p + gain · theta_t (bearing of the target)
   double limit = 2.5;         // |theta_p command| ≤ limit [rad]
-  int hold_frames = 30;       // target unseen this many frames: pan returns toward 0
-  double return_step = 0.05;  // [rad per frame] while returning
+  int hold_frames = 30;       // target unseen this many frames (after it was seen): search
+  double sweep_step = 0.06;   // [rad per frame] while searching (world's pan rate limit: 3 rad/s)
+  double sweep_limit = 1.5;   // searching sweeps theta_p over [-sweep_limit, sweep_limit]
 };
 
 class VisionCore {
@@ -29,7 +30,10 @@ class VisionCore {
   std::vector<vision::RobotObservation> process(const cv::Mat& image, double pan);
   // The pan angle to command after the last process() (§2.1 pan controller):
   // toward the bearing of the leader, or of the middle of both leaders.
-  double panCommand(double pan) const;
+  // While no leader is in view (from the start, or lost for hold_frames) it
+  // sweeps the pan joint back and forth to find one: a leader outside the
+  // field of view is still "kept looking for".
+  double panCommand(double pan);
 
   void setIntrinsics(const Eigen::Matrix3d& K) { camera_.K = K; }
   const vision::CameraModel& camera() const { return camera_; }
@@ -43,6 +47,8 @@ class VisionCore {
   vision::RobotObserver observer_;
   PanConfig pan_;
   std::optional<double> target_bearing_;  // theta_t of the pan target in the last frame
+  bool ever_seen_ = false;
+  double sweep_dir_ = 1.0;
   int unseen_frames_ = 0;
 };
 
