@@ -50,6 +50,9 @@ control::LawConfig readLaw(MapReader m, control::LawConfig law) {
   law.kz = m.positive("kz", law.kz);
   law.vmin = m.positive("vmin", law.vmin);
   law.ell_min = m.positive("ell_min", law.ell_min);
+  law.omega_max = m.positive("omega_max", law.omega_max);
+  law.safe_decel = m.positive("safe_decel", law.safe_decel);
+  law.backstep_eps = m.positive("backstep_eps", law.backstep_eps);
   if (m.has("hgo")) {
     MapReader h = m.map("hgo");
     law.hgo_eps = h.positive("eps", law.hgo_eps);
@@ -59,6 +62,7 @@ control::LawConfig readLaw(MapReader m, control::LawConfig law) {
         if (!(a > 0)) h.fail("alpha", "Hurwitz coefficients must all be > 0");
     }
     law.hgo_saturation = h.positive("saturation", law.hgo_saturation);
+    law.hgo_model = h.boolean("model", law.hgo_model);
     h.finish();
   }
   m.finish();

@@ -14,7 +14,7 @@ seed: 7
 time: {dt: 0.01, duration: 5, measurement_period: 0.03}
 defaults:
   vmax: 1.6
-  law: {type: ofb, k: [5, 5], hgo: {eps: 0.01}}
+  law: {type: ofb, k: [5, 5], omega_max: 2.5, hgo: {eps: 0.01, model: false}}
 robots:
   - id: 1
     pose: [0, 0, 0]
@@ -57,6 +57,8 @@ TEST(Scenario, ParsesRobotsLawsAndGraph) {
   EXPECT_EQ(r2.law.kind, control::LawKind::Rsfb);
   EXPECT_EQ(r2.law.robust_switch, control::RobustSwitch::Sign);
   EXPECT_DOUBLE_EQ(r2.law.hgo_eps, 0.01);  // inherited from defaults.law
+  EXPECT_DOUBLE_EQ(r2.law.omega_max, 2.5);
+  EXPECT_FALSE(r2.law.hgo_model);
   EXPECT_NEAR(r2.follow->second, M_PI / 4, 1e-12);
   EXPECT_EQ(sc.robot(3).law.kind, control::LawKind::Ofb);
   EXPECT_EQ(sc.graph.inDegree(3), 2);
