@@ -86,6 +86,23 @@ void readRobotFields(MapReader& m, RobotDefaults& d) {
   if (m.has("law")) d.law = readLaw(m.map("law"), d.law);
 }
 
+// A non-empty list of fixed-length number rows, e.g. points: [[0, 1], [2, 3]].
+std::vector<std::vector<double>> readRows(MapReader& m, const std::string& key, std::size_t n,
+                                          const std::string& shape) {
+  const YAML::Node pts = m.raw(key);
+  if (!pts || !pts.IsSequence() || pts.size() == 0) m.fail(key, "expected a list of " + shape);
+  std::vector<std::vector<double>> rows;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::string f = m.fieldOf(key) + "[" + std::to_string(i) + "]";
+    if (!pts[i].IsSequence() || pts[i].size() != n)
+      detail::failAt(m.file(), pts[i].Mark().line + 1, f, "expected " + shape);
+    std::vector<double> row;
+    for (std::size_t k = 0; k < n; ++k) row.push_back(detail::toNumber(pts[i][k], m.file(), f));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 control::TrajectoryConfig readTrajectory(MapReader m) {
   control::TrajectoryConfig t;
   const std::string type = m.choice("type", "", {"line", "circle", "waypoints", "profile"});
@@ -102,28 +119,12 @@ control::TrajectoryConfig readTrajectory(MapReader m) {
     t.v = m.positive("v", t.v);
     t.waypoint_radius = m.positive("radius", t.waypoint_radius);
     t.heading_gain = m.positive("heading_gain", t.heading_gain);
-    YAML::Node pts = m.raw("points");
-    if (!pts || !pts.IsSequence() || pts.size() == 0) m.fail("points", "expected a list of [x, y]");
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const std::string f = m.fieldOf("points") + "[" + std::to_string(i) + "]";
-      if (!pts[i].IsSequence() || pts[i].size() != 2)
-        detail::failAt(m.file(), pts[i].Mark().line + 1, f, "expected [x, y]");
-      t.waypoints.push_back({detail::toNumber(pts[i][0], m.file(), f),
-                             detail::toNumber(pts[i][1], m.file(), f)});
-    }
+    for (const auto& row : readRows(m, "points", 2, "[x, y]")) t.waypoints.push_back({row[0], row[1]});
   } else if (type == "profile") {
     t.kind = control::TrajectoryKind::Profile;
-    YAML::Node pts = m.raw("points");
-    if (!pts || !pts.IsSequence() || pts.size() == 0) m.fail("points", "expected a list of [t, v, w]");
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const std::string f = m.fieldOf("points") + "[" + std::to_string(i) + "]";
-      if (!pts[i].IsSequence() || pts[i].size() != 3)
-        detail::failAt(m.file(), pts[i].Mark().line + 1, f, "expected [t, v, w]");
-      std::array<double, 3> row{};
-      for (int k = 0; k < 3; ++k) row[k] = detail::toNumber(pts[i][k], m.file(), f);
-      if (!t.profile.empty() && row[0] <= t.profile.back()[0])
-        detail::failAt(m.file(), pts[i].Mark().line + 1, f, "times must increase");
-      t.profile.push_back(row);
+    for (const auto& row : readRows(m, "points", 3, "[t, v, w]")) {
+      if (!t.profile.empty() && row[0] <= t.profile.back()[0]) m.fail("points", "times must increase");
+      t.profile.push_back({row[0], row[1], row[2]});
     }
   } else {
     m.fail("type", "missing (required): line, circle, waypoints or profile");

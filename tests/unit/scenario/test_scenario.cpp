@@ -105,3 +105,18 @@ TEST(Scenario, MissingFileAndBrokenYaml) {
   EXPECT_EQ(e.rfind("s.yaml:", 0), 0u) << e;
   EXPECT_EQ(errorOf(""), "s.yaml:1: <top>: the file is empty");
 }
+
+TEST(Scenario, WaypointAndProfileTrajectories) {
+  const std::string wp = replace(kGood, "trajectory: {type: circle, v: 1.0, w: 0.3}",
+                                 "trajectory: {type: waypoints, v: 0.8, points: [[2, 0], [2, 2], [0, 2]]}");
+  auto sc = scenario::parseScenario(wp, "s.yaml");
+  ASSERT_EQ(sc.robot(1).trajectory->waypoints.size(), 3u);
+  EXPECT_DOUBLE_EQ(sc.robot(1).trajectory->waypoints[1][1], 2.0);
+  const std::string pf = replace(kGood, "trajectory: {type: circle, v: 1.0, w: 0.3}",
+                                 "trajectory: {type: profile, points: [[0, 0.5, 0], [5, 1.0, 0.2]]}");
+  EXPECT_EQ(scenario::parseScenario(pf).robot(1).trajectory->profile.size(), 2u);
+  EXPECT_NE(errorOf(replace(pf, "[5, 1.0, 0.2]", "[0, 1.0, 0.2]")).find("times must increase"),
+            std::string::npos);
+  EXPECT_EQ(errorOf(replace(wp, "[2, 2]", "[2]")),
+            "s.yaml:11: robots[0].trajectory.points[1]: expected [x, y]");
+}
