@@ -1,5 +1,7 @@
 #include "visform/vision/quad_detector.hpp"
 
+#include "visform/vision/code_reader.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -37,16 +39,6 @@ double interiorAngleDeg(const cv::Point2f& prev, const cv::Point2f& p, const cv:
   return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / core::kPi;
 }
 
-double bilinear(const cv::Mat& g, double x, double y) {
-  x = std::clamp(x, 0.0, g.cols - 1.001);
-  y = std::clamp(y, 0.0, g.rows - 1.001);
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const double fx = x - x0, fy = y - y0;
-  const std::uint8_t* r0 = g.ptr<std::uint8_t>(y0) + x0;
-  const std::uint8_t* r1 = g.ptr<std::uint8_t>(y0 + 1) + x0;
-  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
-}
-
 }  // namespace
 
 bool refineByEdges(const cv::Mat& gray, Quad& q) {
@@ -76,7 +68,7 @@ bool refineByEdges(const cv::Mat& gray, Quad& q) {
       double lo = 255.0, hi = 0.0;
       for (int j = 0; j < steps; ++j) {
         const Eigen::Vector2d s = p + n * (-inside + j * kStep);
-        profile[j] = bilinear(gray, s.x(), s.y());
+        profile[j] = sampleBilinear(gray, s.x(), s.y());
         lo = std::min(lo, profile[j]);
         hi = std::max(hi, profile[j]);
       }
