@@ -5,12 +5,9 @@
 namespace visform::world {
 
 markers::OctagonGeometry markerGeometry(const scenario::Scenario& sc) {
+  // scenario::MarkerConfig's defaults are libs/markers' defaults, so a scenario
+  // without a markers section gets the geometry sized for the default camera.
   markers::OctagonGeometry g;
-  const scenario::MarkerConfig untouched;
-  const auto& m = sc.markers;
-  if (m.face_width == untouched.face_width && m.face_height == untouched.face_height &&
-      m.radius == untouched.radius && m.mount_height == untouched.mount_height)
-    return g;  // no markers section: libs/markers' defaults (sized for the default camera)
   g.faceWidth = sc.markers.face_width;
   g.faceHeight = sc.markers.face_height;
   g.apothem = sc.markers.radius;
