@@ -118,7 +118,9 @@ int main(int argc, char** argv) {
   bool visformOnly = false;
   std::vector<int> saveList;
   app.add_flag("--visform-only", visformOnly, "skip the peers (quick runs)");
-  app.add_flag("--verbose", verbose, "print every wrong id and every in-spec miss to stderr");
+  app.add_flag("--verbose", verbose,
+               "print every wrong id, every in-spec miss and every robot dropped as physically "
+               "impossible to stderr");
   app.add_option("--save", saveList, "frame numbers to save (visform-dressed) into --save-frames");
   CLI11_PARSE(app, argc, argv);
 
@@ -178,6 +180,11 @@ int main(int argc, char** argv) {
       auto t3 = Clock::now();
       const auto oR = pra.observe(dv, model, cam.pan);
       auto t4 = Clock::now();
+      if (verbose) {
+        for (int r : lowe.lastImplausible())
+          std::cerr << "implausible: frame " << k << " robot " << r
+                    << " dropped (its body would be inside another robot's)\n";
+      }
       const double detectMs = ms(t0, t1);
       score(stats[0], s, cam, dv, oL, detectMs + ms(t1, t2));
       score(stats[1], s, cam, dv, oP, detectMs + ms(t2, t3));

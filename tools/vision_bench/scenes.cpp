@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "visform/core/angles.hpp"
+#include "visform/core/error.hpp"
 #include "visform/markers/octagon_geometry.hpp"
 
 namespace visform::bench {
@@ -69,6 +70,51 @@ double maxBearing(double range, const BenchCamera& cam) {
   return std::max(0.0, half - std::atan(0.26 / axis) - 0.02);
 }
 
+// Radius of a circle about the octagon axis that holds the robot's whole
+// footprint (body box and octagon): robots farther apart than twice this
+// cannot touch.
+double footprintRadius() {
+  const markers::OctagonGeometry g;
+  const render::RobotBody body;
+  double r = g.apothem / std::cos(core::kPi / 8.0);  // octagon circumradius
+  for (const double sx : {-0.5, 0.5}) {
+    for (const double sy : {-0.5, 0.5}) {
+      r = std::max(r, std::hypot(body.centreX + sx * body.length - g.centreX, sy * body.width));
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+Eigen::Vector2d octagonAxis(const PlacedRobot& r) {
+  const double cx = markers::OctagonGeometry{}.centreX;
+  return {r.pose.x + cx * std::cos(r.pose.theta), r.pose.y + cx * std::sin(r.pose.theta)};
+}
+
+bool robotsOverlap(const PlacedRobot& a, const PlacedRobot& b) {
+  return (octagonAxis(a) - octagonAxis(b)).norm() < 2.0 * footprintRadius();
+}
+
+namespace {
+
+// Draws robots with `draw` until one does not overlap any robot already in
+// `s` (solid bodies cannot interpenetrate; two octagons cut into each other
+// make spliced "markers" that no real scene has).
+template <typename Draw>
+void placeApart(BenchScene& s, Draw draw) {
+  constexpr int kAttempts = 1000;
+  for (int a = 0; a < kAttempts; ++a) {
+    const PlacedRobot r = draw();
+    if (std::none_of(s.robots.begin(), s.robots.end(),
+                     [&r](const PlacedRobot& o) { return robotsOverlap(r, o); })) {
+      s.robots.push_back(r);
+      return;
+    }
+  }
+  throw core::Error("bench scene: no room for another robot");
+}
+
 }  // namespace
 
 BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRange) {
@@ -103,18 +149,22 @@ BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRa
   } else if (s.layout == Layout::Three) {
     // Three robots side by side across the view, 1.2–4 m away.
     for (int i = 0; i < n; ++i) {
-      const double range = rng.uniform(1.2, 4.0);
-      const double b = maxBearing(range, cam);
-      const double bearing = std::clamp((i - 1) * 0.33 + rng.uniform(-0.04, 0.04), -b, b);
-      s.robots.push_back(place(ids[i], range, bearing, rng.uniform(-1.2, 1.2), cam));
+      placeApart(s, [&] {
+        const double range = rng.uniform(1.2, 4.0);
+        const double b = maxBearing(range, cam);
+        const double bearing = std::clamp((i - 1) * 0.33 + rng.uniform(-0.04, 0.04), -b, b);
+        return place(ids[i], range, bearing, rng.uniform(-1.2, 1.2), cam);
+      });
     }
   } else {
-    // Seven robots anywhere in view: some hide parts of others.
+    // Seven robots anywhere in view, none inside another: some hide parts of others.
     for (int i = 0; i < n; ++i) {
-      const double range = rng.uniform(0.8, kMaxRange);
-      const double b = maxBearing(range, cam);
-      s.robots.push_back(place(ids[i], range, rng.uniform(-b, b),
-                               rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam));
+      placeApart(s, [&] {
+        const double range = rng.uniform(0.8, kMaxRange);
+        const double b = maxBearing(range, cam);
+        return place(ids[i], range, rng.uniform(-b, b),
+                     rng.uniform(-0.5 * core::kPi, 0.5 * core::kPi), cam);
+      });
     }
   }
   return s;

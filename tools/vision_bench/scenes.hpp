@@ -46,11 +46,19 @@ struct BenchCamera {
 
 // Frame k's scene: layouts cycle single, single, three, seven; conditions
 // cycle every four frames. Robot ids are drawn from 0..idRange-1 (all
-// families hold 10 robots; visform holds 44).
+// families hold 10 robots; visform holds 44). Robots never overlap
+// (robotsOverlap): a position that would put one inside another is redrawn.
 BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRange);
 
 // The render::Scene of a bench scene with every robot wearing `family`.
 render::Scene toRenderScene(const BenchScene& s, markers::Family family);
+
+// The octagon's axis on the floor (world frame).
+Eigen::Vector2d octagonAxis(const PlacedRobot& robot);
+
+// Could the two robots' bodies or octagons touch? (Conservative: a circle
+// about each octagon axis holding the whole footprint.)
+bool robotsOverlap(const PlacedRobot& a, const PlacedRobot& b);
 
 // Is side `face` of `robot` turned towards the camera (normal within 90 deg)?
 bool faceTowardsCamera(const PlacedRobot& robot, int face, const BenchCamera& cam);

@@ -39,13 +39,31 @@ FormationVariables formationVariables(const RigidPose& leaderInCamera, const Cam
   return v;
 }
 
+namespace {
+
+// What speaks for an observation being right, strongest first.
+struct Support {
+  int faces = 0;
+  int hamming = 0;       // summed over the faces
+  double quality = 1.0;  // smallest read margin
+  bool operator<(const Support& o) const {
+    if (faces != o.faces) return faces < o.faces;
+    if (hamming != o.hamming) return hamming > o.hamming;
+    return quality < o.quality;
+  }
+};
+
+}  // namespace
+
 RobotObserver::RobotObserver(const markers::OctagonGeometry& geometry, const ObserverConfig& config)
     : geometry_(geometry), config_(config) {}
 
 std::vector<RobotObservation> RobotObserver::observe(const Detections& detections,
                                                      const CameraModel& camera, double pan) {
   ++frame_;
+  implausible_.clear();
   std::vector<RobotObservation> out;
+  std::vector<Support> support;
   // Group by robot; a face seen twice keeps its best-quality read.
   std::map<int, std::map<int, const Detection*>> byRobot;
   for (const Detection& d : detections.markers) {
@@ -58,7 +76,11 @@ std::vector<RobotObservation> RobotObserver::observe(const Detections& detection
     std::vector<Eigen::Vector2d> p2;
     RobotObservation obs;
     obs.robot = robot;
+    Support sup;
     for (const auto& [face, det] : faces) {
+      ++sup.faces;
+      sup.hamming += det->hamming;
+      sup.quality = std::min(sup.quality, det->quality);
       const auto corners = markers::markerCorners(config_.family, geometry_, face);
       for (int i = 0; i < 4; ++i) {
         p3.push_back(corners[i]);
@@ -93,9 +115,46 @@ std::vector<RobotObservation> RobotObserver::observe(const Detections& detection
       G(2, k) = core::angleDiff(fa.theta, fb.theta) / (2 * h);
     }
     obs.covariance = G * obs.pose.covariance * G.transpose();
-    previous_[robot] = Track{obs.pose.pose, frame_};
     out.push_back(std::move(obs));
+    support.push_back(sup);
   }
+
+  // Solid robots do not interpenetrate: of two observations whose octagon
+  // axes are closer than the bodies allow, the less supported one is a
+  // misread (e.g. a quad spliced from faces of two robots).
+  if (config_.separationTolerance >= 0.0 && out.size() > 1) {
+    const double minDist = 2.0 * geometry_.apothem - config_.separationTolerance;
+    const RigidPose cr = cameraInRobot(camera, pan);
+    std::vector<Eigen::Vector2d> axis;
+    for (const auto& o : out) {
+      const Eigen::Vector3d a =
+          o.pose.pose.R * Eigen::Vector3d(geometry_.centreX, 0.0, 0.0) + o.pose.pose.t;
+      axis.push_back((cr.R * a + cr.t).head<2>());
+    }
+    std::vector<bool> drop(out.size(), false);
+    // Strongest first, so a misread never removes a well-supported robot.
+    std::vector<std::size_t> order(out.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return support[b] < support[a]; });
+    for (std::size_t oi = 0; oi < order.size(); ++oi) {
+      const std::size_t i = order[oi];
+      for (std::size_t oj = 0; oj < oi && !drop[i]; ++oj) {
+        const std::size_t j = order[oj];
+        if (!drop[j] && (axis[i] - axis[j]).norm() < minDist) drop[i] = true;
+      }
+    }
+    std::vector<RobotObservation> kept;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (drop[i]) {
+        implausible_.push_back(out[i].robot);
+      } else {
+        kept.push_back(std::move(out[i]));
+      }
+    }
+    out = std::move(kept);
+  }
+  for (const auto& o : out) previous_[o.robot] = Track{o.pose.pose, frame_};
   return out;
 }
 

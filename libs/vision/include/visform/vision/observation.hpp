@@ -74,6 +74,14 @@ struct ObserverConfig {
   // Marker family whose corners the detections carry (markers::markerCorners):
   // Visform codes fill the face, AprilTag/ArUco squares sit centred on it.
   markers::Family family = markers::Family::Visform;
+  // Physical plausibility: robots are solid, so two octagon axes are never
+  // closer than 2 * apothem (each octagon holds its inscribed circle). Two
+  // observations closer than 2 * apothem - separationTolerance cannot both be
+  // right; the one with less support (fewer faces, then larger Hamming
+  // distance, then lower read quality) is dropped. The tolerance is far
+  // above the pose error (p95 range error 0.5 %, 2.5 cm at 5 m). A negative
+  // value turns the check off.
+  double separationTolerance = 0.22;  // m
 };
 
 // Joint pose per robot from all of its faces in one frame (non-coplanar
@@ -86,6 +94,10 @@ class RobotObserver {
   std::vector<RobotObservation> observe(const Detections& detections, const CameraModel& camera,
                                         double pan);
 
+  // Robots of the last observe() dropped as physically impossible (a body
+  // inside a better-supported robot's body): misreads, for diagnostics.
+  const std::vector<int>& lastImplausible() const { return implausible_; }
+
   void reset() { previous_.clear(); }
 
  private:
@@ -96,6 +108,7 @@ class RobotObserver {
   markers::OctagonGeometry geometry_;
   ObserverConfig config_;
   std::map<int, Track> previous_;
+  std::vector<int> implausible_;
   long frame_ = 0;
 };
 
