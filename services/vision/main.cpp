@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   cli.add_option("scenario", scenario_path, "scenario YAML file")->required();
   cli.add_option("--mode", mode, "lockstep or realtime (default: the scenario's world.mode)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
+  std::string log_path;
+  cli.add_option("--log", log_path,
+                 "write every observation (and frames with none) to this CSV file");
   CLI11_PARSE(cli, argc, argv);
   try {
     dds::ShutdownSignal shutdown;
@@ -29,6 +32,7 @@ int main(int argc, char** argv) {
     visform::vision_service::VisionOptions opt;
     opt.robot = robot;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    opt.log_path = log_path;
     visform::vision_service::VisionApp app(sc, opt, shutdown);
     return app.run();
   } catch (const core::InputError& e) {

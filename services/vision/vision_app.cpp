@@ -1,6 +1,8 @@
 #include "vision_app.hpp"
 
+#include <cstdio>
 #include <iostream>
+#include <stdexcept>
 #include <opencv2/core.hpp>
 
 namespace visform::vision_service {
@@ -24,7 +26,34 @@ VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
       pan_cmd_(participant_.makeWriter<visform::msg::PanPubSubType>(
           dds::topics::panCommand(options.robot), dds::qos::pan())),
       status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(
-          dds::topics::status(options.robot), dds::qos::status())) {}
+          dds::topics::status(options.robot), dds::qos::status())) {
+  if (!opt_.log_path.empty()) {
+    log_.open(opt_.log_path);
+    if (!log_) throw std::runtime_error("cannot write " + opt_.log_path);
+    // One row per robot seen per frame; a frame with nothing seen gets one row
+    // with an empty robot column, so gaps in sight are visible too.
+    log_ << "t,pan,pan_cmd,robot,ell,alpha,theta,theta_t,faces,reproj_px\n";
+  }
+}
+
+void VisionApp::logFrame(double t, double pan, double pan_cmd,
+                         const std::vector<vision::RobotObservation>& seen) {
+  if (!log_.is_open()) return;
+  char head[96];
+  std::snprintf(head, sizeof head, "%.6f,%.6f,%.6f,", t, pan, pan_cmd);
+  if (seen.empty()) log_ << head << ",,,,,,\n";
+  for (const auto& o : seen) {
+    std::string faces;
+    for (int f : o.faces) {
+      if (!faces.empty()) faces.push_back(' ');
+      faces.append(std::to_string(f));
+    }
+    char row[192];
+    std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.6f,%s,%.4f\n", o.robot, o.vars.ell,
+                  o.vars.alpha, o.vars.theta, o.vars.thetaT, faces.c_str(), o.reprojRms);
+    log_ << head << row;
+  }
+}
 
 double VisionApp::panAt(std::int64_t stamp_ns) {
   // The world publishes its pan state every tick; a frame uses the state of
@@ -79,6 +108,7 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame) {
   cmd.angle(pan);
   cmd.command(core_.panCommand(pan));
   pan_cmd_.write(cmd);
+  logFrame(static_cast<double>(stamp_ns) * 1e-9, pan, cmd.command(), seen);
 
   visform::msg::Observations out;
   out.stamp(frame.header().stamp());
@@ -129,6 +159,7 @@ int VisionApp::run() {
       publishStatus(last_stamp, std::to_string(frames_) + " frames, " +
                                     std::to_string(processing_ms_) + " ms/frame");
       next_status = Clock::now() + std::chrono::milliseconds(500);
+      if (log_.is_open()) log_.flush();  // a killed service loses at most 0.5 s of its log
     }
     // Lockstep answers every frame in order; realtime only the newest.
     std::optional<sensor_msgs::msg::dds_::Image_> frame =

@@ -12,7 +12,9 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <fstream>
 #include <optional>
+#include <string>
 
 #include "visform/dds/dds.hpp"
 #include "vision_core.hpp"
@@ -23,6 +25,7 @@ struct VisionOptions {
   int robot = 0;
   bool lockstep = true;
   double pan_timeout = 0.5;  // lockstep: wall s to wait for the pan state of a frame
+  std::string log_path;      // if set: every observation as CSV (what this robot believed)
 };
 
 class VisionApp {
@@ -35,6 +38,8 @@ class VisionApp {
   double panAt(std::int64_t stamp_ns);
   void handleFrame(const sensor_msgs::msg::dds_::Image_& frame);
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
+  void logFrame(double t, double pan, double pan_cmd,
+                const std::vector<vision::RobotObservation>& seen);
 
   VisionOptions opt_;
   const dds::ShutdownSignal& shutdown_;
@@ -52,6 +57,7 @@ class VisionApp {
   double processing_ms_ = 0.0;  // running mean
   std::size_t last_seen_ = 0;
   bool have_info_ = false;
+  std::ofstream log_;
 };
 
 }  // namespace visform::vision_service

@@ -33,6 +33,7 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan)
   camera_.d = r.limits.d;
   camera_.height = sc.camera.mount_height;
   camera_.tilt = 0.0;
+  half_fov_ = core::deg2rad(sc.camera.hfov_deg) / 2.0;
 }
 
 std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, double pan) {
@@ -49,12 +50,22 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
   if (bearings.empty()) {
     target_bearing_.reset();
     ++unseen_frames_;
-  } else {
-    double sum = 0.0;
-    for (double b : bearings) sum += b;
-    target_bearing_ = sum / static_cast<double>(bearings.size());
-    unseen_frames_ = 0;
-    ever_seen_ = true;
+    return seen;
+  }
+  double sum = 0.0;
+  for (double b : bearings) sum += b;
+  target_bearing_ = sum / static_cast<double>(bearings.size());
+  unseen_frames_ = 0;
+  ever_seen_ = true;
+  // A two-leader follower that sees only one leader (at the start robots may
+  // stand side by side, outside each other's field of view) looks for the
+  // other around the one it sees, which stays in view all the while: its
+  // controller keeps following it (lf fallback, Remark 5.1.5) meanwhile.
+  partial_frames_ = leaders_.size() == 2 && bearings.size() == 1 ? partial_frames_ + 1 : 0;
+  if (partial_frames_ > pan_.hold_frames) {
+    const int phase = (partial_frames_ - pan_.hold_frames) / pan_.look_frames;
+    const double side = phase % 2 == 0 ? 1.0 : -1.0;  // seen leader at the left, then the right edge
+    *target_bearing_ -= side * std::max(0.0, half_fov_ - pan_.edge_margin);
   }
   return seen;
 }

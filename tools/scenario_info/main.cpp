@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
       o["name"] = r.name();
       o["role"] = r.isLeader() ? "leader" : "follower";
       o["leaders"] = r.follow ? r.follow->leaders : std::vector<int>{};
+      o["d"] = r.limits.d;  // camera offset ahead of the axle [m]
+      if (r.follow) {
+        o["spec"] = {{"ell", r.follow->ell}, {"second", r.follow->second}};
+        if (r.follow->fallback) o["spec"]["fallback"] = *r.follow->fallback;
+      }
       j["robots"].push_back(o);
     }
     std::printf("%s\n", j.dump().c_str());

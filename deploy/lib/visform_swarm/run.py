@@ -62,8 +62,10 @@ def plan(info, opt, run_dir):
     services = ["controller"] if opt.measure == "oracle" else ["vision", "controller"]
     for k in info.robots:
         for s in services:
+            # The vision service also logs what it saw: compare with ground truth by scripts/vision_errors.
+            log = ["--log", os.path.join(logs, f"robot{k}-observations.csv")] if s == "vision" else []
             children.append(Child(f"robot{k}/{s}", "service",
-                                  [os.path.join(bin_dir, f"visform-{s}"), "--robot", str(k), info.path] + mode,
+                                  [os.path.join(bin_dir, f"visform-{s}"), "--robot", str(k), info.path] + mode + log,
                                   os.path.join(logs, f"robot{k}-{s}.log"), env))
     children.append(Child("world", "world",
                           [os.path.join(bin_dir, "visform-world"), info.path, "--out", run_dir,
@@ -232,17 +234,25 @@ def clean_shm(say):
         say("fastdds shm clean did not finish within 30 s")
 
 
-def post_process(run_dir, say):
-    script = os.path.join(repo_root(), "scripts", "plot_run")
-    if not os.access(script, os.X_OK) or not os.path.exists(os.path.join(run_dir, "summary.json")):
+def post_process(run_dir, say, build=None):
+    """Plots (scripts/plot_run) and, for vision runs, what the cameras measured against the truth
+    (scripts/vision_errors); each logs to logs/<script>.log and a failure is reported, never fatal."""
+    if not os.path.exists(os.path.join(run_dir, "summary.json")):
         return
-    with open(os.path.join(run_dir, "logs", "plot_run.log"), "wb") as log:
-        try:
-            rc = subprocess.run([script, run_dir], stdout=log, stderr=subprocess.STDOUT, timeout=300).returncode
-        except subprocess.TimeoutExpired:
-            rc = "timeout"
-    if rc != 0:
-        say(f"scripts/plot_run failed ({rc}), see logs/plot_run.log")
+    jobs = [["plot_run", run_dir]]
+    if any(f.endswith("-observations.csv") for f in os.listdir(os.path.join(run_dir, "logs"))):
+        jobs.append(["vision_errors", run_dir] + (["--build", build] if build else []))
+    for name, *args in jobs:
+        script = os.path.join(repo_root(), "scripts", name)
+        if not os.access(script, os.X_OK):
+            continue
+        with open(os.path.join(run_dir, "logs", f"{name}.log"), "wb") as log:
+            try:
+                rc = subprocess.run([script] + args, stdout=log, stderr=subprocess.STDOUT, timeout=300).returncode
+            except subprocess.TimeoutExpired:
+                rc = "timeout"
+        if rc != 0:
+            say(f"scripts/{name} failed ({rc}), see logs/{name}.log")
 
 
 def up(info, opt):
@@ -283,7 +293,7 @@ def up(info, opt):
               "world_exit_code": world.returncode, "audit_clean": audit.get("clean") if audit else None}
     swarm.write_processes(result)
     if swarm.stop_signal is None and opt.plots:
-        post_process(run_dir, swarm.say)
+        post_process(run_dir, swarm.say, opt.build)
     failed = world.returncode != 0 or (opt.audit and not (audit and audit.get("clean")))
     if opt.audit:
         if audit is None:
