@@ -1,1 +1,1 @@
-visform_library(formation SOURCES src/graph.cpp DEPS visform::core)
+visform_library(formation SOURCES src/graph.cpp src/shape.cpp DEPS visform::core)

@@ -3,7 +3,7 @@
 if(TARGET visform::scenario AND TARGET visform::control)
   add_library(visform_controller_core STATIC controller_core.cpp)
   target_include_directories(visform_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(visform_controller_core PUBLIC visform::scenario visform::control visform::estimation PRIVATE visform_warnings)
+  target_link_libraries(visform_controller_core PUBLIC visform::scenario visform::control visform::estimation visform::formation PRIVATE visform_warnings)
   add_library(visform::controller_core ALIAS visform_controller_core)
 endif()
 if(TARGET visform_controller_core AND TARGET visform::dds)

@@ -46,6 +46,9 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     }
   }
   mode_ = leaders_.size() == 2 ? "2lf" : "lf";
+  std::map<int, double> offsets;
+  for (const auto& r : sc.robots) offsets[r.id] = r.limits.d;
+  shape_ = formation::designedShape(sc.graph, offsets);
 }
 
 bool ControllerCore::visible(int id, double t) const {
@@ -103,6 +106,14 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
 
   const bool all_visible =
       std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return visible(id, t); });
+  const bool never_seen_one = std::any_of(leaders_.begin(), leaders_.end(),
+                                         [&](int id) { return tracks_.at(id).last_seen < -1e299; });
+  if (leaders_.size() == 2 && !all_visible && never_seen_one && t < kAcquireTimeout) {
+    fallback_.reset();
+    fallback_leader_ = -1;
+    mode_ = "acquiring";
+    return slowDown(v, w, "looking for both leaders");
+  }
   int alternative = -1;
   if (!all_visible) {
     if (declared_fallback_ && visible(*declared_fallback_, t)) {
@@ -119,12 +130,22 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
     return primary;  // the law itself slows down safely while a leader is not seen
   }
   if (!fallback_ || fallback_leader_ != alternative) {
-    // Hold the relative position the follower has now to its new leader.
+    // Take the follower's designed place relative to the leader it still sees
+    // (the formation's shape, from the scenario every robot reads): from there
+    // the lost leader is where the spec put it, in view. Holding the relative
+    // position it happens to have instead can hold the lost leader hidden
+    // behind the other one for good. Without a designed place: hold that.
     const auto& view = tracks_[alternative].view;
     control::FollowerSpec spec;
     spec.mode_leaders = 1;
-    spec.ell_d = std::max(view.ell, robot_.law.ell_min + 0.1);
+    spec.ell_d = view.ell;
     spec.second_d = view.alpha;
+    if (const auto place =
+            formation::designedLfSpec(shape_, alternative, robot_.id, robot_.limits.d)) {
+      spec.ell_d = place->ell;
+      spec.second_d = place->alpha;
+    }
+    spec.ell_d = std::max(spec.ell_d, robot_.law.ell_min + 0.1);
     fallback_ = control::makeFollowerController(robot_.law, robot_.limits, spec);
     fallback_leader_ = alternative;
   }
@@ -134,6 +155,20 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   control::Command c = fallback_->step(fs, dt_);
   c.status =
       "fallback to robot" + std::to_string(alternative) + (c.status == "ok" ? "" : ": " + c.status);
+  return c;
+}
+
+control::Command ControllerCore::slowDown(double v, double w, std::string status) const {
+  // Within the robot's force and torque limits (m = J = 1) and the law's safe deceleration.
+  const auto& lim = robot_.limits;
+  const double dv = std::min(robot_.law.safe_decel, lim.Fmax) * dt_;
+  const double dw = lim.Tmax * dt_;
+  control::Command c;
+  c.v = v - std::clamp(v, -dv, dv);
+  c.w = w - std::clamp(w, -dw, dw);
+  c.F = (c.v - v) / dt_;
+  c.T = (c.w - w) / dt_;
+  c.status = std::move(status);
   return c;
 }
 

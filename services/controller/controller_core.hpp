@@ -18,6 +18,7 @@
 #include "visform/control/follower.hpp"
 #include "visform/control/leader.hpp"
 #include "visform/estimation/leader_velocity_dukf.hpp"
+#include "visform/formation/shape.hpp"
 #include "visform/scenario/scenario.hpp"
 
 namespace visform::controller {
@@ -39,7 +40,9 @@ class ControllerCore {
 
   bool isLeader() const { return leader_ != nullptr; }
   // "leader", "lf", "2lf", "lf-fallback" (a two-leader follower that lost one
-  // leader, Remark 5.1.5), "stopped" (a follower with no leader in view).
+  // leader, Remark 5.1.5: lf on the other, at its designed place), "acquiring" (a two-leader follower that has not
+  // yet seen one of its leaders: it slows down and looks, see
+  // kAcquireTimeout), "stopped" (a follower with no leader in view).
   const std::string& mode() const { return mode_; }
   // Commands that had to be clamped or replaced (NaN) so far.
   int corrections() const { return corrections_; }
@@ -49,6 +52,7 @@ class ControllerCore {
   control::Command followerStep(double t, double v, double w,
                                 const std::optional<std::vector<Seen>>& frame);
   control::Command sanitize(control::Command c);
+  control::Command slowDown(double v, double w, std::string status) const;
 
   const scenario::RobotConfig& robot_;
   double dt_;
@@ -66,6 +70,7 @@ class ControllerCore {
   std::optional<int> declared_fallback_;  // formation::Spec::fallback
   int fallback_leader_ = -1;              // the robot fallback_ follows
   std::map<int, Track> tracks_;           // leaders and the declared fallback
+  std::map<int, formation::ShapePoint> shape_;  // the designed formation (fallback places)
   bool needs_leader_velocity_ = false;
   core::Pose2 pose_;  // dead-reckoned from odometry (leader waypoints)
   std::string mode_;
@@ -75,5 +80,12 @@ class ControllerCore {
 // After this long without seeing a leader a two-leader follower falls back
 // to its other leader [s] (≈ 10 frames at 30 ms).
 inline constexpr double kLeaderLostAfter = 0.3;
+// A two-leader follower that has never seen one of its leaders slows down and
+// keeps looking (its vision service looks around the leader it sees) for up
+// to this long after the start [s], before it falls back to lf on the one it
+// sees. Robots that start side by side (the §5.5 start poses) cannot see each
+// other; following one leader at once would hold the follower abreast of the
+// unseen one and in its way.
+inline constexpr double kAcquireTimeout = 5.0;
 
 }  // namespace visform::controller

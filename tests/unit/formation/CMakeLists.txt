@@ -1,1 +1,1 @@
-visform_test(test_formation SOURCES test_graph.cpp DEPS visform::formation)
+visform_test(test_formation SOURCES test_graph.cpp test_shape.cpp DEPS visform::formation)

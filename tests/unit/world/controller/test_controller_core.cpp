@@ -130,6 +130,33 @@ TEST(ControllerCore, TwoLeaderFollowerFallsBackWhenOneLeaderIsLost) {
   EXPECT_EQ(modes.at(2), "lf");
 }
 
+TEST(ControllerCore, TwoLeaderFollowerWaitsUntilItHasSeenBothLeaders) {
+  const auto sc = scenario::parseScenario(kThree);
+  std::map<int, std::string> modes_early, modes;
+  // Robot 3 sees robot 2 only from t = 2 s on: until then it looks (and slows
+  // down) instead of following robot 1 alone; then it takes its 2lf place.
+  auto hide = [](double t, int observer, int seen) { return t < 2.0 && observer == 3 && seen == 2; };
+  closeLoop(sc, 1.5, hide, &modes_early);
+  EXPECT_EQ(modes_early.at(3), "acquiring");
+  const auto err = closeLoop(sc, 10.0, hide, &modes);
+  EXPECT_EQ(modes.at(3), "2lf");
+  EXPECT_LT(err.at(3), 0.05);
+}
+
+TEST(ControllerCore, FallbackTakesTheDesignedPlaceNotTheCurrentOne) {
+  const auto sc = scenario::parseScenario(kThree);
+  std::map<int, std::string> modes;
+  // Robot 3 never sees robot 2: after the acquisition timeout it follows
+  // robot 1 alone, at its designed place (formation::designedShape). As robot
+  // 2 holds its own place, robot 3's 2lf spec is then met as well; holding
+  // its start offset (ell 1.58 to robot 1) would miss it by ~0.4 m.
+  const auto err = closeLoop(
+      sc, 16.0, [](double, int observer, int seen) { return observer == 3 && seen == 2; },
+      &modes);
+  EXPECT_EQ(modes.at(3), "lf-fallback");
+  EXPECT_LT(err.at(3), 0.1);
+}
+
 TEST(ControllerCore, FollowerWithoutLeaderStopsSafely) {
   const auto sc = scenario::parseScenario(kThree);
   controller::ControllerCore f(sc, 2);
