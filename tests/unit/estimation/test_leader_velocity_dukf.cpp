@@ -241,6 +241,30 @@ void expectSmoothed(const Mse& m, double factor) {
   EXPECT_LT(m.theta, factor * m.raw_theta);
 }
 
+// What the thesis calls "closed loop" (Figs 4.34–4.37) is the dual filter of
+// Fig. 4.13 with its two UKFs feeding each other, as opposed to its "open
+// loop" (each UKF fed the true values of the other's unknowns); it does not
+// mention a follower control law. Row "dual, follower open loop" below is that
+// filter; row "closed loop" also closes a simple follower law on the
+// estimates. Both land at the same MSEs.
+//
+// Why e_v and e_ω are further from the thesis than the states (not resolved):
+// * e_v over the whole run is dominated by the first second. With
+//   P_w0(v) = 10 (σ 3.2 m/s) the first noisy samples (σ_ℓ 7 cm at 33 Hz)
+//   throw v̂ to about ±1 m/s (1.29 m/s at t = 0.3 s with seed 1) before it
+//   settles within ~2 s. A leader at 0.1 m/s instead of 0.3 gives the same
+//   e_v (so it is not the initial error v − w0), and across noise seeds 1–5
+//   the whole-run e_v spans 2.2e-3 … 1.4e-2 (6–37× the thesis), while after
+//   5 s it is 6–8e-4 for every seed (about 2×). WholeRunVelocityError… below
+//   asserts this.
+// * e_ω after 5 s is ~1e-5 (20×; ω̂ noise ~3 mrad/s, the thesis' 5.3e-7 is
+//   0.7 mrad/s). Switching the ω random walk off (Q_w(ω) = 0) leaves it
+//   unchanged; a 10× larger state process noise Q_x halves it but makes e_α
+//   and e_θ 2.5× worse. No setting tried reaches the thesis' e_ω.
+// * §4.5 does not give the run's duration, the leader's and follower's
+//   velocity profiles, d, the camera period, Q_x or the forgetting factor
+//   λ_v of §3.4 (R_v = (1/λ_v − 1) R_w); the values below are our choices.
+//
 // §4.5 reads "measurement noise covariance R_n = diag(0.07, 0.03, 0.03)". As
 // variances that is σ_ℓ = 26 cm at ℓ ≈ 1 m, far from the 3 % / 5 % accuracy the
 // same section reports for the vision system, and with it no filter reaches the
@@ -294,6 +318,25 @@ TEST(LeaderVelocityDukf, Section45Experiments) {
       EXPECT_LT(joint.ell, closed.ell);
       EXPECT_LT(joint.ss_v, closed.ss_v);
     }
+  }
+}
+
+// The thesis' closed loop (coupled dual UKF, P_w0 = diag(10, 0.01), R_n as
+// standard deviations) over five noise seeds: after the first seconds e_v is
+// within 10× of the thesis for every seed, and the whole-run e_v is mostly
+// that first transient.
+TEST(LeaderVelocityDukf, WholeRunVelocityErrorIsTheFirstSecondsTransient) {
+  printHeader();
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Scenario sc;
+    sc.rn_is_std = true;
+    sc.Pw0 = Eigen::Vector2d(10.0, 0.01);
+    sc.seed = seed;
+    const Mse m = run(Mode::Dual, sc);
+    printMse("dual (thesis closed loop), seed " + std::to_string(seed), m);
+    expectSameOrder(m.ss_v, kThesis[3], 10.0, "e_v (t >= 5 s)");
+    EXPECT_GT(m.v, 2.0 * m.ss_v) << "seed " << seed;
+    EXPECT_LT(m.ss_w, 100.0 * kThesis[4]) << "seed " << seed;
   }
 }
 
