@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
 
 namespace visform::controller {
 
@@ -25,22 +26,32 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
           dds::topics::cmdVel(options.robot), dds::qos::cmdVel())),
       status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(
           dds::topics::status(options.robot), dds::qos::status())),
-      next_status_(Clock::now()) {}
+      next_status_(Clock::now()) {
+  if (!opt_.trace_path.empty()) {
+    trace_.open(opt_.trace_path);
+    if (!trace_) throw std::runtime_error("cannot write " + opt_.trace_path);
+    trace_ << "cmd_stamp_ns,frame_stamp_ns\n";
+  }
+}
 
 std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, bool camera_tick) {
   // Lockstep: the frame of a camera tick carries this tick's stamp; wait for
   // it (vision answers every frame, even with nothing seen). Realtime: use the
   // newest observation that arrived since the last tick.
   for (auto& m : observations_.takeAll()) pending_.push_back(std::move(m));
-  if (opt_.lockstep && camera_tick && !core_.isLeader()) {
-    const auto deadline =
-        Clock::now() + std::chrono::milliseconds(std::llround(opt_.observation_timeout * 1e3));
+  used_frame_ns_ = -1;
+  if (camera_tick && !core_.isLeader()) {
+    const double wait = opt_.lockstep            ? opt_.observation_timeout
+                        : opt_.realtime_wait >= 0 ? opt_.realtime_wait
+                                                  : 0.9 * static_cast<double>(dt_ns_) * 1e-9;
+    const auto deadline = Clock::now() + std::chrono::microseconds(std::llround(wait * 1e6));
     auto has = [&] {
       return std::any_of(pending_.begin(), pending_.end(),
                          [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= stamp_ns; });
     };
     while (!has() && Clock::now() < deadline && !shutdown_.requested())
-      if (auto m = observations_.waitForSample(std::chrono::milliseconds(20)))
+      if (auto m = observations_.waitForSample(std::min<Clock::duration>(
+              deadline - Clock::now(), std::chrono::milliseconds(20))))
         pending_.push_back(std::move(*m));
   }
   std::optional<visform::msg::Observations> use;
@@ -61,6 +72,7 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, 
     pending_.clear();
   }
   if (!use) return std::nullopt;
+  used_frame_ns_ = dds::toNanoseconds(use->stamp());
   std::vector<Seen> seen;
   for (const auto& r : use->robots())
     seen.push_back({static_cast<int>(r.robot_id()), r.ell(), r.alpha(), r.theta()});
@@ -90,6 +102,7 @@ int ControllerApp::run() {
     if (Clock::now() >= next_status_) {
       publishStatus(std::max<std::int64_t>(last_stamp, 0), last_status == "ok" ? "" : last_status);
       next_status_ = Clock::now() + std::chrono::milliseconds(500);
+      if (trace_.is_open()) trace_.flush();  // a killed service loses at most 0.5 s of it
     }
     if (!odom) continue;
     if (last_stamp < 0 && !core_.isLeader() &&
@@ -119,6 +132,7 @@ int ControllerApp::run() {
     msg.twist().linear().x(c.v);
     msg.twist().angular().z(c.w);
     cmd_.write(msg);
+    if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader()) trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';
   }
   publishStatus(std::max<std::int64_t>(last_stamp, 0), "shutting down");
   return 0;

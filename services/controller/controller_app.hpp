@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +25,13 @@ struct ControllerOptions {
   // Lockstep: how long to wait for the observation of a camera tick before
   // predicting without it (vision slow or dead) [wall s].
   double observation_timeout = 1.0;
+  // Realtime: on a camera tick, wait up to this long for that frame's
+  // observation before computing the tick's command, so the command already
+  // uses it (the world applies the newest command at every physics step and
+  // keeps the previous one meanwhile) [wall s]; < 0: 0.9 control periods.
+  double realtime_wait = -1.0;
   bool verbose = false;
+  std::string trace_path;  // if set: CSV of each command and the frame it used
 };
 
 class ControllerApp {
@@ -49,6 +56,8 @@ class ControllerApp {
   dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd_;
   dds::Writer<visform::msg::ServiceStatusPubSubType> status_;
   std::vector<visform::msg::Observations> pending_;  // observations not yet used (realtime / early)
+  std::int64_t used_frame_ns_ = -1;  // stamp of the frame frameFor() returned
+  std::ofstream trace_;
   std::uint64_t heartbeat_ = 0;
   std::chrono::steady_clock::time_point next_status_;
 };

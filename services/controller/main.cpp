@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
                  "lockstep: wall seconds to wait for a frame's observations")
       ->check(CLI::PositiveNumber);
   cli.add_flag("-v,--verbose", verbose, "print every change of the law's status");
+  std::string trace_path;
+  cli.add_option("--trace", trace_path,
+                 "write a CSV of each command's stamp and the frame it used (latency)");
   CLI11_PARSE(cli, argc, argv);
   try {
     dds::ShutdownSignal shutdown;
@@ -37,6 +40,7 @@ int main(int argc, char** argv) {
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
     opt.observation_timeout = obs_timeout;
     opt.verbose = verbose;
+    opt.trace_path = trace_path;
     visform::controller::ControllerApp app(sc, opt, shutdown);
     return app.run();
   } catch (const core::InputError& e) {

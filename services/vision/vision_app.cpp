@@ -32,16 +32,20 @@ VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
     if (!log_) throw std::runtime_error("cannot write " + opt_.log_path);
     // One row per robot seen per frame; a frame with nothing seen gets one row
     // with an empty robot column, so gaps in sight are visible too.
-    log_ << "t,pan,pan_cmd,robot,ell,alpha,theta,theta_t,faces,reproj_px\n";
+    log_ << "t,pan,pan_cmd,robot,ell,alpha,theta,theta_t,faces,reproj_px,mono_ns\n";
   }
 }
 
 void VisionApp::logFrame(double t, double pan, double pan_cmd,
                          const std::vector<vision::RobotObservation>& seen) {
   if (!log_.is_open()) return;
+  // mono_ns: steady clock when the observations were published (latency breakdown).
+  const long long mono = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             Clock::now().time_since_epoch())
+                             .count();
   char head[96];
   std::snprintf(head, sizeof head, "%.6f,%.6f,%.6f,", t, pan, pan_cmd);
-  if (seen.empty()) log_ << head << ",,,,,,\n";
+  if (seen.empty()) log_ << head << ",,,,,,," << mono << "\n";
   for (const auto& o : seen) {
     std::string faces;
     for (int f : o.faces) {
@@ -49,8 +53,8 @@ void VisionApp::logFrame(double t, double pan, double pan_cmd,
       faces.append(std::to_string(f));
     }
     char row[192];
-    std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.6f,%s,%.4f\n", o.robot, o.vars.ell,
-                  o.vars.alpha, o.vars.theta, o.vars.thetaT, faces.c_str(), o.reprojRms);
+    std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.6f,%s,%.4f,%lld\n", o.robot, o.vars.ell,
+                  o.vars.alpha, o.vars.theta, o.vars.thetaT, faces.c_str(), o.reprojRms, mono);
     log_ << head << row;
   }
 }
@@ -108,7 +112,6 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame) {
   cmd.angle(pan);
   cmd.command(core_.panCommand(pan));
   pan_cmd_.write(cmd);
-  logFrame(static_cast<double>(stamp_ns) * 1e-9, pan, cmd.command(), seen);
 
   visform::msg::Observations out;
   out.stamp(frame.header().stamp());
@@ -136,6 +139,7 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame) {
     out.robots().push_back(r);
   }
   observations_.write(out);
+  logFrame(static_cast<double>(stamp_ns) * 1e-9, pan, cmd.command(), seen);
 }
 
 void VisionApp::publishStatus(std::int64_t stamp_ns, const std::string& message) {

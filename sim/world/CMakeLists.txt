@@ -34,7 +34,7 @@ endif()
 # renderer for --measure vision).
 if(TARGET visform::scenario AND TARGET visform::metrics AND TARGET visform::dds)
   find_package(CLI11 REQUIRED)
-  set(_world_sources app/main.cpp app/world_app.cpp app/scenario_setup.cpp app/camera_stage.cpp)
+  set(_world_sources app/main.cpp app/world_app.cpp app/scenario_setup.cpp app/camera_stage.cpp app/frame_pipeline.cpp)
   set(_world_deps visform::world visform::scenario visform::metrics visform::dds CLI11::CLI11)
   if(TARGET visform::render AND TARGET visform_world_markers)
     list(APPEND _world_deps visform::render visform::world_markers)

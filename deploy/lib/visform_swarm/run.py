@@ -64,6 +64,9 @@ def plan(info, opt, run_dir):
         for s in services:
             # The vision service also logs what it saw: compare with ground truth by scripts/vision_errors.
             log = ["--log", os.path.join(logs, f"robot{k}-observations.csv")] if s == "vision" else []
+            if s == "controller" and (opt.mode or info.mode) == "realtime":
+                # with the world's timing.csv: camera-to-command latency (scripts/swarm_bench)
+                log = ["--trace", os.path.join(logs, f"robot{k}-commands.csv")]
             children.append(Child(f"robot{k}/{s}", "service",
                                   [os.path.join(bin_dir, f"visform-{s}"), "--robot", str(k), info.path] + mode + log,
                                   os.path.join(logs, f"robot{k}-{s}.log"), env))

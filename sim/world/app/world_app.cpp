@@ -95,7 +95,13 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
     io->leaders = sc.graph.leadersOf(r.id);
     robots_.push_back(std::move(io));
   }
-  if (!opt_.oracle) cameras_ = std::make_unique<CameraStage>(sc);
+  if (!opt_.oracle)
+    frames_ = std::make_unique<FramePipeline>(
+        sc, [this](int id, const sensor_msgs::msg::dds_::Image_& frame) {
+          for (auto& io : robots_)
+            if (io->id == id) io->image->write(frame);
+          trace(id, "frame", dds::toNanoseconds(frame.header().stamp()));
+        });
   csv_ = std::make_unique<GroundTruthCsv>((fs::path(opt_.out_dir) / "ground_truth.csv").string(),
                                           world_.ids());
   trajectory_.ids = world_.ids();
@@ -230,13 +236,12 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     pan.angle(self.pan);
     pan.command(self.pan_command);
     io->pan.write(pan);
-    if (!camera_tick) continue;
-    if (io->observations) {
-      publishObservations(*io, stamp_ns, truth);
-    } else {
-      io->image->write(cameras_->render(io->id, truth, stamp_ns));
-    }
+    if (camera_tick && io->observations) publishObservations(*io, stamp_ns, truth);
   }
+  // Frames after every robot's odometry and pan state of this tick (the
+  // vision service pairs a frame with its tick's pan).
+  if (camera_tick && frames_ && !frames_->submit(stamp_ns, truth, opt_.lockstep))
+    ++frames_dropped_;
   if (camera_tick) ++frame_seq_;
   rosgraph_msgs::msg::dds_::Clock_ clock;
   clock.clock(stamp);
@@ -325,10 +330,22 @@ void WorldApp::gatherRealtime() {
       continue;
     }
     if (auto m = io->pan_cmd.takeLatest()) world_.setPanCommand(io->id, m->command());
-    if (auto m = io->cmd.takeLatest()) applyCommand(*io, *m);
+    if (auto m = io->cmd.takeLatest()) {
+      applyCommand(*io, *m);
+      trace(io->id, "apply", dds::toNanoseconds(m->header().stamp()));
+    }
     if (Clock::now() - io->last_command > timeout)
       world_.kill(io->id, "no cmd_vel for " + fmt(opt_.command_timeout, 1) + " s (realtime)");
   }
+}
+
+void WorldApp::trace(int robot, const char* event, std::int64_t stamp_ns) {
+  std::lock_guard lock(timing_mutex_);
+  if (!timing_.is_open()) return;
+  const auto mono = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::steady_clock::now().time_since_epoch())
+                        .count();
+  timing_ << robot << ',' << event << ',' << stamp_ns << ',' << mono << '\n';
 }
 
 void WorldApp::drainEvents() {
@@ -358,7 +375,15 @@ void WorldApp::writeStatus(const std::string& state, double rtf) {
 }
 
 void WorldApp::finish(bool interrupted) {
+  if (frames_) frames_->waitIdle();
   csv_->flush();
+  {
+    std::lock_guard lock(timing_mutex_);
+    if (timing_.is_open()) timing_.flush();
+  }
+  if (frames_dropped_ > 0)
+    log("world: " + std::to_string(frames_dropped_) +
+        " camera ticks dropped: the renderer was still drawing the previous one");
   writeEventsJson((fs::path(opt_.out_dir) / "events.json").string(), events_);
   const auto errors = metrics::computeErrors(sc_, trajectory_);
   metrics::writeErrorsCsv((fs::path(opt_.out_dir) / "errors.csv").string(), trajectory_, errors);
@@ -375,9 +400,13 @@ void WorldApp::finish(bool interrupted) {
 int WorldApp::run() {
   log("world: waiting for the robots' services ...");
   waitForServices();
-  if (cameras_)
-    for (auto& io : robots_) io->info->write(cameras_->info(io->id));
+  if (frames_)
+    for (auto& io : robots_) io->info->write(frames_->info(io->id));
   const std::int64_t last_tick = std::llround(sc_.time.duration / sc_.time.dt);
+  if (!opt_.lockstep) {
+    timing_.open((fs::path(opt_.out_dir) / "timing.csv").string());
+    timing_ << "robot,event,stamp_ns,mono_ns\n";
+  }
   wall_start_ = Clock::now();
   auto next_progress = wall_start_;
   bool interrupted = false;
@@ -393,11 +422,17 @@ int WorldApp::run() {
     publishTick(stamp_ns, camera_tick);
     if (opt_.lockstep) {
       gatherLockstep(stamp_ns, camera_tick);
+      world_.advance();
     } else {
-      std::this_thread::sleep_until(wall_start_ + std::chrono::nanoseconds((n + 1) * dt_ns_));
-      gatherRealtime();
+      // Realtime: each physics step at its own wall time, the newest commands
+      // taken just before it (a command acts within 1/physics_rate of arriving).
+      const std::int64_t sub_ns = dt_ns_ / world_.substeps();
+      world_.advance([&](int s) {
+        std::this_thread::sleep_until(wall_start_ +
+                                      std::chrono::nanoseconds(n * dt_ns_ + (s + 1) * sub_ns));
+        gatherRealtime();
+      });
     }
-    world_.advance();
     drainEvents();
     const auto now = Clock::now();
     if (now >= next_progress) {

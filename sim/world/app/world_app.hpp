@@ -16,11 +16,12 @@
 #include <cstdint>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "camera_stage.hpp"
+#include "frame_pipeline.hpp"
 #include "visform/dds/dds.hpp"
 #include "visform/metrics/run_log.hpp"
 #include "visform/scenario/scenario.hpp"
@@ -74,13 +75,22 @@ class WorldApp {
   dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType> clock_;
   dds::Writer<visform::msg::GroundTruthPubSubType> ground_truth_;
   std::vector<std::unique_ptr<RobotIo>> robots_;
-  std::unique_ptr<CameraStage> cameras_;  // vision mode only
 
   std::ofstream log_file_;
   std::unique_ptr<GroundTruthCsv> csv_;
+  // Realtime runs: timing.csv, when each frame was published and each command
+  // taken into the physics (steady clock, shared by every process of this
+  // host), so camera-to-command latency can be measured (scripts/swarm_bench).
+  std::ofstream timing_;
+  std::mutex timing_mutex_;  // the frame pipeline's thread traces too
+  void trace(int robot, const char* event, std::int64_t stamp_ns);
   metrics::TrajectoryLog trajectory_;
   std::vector<Event> events_;
   std::chrono::steady_clock::time_point wall_start_;
+  std::int64_t frames_dropped_ = 0;  // realtime camera ticks skipped: renderer still busy
+  // Vision mode only. Last member: its thread publishes through robots_ and
+  // traces into timing_, so it stops before they go.
+  std::unique_ptr<FramePipeline> frames_;
 };
 
 }  // namespace visform::world

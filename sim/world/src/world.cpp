@@ -58,8 +58,11 @@ void World::revive(int id, const std::string& why) {
   events_.push_back({time(), "revived", {id}, why});
 }
 
-void World::advance() {
-  for (int s = 0; s < steps_per_tick_; ++s) physics_.step();
+void World::advance(const std::function<void(int)>& before_substep) {
+  for (int s = 0; s < steps_per_tick_; ++s) {
+    if (before_substep) before_substep(s);
+    physics_.step();
+  }
   for (auto& p : pans_) p.step(setup_.control_dt);
   ++tick_;
   std::set<std::pair<int, int>> now;

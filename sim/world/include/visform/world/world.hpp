@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -68,7 +69,12 @@ class World {
   // A dead robot that speaks again (its controller was restarted) is alive again.
   void revive(int id, const std::string& why);
   // One control tick: physics steps, pan joints, collision events.
-  void advance();
+  // `before_substep(s)` runs before each of the tick's physics steps
+  // (s = 0 … substeps() − 1): the realtime world paces them in wall time and
+  // takes commands in between, so a command acts within a physics step of
+  // its arrival rather than at the next tick.
+  void advance(const std::function<void(int)>& before_substep = {});
+  int substeps() const { return steps_per_tick_; }
 
   std::int64_t tick() const { return tick_; }
   double time() const;  // tick × control_dt [s]
