@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <opencv2/core/utility.hpp>
 
 #include "visform/core/error.hpp"
 #include "vision_app.hpp"
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
   cli.add_option("--log", log_path,
                  "write every observation (and frames with none) to this CSV file");
   CLI11_PARSE(cli, argc, argv);
+  // One thread: a swarm runs a vision process per robot on few cores, and
+  // OpenCV's worker pools would only hand frames between threads.
+  cv::setNumThreads(1);
   try {
     dds::ShutdownSignal shutdown;
     const scenario::Scenario sc = scenario::loadScenario(scenario_path);

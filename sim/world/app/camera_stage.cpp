@@ -23,13 +23,15 @@ struct CameraStage::Impl {
   render::Intrinsics intrinsics;
   render::Effects effects;
   std::map<int, render::CameraMount> mounts;
-  core::Rng rng;
+  // Image noise per camera: a robot's frames are the same whichever of the
+  // world's render threads draws them (lockstep stays deterministic).
+  std::map<int, core::Rng> rngs;
 
   explicit Impl(const scenario::Scenario& sc)
       : renderer(render::RendererConfig{sc.camera.width, sc.camera.height}),
         intrinsics(render::Intrinsics::fromFov(sc.camera.width, sc.camera.height,
-                                               core::deg2rad(sc.camera.hfov_deg))),
-        rng(core::Rng(sc.seed).fork(0xCA3E7A)) {
+                                               core::deg2rad(sc.camera.hfov_deg))) {
+    const core::Rng base = core::Rng(sc.seed).fork(0xCA3E7A);
     const markers::OctagonGeometry geometry = markerGeometry(sc);
     const markers::Family family = markerFamily(sc);
     for (const auto& r : sc.robots) {
@@ -43,6 +45,7 @@ struct CameraStage::Impl {
       sr.family = family;
       scene.robots.push_back(sr);
       mounts[r.id] = render::CameraMount{r.limits.d, sc.camera.mount_height, 0.0};
+      rngs.emplace(r.id, base.fork(static_cast<std::uint64_t>(r.id)));
     }
     effects.fogDensity = sc.camera.fog;
     effects.gain = sc.camera.gain;
@@ -72,7 +75,7 @@ sensor_msgs::msg::dds_::Image_ CameraStage::render(int id, const std::vector<Rob
   cam.worldFromCamera = render::cameraWorldPose(self, im.mounts.at(id), pan);
   cam.format = sc_.camera.rgb ? render::PixelFormat::Rgb8 : render::PixelFormat::Mono8;
   cam.hideRobot = id;
-  const cv::Mat img = im.renderer.render(im.scene, cam, im.effects, im.rng);
+  const cv::Mat img = im.renderer.render(im.scene, cam, im.effects, im.rngs.at(id));
   sensor_msgs::msg::dds_::Image_ msg;
   msg.header().stamp(dds::toTime(stamp_ns));
   msg.header().frame_id("robot" + std::to_string(id) + "/camera");

@@ -1,15 +1,21 @@
 #include "frame_pipeline.hpp"
 
+#include <algorithm>
+
 namespace visform::world {
 
-FramePipeline::FramePipeline(const scenario::Scenario& sc, Publish publish)
+FramePipeline::FramePipeline(const scenario::Scenario& sc, Publish publish, int workers)
     : publish_(std::move(publish)) {
-  thread_ = std::thread([this, &sc] { loop(sc); });
+  workers_ = std::clamp(workers, 1, std::max<int>(1, static_cast<int>(sc.robots.size())));
+  stages_.resize(static_cast<std::size_t>(workers_));
+  for (int w = 0; w < workers_; ++w) threads_.emplace_back([this, &sc, w] { loop(sc, w); });
   std::unique_lock lock(mutex_);
-  cv_.wait(lock, [&] { return ready_ || error_; });
+  cv_.wait(lock, [&] { return ready_ == workers_ || error_; });
   if (error_) {
+    stop_ = true;
     lock.unlock();
-    thread_.join();
+    cv_.notify_all();
+    for (auto& t : threads_) t.join();
     std::rethrow_exception(error_);
   }
 }
@@ -20,39 +26,43 @@ FramePipeline::~FramePipeline() {
     stop_ = true;
   }
   cv_.notify_all();
-  if (thread_.joinable()) thread_.join();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
 }
 
-void FramePipeline::loop(const scenario::Scenario& sc) {
+void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
   try {
-    stage_ = std::make_unique<CameraStage>(sc);
+    stages_[static_cast<std::size_t>(worker)] = std::make_unique<CameraStage>(sc);
   } catch (...) {
     std::lock_guard lock(mutex_);
-    error_ = std::current_exception();
+    if (!error_) error_ = std::current_exception();
     cv_.notify_all();
     return;
   }
+  CameraStage& stage = *stages_[static_cast<std::size_t>(worker)];
+  const auto n = static_cast<std::size_t>(workers_);
   std::unique_lock lock(mutex_);
-  ready_ = true;
+  ++ready_;
   cv_.notify_all();
+  std::uint64_t done = 0;  // last batch this worker drew
   for (;;) {
-    cv_.wait(lock, [&] { return stop_ || batch_.has_value(); });
-    if (!batch_) return;  // stop_ and nothing left to draw
+    cv_.wait(lock, [&] { return stop_ || error_ || (batch_ && batch_->seq != done); });
+    if (error_ || !batch_ || batch_->seq == done) return;  // stop_, and nothing left to draw
     const Batch& b = *batch_;
+    done = b.seq;
     lock.unlock();
+    std::exception_ptr failed;
     try {
-      for (const auto& r : b.truth) publish_(r.id, stage_->render(r.id, b.truth, b.stamp_ns));
+      for (std::size_t k = static_cast<std::size_t>(worker); k < b.truth.size(); k += n)
+        publish_(b.truth[k].id, stage.render(b.truth[k].id, b.truth, b.stamp_ns));
     } catch (...) {
-      lock.lock();
-      error_ = std::current_exception();
-      batch_.reset();
-      cv_.notify_all();
-      return;
+      failed = std::current_exception();
     }
     lock.lock();
-    batch_.reset();
+    if (failed && !error_) error_ = failed;
+    if (--pending_ == 0) batch_.reset();
     cv_.notify_all();
-    if (stop_) return;
+    if (failed) return;
   }
 }
 
@@ -61,7 +71,8 @@ bool FramePipeline::submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth,
   if (wait) cv_.wait(lock, [&] { return !batch_ || error_; });
   if (error_) std::rethrow_exception(error_);
   if (batch_) return false;
-  batch_ = Batch{stamp_ns, std::move(truth)};
+  batch_ = Batch{stamp_ns, std::move(truth), ++seq_};
+  pending_ = workers_;
   cv_.notify_all();
   return true;
 }

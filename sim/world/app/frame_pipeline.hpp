@@ -1,9 +1,11 @@
 #pragma once
-// Draws and publishes the robots' camera frames on a thread of its own, so
+// Draws and publishes the robots' camera frames on threads of their own, so
 // the world's loop keeps taking commands and stepping physics while frames
-// are drawn: with 7 robots a camera tick costs ~14 ms of rendering, longer
+// are drawn: with 7 robots a camera tick costs ~15 ms of rendering, longer
 // than a 10 ms control tick, and a realtime command must not wait for it.
-// The renderer (its EGL context) is created and used on that thread only.
+// Several workers share a batch (robot k to worker k mod n) so that the
+// world's rendering, its longest serial stretch in lockstep, uses both cores.
+// Each worker creates and uses its own renderer (EGL context).
 
 #include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
@@ -27,8 +29,9 @@ class FramePipeline {
   // Called on the pipeline's thread for each frame drawn, in robot order.
   using Publish = std::function<void(int id, const sensor_msgs::msg::dds_::Image_& frame)>;
 
-  // Throws what CameraStage throws (no renderer, EGL failure).
-  FramePipeline(const scenario::Scenario& sc, Publish publish);
+  // Throws what CameraStage throws (no renderer, EGL failure). `publish` may
+  // be called from several workers at once.
+  FramePipeline(const scenario::Scenario& sc, Publish publish, int workers = 2);
   ~FramePipeline();  // finishes the batch being drawn, then stops
   FramePipeline(const FramePipeline&) = delete;
   FramePipeline& operator=(const FramePipeline&) = delete;
@@ -39,23 +42,29 @@ class FramePipeline {
   // the frame is dropped, as a camera whose reader is behind drops frames).
   bool submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth, bool wait);
   void waitIdle();
-  sensor_msgs::msg::dds_::CameraInfo_ info(int id) const { return stage_->info(id); }
+  sensor_msgs::msg::dds_::CameraInfo_ info(int id) const { return stages_.front()->info(id); }
+  int workers() const { return workers_; }
 
  private:
   struct Batch {
     std::int64_t stamp_ns = 0;
     std::vector<RobotTruth> truth;
+    std::uint64_t seq = 0;
   };
-  void loop(const scenario::Scenario& sc);
+  void loop(const scenario::Scenario& sc, int worker);
 
   Publish publish_;
-  std::unique_ptr<CameraStage> stage_;
+  int workers_ = 1;
+  std::vector<std::unique_ptr<CameraStage>> stages_;  // one per worker
   std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<Batch> batch_;  // set: waiting for or being drawn
-  bool ready_ = false, stop_ = false;
-  std::exception_ptr error_;  // from the thread (construction or drawing)
-  std::thread thread_;
+  std::uint64_t seq_ = 0;       // batches submitted
+  int pending_ = 0;             // workers still drawing batch_
+  int ready_ = 0;
+  bool stop_ = false;
+  std::exception_ptr error_;  // from a worker (construction or drawing)
+  std::vector<std::thread> threads_;
 };
 
 }  // namespace visform::world

@@ -230,13 +230,16 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     odom.v(o.v);
     odom.omega(o.w);
     io->odom.write(odom);
+    if (!camera_tick) continue;
+    // Pan state only with a frame: the vision service needs it for the frame's
+    // tick, and every message wakes the reading process.
     const RobotTruth self = world_.truth(io->id);
     visform::msg::Pan pan;
     pan.stamp(stamp);
     pan.angle(self.pan);
     pan.command(self.pan_command);
     io->pan.write(pan);
-    if (camera_tick && io->observations) publishObservations(*io, stamp_ns, truth);
+    if (io->observations) publishObservations(*io, stamp_ns, truth);
   }
   // Frames after every robot's odometry and pan state of this tick (the
   // vision service pairs a frame with its tick's pan).
