@@ -9,4 +9,4 @@ visform_library(estimation
     src/dual_ukf.cpp
     src/hosm_differentiator.cpp
     src/leader_velocity_dukf.cpp
-  DEPS visform::core Eigen3::Eigen)
+  DEPS visform::core visform::model Eigen3::Eigen)

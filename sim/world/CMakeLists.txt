@@ -13,7 +13,7 @@ find_package(Bullet MODULE REQUIRED)
 
 visform_library(world
   SOURCES src/physics.cpp src/pan_joint.cpp src/oracle.cpp src/world.cpp src/run_record.cpp
-  DEPS visform::core nlohmann_json::nlohmann_json)
+  DEPS visform::core visform::model nlohmann_json::nlohmann_json)
 target_include_directories(visform_world SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_compile_definitions(visform_world PRIVATE BT_USE_DOUBLE_PRECISION)
 target_link_libraries(visform_world PRIVATE ${BULLET_LIBRARIES})

@@ -8,18 +8,20 @@
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 #include "visform/estimation/rk4.hpp"
+#include "visform/model/first_order.hpp"
 
 namespace visform::estimation {
 
 Eigen::Vector3d leaderFollowerRates(const Eigen::Vector3d& x, const Eigen::Vector2d& follower_u,
                                     const Eigen::Vector2d& leader_u, double d) {
-  const double ell = x(0), alpha = x(1), beta = x(2);
-  const double v1 = leader_u(0), w1 = leader_u(1), v2 = follower_u(0), w2 = follower_u(1);
-  // eq 4.56 (rows ℓ, α; β = α + θ12 with θ̇12 = ω1 − ω2).
-  const double zeta_dot =
-      (-v1 * std::sin(alpha) + v2 * std::sin(beta) - d * w2 * std::cos(beta)) / ell;
-  return {v1 * std::cos(alpha) - v2 * std::cos(beta) - d * w2 * std::sin(beta), zeta_dot - w1,
-          zeta_dot - w2};
+  // eq 4.56 is eq 5.6 (libs/model) in the state (ℓ, α, β): β' = α' + θ'.
+  model::LeaderFollowerState s;
+  s.ell = x(0);
+  s.alpha = x(1);
+  s.beta = x(2);
+  s.theta = x(2) - x(1);
+  const model::PolarRates r = model::polarRates(s, follower_u, leader_u, d);
+  return {r.ell_dot, r.alpha_dot, r.alpha_dot + r.theta_dot};
 }
 
 DualUkfModel leaderFollowerDualModel(double d, const Eigen::Vector3d& n_bias, double max_substep,

@@ -31,6 +31,7 @@ struct WorldApp::RobotIo {
   std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
   Clock::time_point last_command = Clock::now();
   std::int64_t commands = 0;
+  std::int64_t last_pan_answer_ns = -1;  // newest pan command seen while dead (revival)
 
   RobotIo(dds::Participant& p, int robot, bool lockstep, bool oracle)
       : id(robot),
@@ -308,17 +309,25 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
 }
 
 void WorldApp::reviveIfBack(RobotIo& io, std::int64_t stamp_ns) {
-  // Lockstep: a dead robot is not waited for; it is alive again once it
-  // answers a recent tick (within kReviveTicks), i.e. its controller came back.
+  // Lockstep: a dead robot is not waited for; it is alive again once all of
+  // its services answer recent ticks: a cmd_vel (its controller came back)
+  // and, with vision, a pan command (its vision service is back too; reviving
+  // on the controller alone would stall every camera tick for the timeout
+  // again while the vision service stays dead).
   constexpr std::int64_t kReviveTicks = 10;
+  const std::int64_t window = std::max<std::int64_t>(kReviveTicks, 2 * ticks_per_frame_) * dt_ns_;
+  auto recent = [&](std::int64_t s) { return s + window >= stamp_ns && s <= stamp_ns; };
+  while (auto m = io.pan_cmd.take())
+    if (recent(dds::toNanoseconds(m->stamp()))) io.last_pan_answer_ns = dds::toNanoseconds(m->stamp());
+  const bool vision_back = opt_.oracle || (io.last_pan_answer_ns >= 0 && recent(io.last_pan_answer_ns));
   while (auto m = io.cmd.take()) {
     const std::int64_t s = dds::toNanoseconds(m->header().stamp());
-    if (s + kReviveTicks * dt_ns_ >= stamp_ns && s <= stamp_ns) {
-      world_.revive(io.id, "cmd_vel for t=" + fmt(static_cast<double>(s) * 1e-9, 3) + " s");
+    if (recent(s) && vision_back) {
+      world_.revive(io.id, "cmd_vel for t=" + fmt(static_cast<double>(s) * 1e-9, 3) + " s" +
+                               (opt_.oracle ? "" : " and its vision answers again"));
       applyCommand(io, *m);
+      break;
     }
-  }
-  while (io.pan_cmd.take()) {
   }
 }
 

@@ -3,19 +3,19 @@
 #include <cmath>
 
 #include "visform/core/angles.hpp"
+#include "visform/model/polar_state.hpp"
 
 namespace visform::world {
 
 OracleObservation oracleObservation(int leader_id, const core::Pose2& leader,
                                     const core::Pose2& follower, double d, double pan) {
-  const Eigen::Vector2d c = follower.ahead(d);  // camera of §2.1: x_k^c, y_k^c
-  const Eigen::Vector2d diff = leader.position() - c;
-  const double zeta = std::atan2(diff.y(), diff.x());
+  const model::LeaderFollowerState x = model::leaderFollowerState(leader, follower, d);
+  const Eigen::Vector2d diff = leader.position() - follower.ahead(d);  // camera of §2.1 to leader
   OracleObservation o;
   o.robot_id = leader_id;
-  o.ell = diff.norm();                                       // eq 5.1
-  o.alpha = core::wrapAngle(zeta - leader.theta);            // eq 5.2
-  o.theta = core::wrapAngle(leader.theta - follower.theta);  // eq 5.3
+  o.ell = x.ell;      // eq 5.1
+  o.alpha = x.alpha;  // eq 5.2
+  o.theta = x.theta;  // eq 5.3
   const double axis = follower.theta + pan;                  // optical axis in the world
   const double forward = std::cos(axis) * diff.x() + std::sin(axis) * diff.y();
   const double left = -std::sin(axis) * diff.x() + std::cos(axis) * diff.y();
