@@ -40,20 +40,35 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, 
   // newest observation that arrived since the last tick.
   for (auto& m : observations_.takeAll()) pending_.push_back(std::move(m));
   used_frame_ns_ = -1;
-  if (camera_tick && !core_.isLeader()) {
+  // The frame to wait for: lockstep, this camera tick's; realtime, the newest
+  // camera tick's until its observations have come (rendering 7 robots can take
+  // longer than a tick: a frame drawn late is then used at the next tick, as
+  // soon as it is seen), but only while vision answers at all (a dead vision
+  // service must not delay every command).
+  std::int64_t expect = -1;
+  const std::int64_t frame_ns = ticks_per_frame_ * dt_ns_;
+  if (core_.isLeader()) {
+  } else if (opt_.lockstep) {
+    if (camera_tick) expect = stamp_ns;
+  } else if (stamp_ns - newest_seen_ns_ <= 5 * frame_ns || newest_seen_ns_ < 0) {
+    expect = stamp_ns - stamp_ns % frame_ns;
+  }
+  auto has = [&] {
+    return std::any_of(pending_.begin(), pending_.end(),
+                       [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= expect; });
+  };
+  if (expect >= 0 && expect > newest_seen_ns_ && !has()) {
     const double wait = opt_.lockstep            ? opt_.observation_timeout
                         : opt_.realtime_wait >= 0 ? opt_.realtime_wait
                                                   : 0.9 * static_cast<double>(dt_ns_) * 1e-9;
     const auto deadline = Clock::now() + std::chrono::microseconds(std::llround(wait * 1e6));
-    auto has = [&] {
-      return std::any_of(pending_.begin(), pending_.end(),
-                         [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= stamp_ns; });
-    };
     while (!has() && Clock::now() < deadline && !shutdown_.requested())
       if (auto m = observations_.waitForSample(std::min<Clock::duration>(
               deadline - Clock::now(), std::chrono::milliseconds(20))))
         pending_.push_back(std::move(*m));
   }
+  for (const auto& m : pending_)
+    newest_seen_ns_ = std::max(newest_seen_ns_, dds::toNanoseconds(m.stamp()));
   std::optional<visform::msg::Observations> use;
   if (opt_.lockstep) {
     std::vector<visform::msg::Observations> later;

@@ -1,11 +1,14 @@
 #include "frame_pipeline.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 
 namespace visform::world {
 
-FramePipeline::FramePipeline(const scenario::Scenario& sc, Publish publish, int workers)
-    : publish_(std::move(publish)) {
+FramePipeline::FramePipeline(const scenario::Scenario& sc, Publish publish, int workers, int nice)
+    : publish_(std::move(publish)), nice_(nice) {
   workers_ = std::clamp(workers, 1, std::max<int>(1, static_cast<int>(sc.robots.size())));
   stages_.resize(static_cast<std::size_t>(workers_));
   for (int w = 0; w < workers_; ++w) threads_.emplace_back([this, &sc, w] { loop(sc, w); });
@@ -31,6 +34,11 @@ FramePipeline::~FramePipeline() {
 }
 
 void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
+  // Drawing is throughput work; in realtime the robots' services on the same
+  // cores are latency work (a frame's command is due within a tick). A lower
+  // priority for this thread, and the renderer's threads it starts, lets them
+  // preempt it. Best effort: a failure leaves the priority as it was.
+  if (nice_ > 0) setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), nice_);
   try {
     stages_[static_cast<std::size_t>(worker)] = std::make_unique<CameraStage>(sc);
   } catch (...) {

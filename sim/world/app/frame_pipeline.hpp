@@ -30,8 +30,10 @@ class FramePipeline {
   using Publish = std::function<void(int id, const sensor_msgs::msg::dds_::Image_& frame)>;
 
   // Throws what CameraStage throws (no renderer, EGL failure). `publish` may
-  // be called from several workers at once.
-  FramePipeline(const scenario::Scenario& sc, Publish publish, int workers = 2);
+  // be called from several workers at once. nice > 0: the drawing threads run
+  // at that lower priority (realtime: the robots' services preempt drawing;
+  // lockstep keeps 0, drawing is on its critical path).
+  FramePipeline(const scenario::Scenario& sc, Publish publish, int workers = 2, int nice = 0);
   ~FramePipeline();  // finishes the batch being drawn, then stops
   FramePipeline(const FramePipeline&) = delete;
   FramePipeline& operator=(const FramePipeline&) = delete;
@@ -55,6 +57,7 @@ class FramePipeline {
 
   Publish publish_;
   int workers_ = 1;
+  int nice_ = 0;  // of the drawing threads
   std::vector<std::unique_ptr<CameraStage>> stages_;  // one per worker
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -102,7 +102,8 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
           for (auto& io : robots_)
             if (io->id == id) io->image->write(frame);
           trace(id, "frame", dds::toNanoseconds(frame.header().stamp()));
-        });
+        },
+        2, opt_.lockstep ? 0 : 10);
   csv_ = std::make_unique<GroundTruthCsv>((fs::path(opt_.out_dir) / "ground_truth.csv").string(),
                                           world_.ids());
   trajectory_.ids = world_.ids();
