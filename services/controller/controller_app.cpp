@@ -35,36 +35,36 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
 }
 
 std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, bool camera_tick) {
-  // Lockstep: the frame of a camera tick carries this tick's stamp; wait for
-  // it (vision answers every frame, even with nothing seen). Realtime: use the
-  // newest observation that arrived since the last tick.
+  // The frame to wait for. Lockstep: this camera tick's (it carries this
+  // tick's stamp; vision answers every frame, even with nothing seen).
+  // Realtime: the newest camera tick's, on that tick and the ones after it
+  // until its observations have come (with 7 robots a frame can be drawn after
+  // the next tick has begun: it is used as soon as it is seen), and only while
+  // vision answers at all (a dead vision service must not delay every
+  // command). Then use the frame of this tick (lockstep) or the newest one.
   for (auto& m : observations_.takeAll()) pending_.push_back(std::move(m));
   used_frame_ns_ = -1;
-  // The frame to wait for: lockstep, this camera tick's; realtime, the newest
-  // camera tick's until its observations have come (rendering 7 robots can take
-  // longer than a tick: a frame drawn late is then used at the next tick, as
-  // soon as it is seen), but only while vision answers at all (a dead vision
-  // service must not delay every command).
   std::int64_t expect = -1;
   const std::int64_t frame_ns = ticks_per_frame_ * dt_ns_;
-  if (core_.isLeader()) {
-  } else if (opt_.lockstep) {
-    if (camera_tick) expect = stamp_ns;
-  } else if (stamp_ns - newest_seen_ns_ <= 5 * frame_ns || newest_seen_ns_ < 0) {
-    expect = stamp_ns - stamp_ns % frame_ns;
+  if (!core_.isLeader()) {
+    if (opt_.lockstep) {
+      if (camera_tick) expect = stamp_ns;
+    } else if (newest_seen_ns_ >= 0 && stamp_ns - newest_seen_ns_ <= 5 * frame_ns) {
+      expect = stamp_ns - stamp_ns % frame_ns;
+    }
   }
   auto has = [&] {
     return std::any_of(pending_.begin(), pending_.end(),
                        [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= expect; });
   };
   if (expect >= 0 && expect > newest_seen_ns_ && !has()) {
-    const double wait = opt_.lockstep            ? opt_.observation_timeout
+    const double wait = opt_.lockstep             ? opt_.observation_timeout
                         : opt_.realtime_wait >= 0 ? opt_.realtime_wait
                                                   : 0.9 * static_cast<double>(dt_ns_) * 1e-9;
     const auto deadline = Clock::now() + std::chrono::microseconds(std::llround(wait * 1e6));
     while (!has() && Clock::now() < deadline && !shutdown_.requested())
-      if (auto m = observations_.waitForSample(std::min<Clock::duration>(
-              deadline - Clock::now(), std::chrono::milliseconds(20))))
+      if (auto m = observations_.waitForSample(
+              std::min<Clock::duration>(deadline - Clock::now(), std::chrono::milliseconds(20))))
         pending_.push_back(std::move(*m));
   }
   for (const auto& m : pending_)
@@ -147,7 +147,8 @@ int ControllerApp::run() {
     msg.twist().linear().x(c.v);
     msg.twist().angular().z(c.w);
     cmd_.write(msg);
-    if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader()) trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';
+    if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader())
+      trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';
   }
   publishStatus(std::max<std::int64_t>(last_stamp, 0), "shutting down");
   return 0;

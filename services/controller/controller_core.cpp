@@ -106,8 +106,8 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
 
   const bool all_visible =
       std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return visible(id, t); });
-  const bool never_seen_one = std::any_of(leaders_.begin(), leaders_.end(),
-                                         [&](int id) { return tracks_.at(id).last_seen < -1e299; });
+  const bool never_seen_one = std::any_of(
+      leaders_.begin(), leaders_.end(), [&](int id) { return tracks_.at(id).last_seen < -1e299; });
   if (leaders_.size() == 2 && !all_visible && never_seen_one && t < kAcquireTimeout) {
     fallback_.reset();
     fallback_leader_ = -1;

@@ -40,8 +40,8 @@ class ControllerCore {
 
   bool isLeader() const { return leader_ != nullptr; }
   // "leader", "lf", "2lf", "lf-fallback" (a two-leader follower that lost one
-  // leader, Remark 5.1.5: lf on the other, at its designed place), "acquiring" (a two-leader follower that has not
-  // yet seen one of its leaders: it slows down and looks, see
+  // leader, Remark 5.1.5: lf on the other, at its designed place), "acquiring" (a two-leader
+  // follower that has not yet seen one of its leaders: it slows down and looks, see
   // kAcquireTimeout), "stopped" (a follower with no leader in view).
   const std::string& mode() const { return mode_; }
   // Commands that had to be clamped or replaced (NaN) so far.
@@ -66,10 +66,10 @@ class ControllerCore {
   };
   bool visible(int id, double t) const;
 
-  std::vector<int> leaders_;              // i (and j) of the spec
-  std::optional<int> declared_fallback_;  // formation::Spec::fallback
-  int fallback_leader_ = -1;              // the robot fallback_ follows
-  std::map<int, Track> tracks_;           // leaders and the declared fallback
+  std::vector<int> leaders_;                    // i (and j) of the spec
+  std::optional<int> declared_fallback_;        // formation::Spec::fallback
+  int fallback_leader_ = -1;                    // the robot fallback_ follows
+  std::map<int, Track> tracks_;                 // leaders and the declared fallback
   std::map<int, formation::ShapePoint> shape_;  // the designed formation (fallback places)
   bool needs_leader_velocity_ = false;
   core::Pose2 pose_;  // dead-reckoned from odometry (leader waypoints)

@@ -2,8 +2,8 @@
 
 #include <cstdio>
 #include <iostream>
-#include <stdexcept>
 #include <opencv2/core.hpp>
+#include <stdexcept>
 
 namespace visform::vision_service {
 
@@ -40,9 +40,8 @@ void VisionApp::logFrame(double t, double pan, double pan_cmd,
                          const std::vector<vision::RobotObservation>& seen) {
   if (!log_.is_open()) return;
   // mono_ns: steady clock when the observations were published (latency breakdown).
-  const long long mono = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                             Clock::now().time_since_epoch())
-                             .count();
+  const long long mono =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
   char head[96];
   std::snprintf(head, sizeof head, "%.6f,%.6f,%.6f,", t, pan, pan_cmd);
   if (seen.empty()) log_ << head << ",,,,,,," << mono << "\n";

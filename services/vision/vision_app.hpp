@@ -11,8 +11,8 @@
 
 #include <chrono>
 #include <cstdint>
-#include <map>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <string>
 

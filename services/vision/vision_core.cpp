@@ -64,7 +64,8 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
   partial_frames_ = leaders_.size() == 2 && bearings.size() == 1 ? partial_frames_ + 1 : 0;
   if (partial_frames_ > pan_.hold_frames) {
     const int phase = (partial_frames_ - pan_.hold_frames) / pan_.look_frames;
-    const double side = phase % 2 == 0 ? 1.0 : -1.0;  // seen leader at the left, then the right edge
+    const double side =
+        phase % 2 == 0 ? 1.0 : -1.0;  // seen leader at the left, then the right edge
     *target_bearing_ -= side * std::max(0.0, half_fov_ - pan_.edge_margin);
   }
   return seen;

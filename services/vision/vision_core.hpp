@@ -15,11 +15,11 @@
 namespace visform::vision_service {
 
 struct PanConfig {
-  double gain = 0.8;          // theta_p command = theta_p + gain · theta_t (bearing of the target)
-  double limit = 2.5;         // |theta_p command| ≤ limit [rad]
-  int hold_frames = 30;       // target unseen this many frames (after it was seen): search
-  double sweep_step = 0.06;   // [rad per frame] while searching (world's pan rate limit: 3 rad/s)
-  double sweep_limit = 1.5;   // searching sweeps theta_p over [-sweep_limit, sweep_limit]
+  double gain = 0.8;         // theta_p command = theta_p + gain · theta_t (bearing of the target)
+  double limit = 2.5;        // |theta_p command| ≤ limit [rad]
+  int hold_frames = 30;      // target unseen this many frames (after it was seen): search
+  double sweep_step = 0.06;  // [rad per frame] while searching (world's pan rate limit: 3 rad/s)
+  double sweep_limit = 1.5;  // searching sweeps theta_p over [-sweep_limit, sweep_limit]
   // Two leaders, one in view (this many frames): look around it for the other
   // by holding the seen one near either edge of the image in turn.
   int look_frames = 20;       // frames per side
@@ -51,8 +51,8 @@ class VisionCore {
   vision::RobotObserver observer_;
   PanConfig pan_;
   std::optional<double> target_bearing_;  // theta_t of the pan target in the last frame
-  double half_fov_ = 0.5;                  // [rad]
-  int partial_frames_ = 0;                 // frames with one of two leaders in view
+  double half_fov_ = 0.5;                 // [rad]
+  int partial_frames_ = 0;                // frames with one of two leaders in view
   bool ever_seen_ = false;
   double sweep_dir_ = 1.0;
   int unseen_frames_ = 0;

@@ -2,9 +2,8 @@
 // scripts need from it as JSON (robots, roles, leaders, time, world), so that
 // they never parse YAML themselves.
 
-#include <cstdio>
-
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "visform/core/error.hpp"

@@ -57,7 +57,7 @@ class FramePipeline {
 
   Publish publish_;
   int workers_ = 1;
-  int nice_ = 0;  // of the drawing threads
+  int nice_ = 0;                                      // of the drawing threads
   std::vector<std::unique_ptr<CameraStage>> stages_;  // one per worker
   std::mutex mutex_;
   std::condition_variable cv_;

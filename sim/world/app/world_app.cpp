@@ -98,7 +98,8 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
   }
   if (!opt_.oracle)
     frames_ = std::make_unique<FramePipeline>(
-        sc, [this](int id, const sensor_msgs::msg::dds_::Image_& frame) {
+        sc,
+        [this](int id, const sensor_msgs::msg::dds_::Image_& frame) {
           for (auto& io : robots_)
             if (io->id == id) io->image->write(frame);
           trace(id, "frame", dds::toNanoseconds(frame.header().stamp()));
@@ -245,8 +246,7 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
   }
   // Frames after every robot's odometry and pan state of this tick (the
   // vision service pairs a frame with its tick's pan).
-  if (camera_tick && frames_ && !frames_->submit(stamp_ns, truth, opt_.lockstep))
-    ++frames_dropped_;
+  if (camera_tick && frames_ && !frames_->submit(stamp_ns, truth, opt_.lockstep)) ++frames_dropped_;
   if (camera_tick) ++frame_seq_;
   rosgraph_msgs::msg::dds_::Clock_ clock;
   clock.clock(stamp);
@@ -319,8 +319,10 @@ void WorldApp::reviveIfBack(RobotIo& io, std::int64_t stamp_ns) {
   const std::int64_t window = std::max<std::int64_t>(kReviveTicks, 2 * ticks_per_frame_) * dt_ns_;
   auto recent = [&](std::int64_t s) { return s + window >= stamp_ns && s <= stamp_ns; };
   while (auto m = io.pan_cmd.take())
-    if (recent(dds::toNanoseconds(m->stamp()))) io.last_pan_answer_ns = dds::toNanoseconds(m->stamp());
-  const bool vision_back = opt_.oracle || (io.last_pan_answer_ns >= 0 && recent(io.last_pan_answer_ns));
+    if (recent(dds::toNanoseconds(m->stamp())))
+      io.last_pan_answer_ns = dds::toNanoseconds(m->stamp());
+  const bool vision_back =
+      opt_.oracle || (io.last_pan_answer_ns >= 0 && recent(io.last_pan_answer_ns));
   while (auto m = io.cmd.take()) {
     const std::int64_t s = dds::toNanoseconds(m->header().stamp());
     if (recent(s) && vision_back) {

@@ -13,10 +13,10 @@ OracleObservation oracleObservation(int leader_id, const core::Pose2& leader,
   const Eigen::Vector2d diff = leader.position() - follower.ahead(d);  // camera of §2.1 to leader
   OracleObservation o;
   o.robot_id = leader_id;
-  o.ell = x.ell;      // eq 5.1
-  o.alpha = x.alpha;  // eq 5.2
-  o.theta = x.theta;  // eq 5.3
-  const double axis = follower.theta + pan;                  // optical axis in the world
+  o.ell = x.ell;                             // eq 5.1
+  o.alpha = x.alpha;                         // eq 5.2
+  o.theta = x.theta;                         // eq 5.3
+  const double axis = follower.theta + pan;  // optical axis in the world
   const double forward = std::cos(axis) * diff.x() + std::sin(axis) * diff.y();
   const double left = -std::sin(axis) * diff.x() + std::cos(axis) * diff.y();
   o.zc = forward;

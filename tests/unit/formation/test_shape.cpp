@@ -10,9 +10,9 @@ namespace {
 
 // The arrow-head of deploy/scenarios/seven.yaml: specs made from these axle
 // positions (leader frame, d = 0.1), rounded to 4 decimals as in the file.
-const std::map<int, Eigen::Vector2d> kPlaces = {
-    {1, {0, 0}},   {2, {-1, -1}},      {3, {-1, 1}},     {4, {-2, -2}},
-    {7, {-2, 2}},  {5, {-2.4, -0.7}},  {6, {-2.4, 0.7}}};
+const std::map<int, Eigen::Vector2d> kPlaces = {{1, {0, 0}},     {2, {-1, -1}}, {3, {-1, 1}},
+                                                {4, {-2, -2}},   {7, {-2, 2}},  {5, {-2.4, -0.7}},
+                                                {6, {-2.4, 0.7}}};
 
 Graph arrowHead() {
   Graph g;

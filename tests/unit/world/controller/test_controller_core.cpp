@@ -135,7 +135,9 @@ TEST(ControllerCore, TwoLeaderFollowerWaitsUntilItHasSeenBothLeaders) {
   std::map<int, std::string> modes_early, modes;
   // Robot 3 sees robot 2 only from t = 2 s on: until then it looks (and slows
   // down) instead of following robot 1 alone; then it takes its 2lf place.
-  auto hide = [](double t, int observer, int seen) { return t < 2.0 && observer == 3 && seen == 2; };
+  auto hide = [](double t, int observer, int seen) {
+    return t < 2.0 && observer == 3 && seen == 2;
+  };
   closeLoop(sc, 1.5, hide, &modes_early);
   EXPECT_EQ(modes_early.at(3), "acquiring");
   const auto err = closeLoop(sc, 10.0, hide, &modes);
@@ -151,8 +153,7 @@ TEST(ControllerCore, FallbackTakesTheDesignedPlaceNotTheCurrentOne) {
   // 2 holds its own place, robot 3's 2lf spec is then met as well; holding
   // its start offset (ell 1.58 to robot 1) would miss it by ~0.4 m.
   const auto err = closeLoop(
-      sc, 16.0, [](double, int observer, int seen) { return observer == 3 && seen == 2; },
-      &modes);
+      sc, 16.0, [](double, int observer, int seen) { return observer == 3 && seen == 2; }, &modes);
   EXPECT_EQ(modes.at(3), "lf-fallback");
   EXPECT_LT(err.at(3), 0.1);
 }
