@@ -407,6 +407,7 @@ void WorldApp::finish(bool interrupted) {
   j["measure"] = opt_.oracle ? "oracle" : "vision";
   j["mode"] = opt_.lockstep ? "lockstep" : "realtime";
   j["world_events"] = events_.size();
+  if (frames_) j["camera_ticks_dropped"] = frames_dropped_;  // realtime: renderer behind
   if (interrupted) j["interrupted_at_s"] = world_.time();
   std::ofstream(fs::path(opt_.out_dir) / "summary.json") << j.dump(2) << '\n';
   log(metrics::formatTable(summary));
