@@ -4,8 +4,10 @@ followers) through DDS with vision in the loop, lockstep, 30 simulated s.
 
 Asserts on the run folder, computed from ground truth: every follower settles
 (within 15 s), steady RMS errors (last 5 s) < 0.05 m and < 0.05 rad, no
-collisions, the audit is clean, and scripts/vision_errors found every
-follower seeing its leaders (>= 85 % of frames) with median range error < 1 %.
+collisions (bodies never overlap; no contact in the physics either), the
+audit is clean, and scripts/vision_errors found every follower seeing its
+leaders in >= 75 % of frames (the first seconds are spent finding them),
+with median range error < 1 %.
 Exit 77 (ctest: skipped) when a program is not built.
 """
 import json
@@ -55,13 +57,15 @@ def main():
             check(st is not None and st <= 15.0, f"robot{f['id']} ({f['mode']}) settles within 15 s (got {st})")
             check(rms[0] < 0.05 and rms[1] < 0.05, f"robot{f['id']} steady RMS < 0.05 (got {rms})")
         check(summary.get("collisions") == 0, f"no collisions (got {summary.get('collisions')})")
+        contacts = [e for e in json.load(open(os.path.join(out, "events.json")))["events"] if e["kind"] == "collision"]
+        check(not contacts, f"no physics contact events (got {contacts[:2]})")
         check(json.load(open(os.path.join(out, "audit.json")))["clean"], "audit clean")
         path = os.path.join(out, "vision_errors.json")
         check(os.path.exists(path), "vision_errors.json written")
         if os.path.exists(path):
             for r in json.load(open(path)):
                 for leader, pct in r["leader_in_view_pct"].items():
-                    check(pct >= 85.0, f"robot{r['robot']} sees leader {leader} in >= 85 % of frames (got {pct:.0f})")
+                    check(pct >= 75.0, f"robot{r['robot']} sees leader {leader} in >= 75 % of frames (got {pct:.0f})")
                 if r["leader_in_view_pct"]:
                     check(r["ell_err_pct_median"] < 1.0,
                           f"robot{r['robot']} median range error < 1 % (got {r['ell_err_pct_median']:.2f})")

@@ -7,6 +7,34 @@
 
 namespace visform::metrics {
 
+namespace {
+
+// Whether two robot bodies (boxes centred on the axle, length along the
+// heading) overlap: separating-axis test on the four edge normals. Exact,
+// unlike bounding or inscribed circles, so it agrees with the world's physics
+// contacts (a diagonal brush at 0.55 m between centres counts, two robots in
+// line 0.51 m apart do not).
+bool bodiesOverlap(const RobotSample& a, const scenario::BodyConfig& ba, const RobotSample& b,
+                   const scenario::BodyConfig& bb) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double axes[4][2] = {{std::cos(a.theta), std::sin(a.theta)},
+                             {-std::sin(a.theta), std::cos(a.theta)},
+                             {std::cos(b.theta), std::sin(b.theta)},
+                             {-std::sin(b.theta), std::cos(b.theta)}};
+  auto halfExtent = [](const RobotSample& r, const scenario::BodyConfig& body, const double* ax) {
+    const double c = std::cos(r.theta), sn = std::sin(r.theta);
+    return 0.5 * body.length * std::abs(c * ax[0] + sn * ax[1]) +
+           0.5 * body.width * std::abs(-sn * ax[0] + c * ax[1]);
+  };
+  for (const auto& ax : axes) {
+    const double gap = std::abs(dx * ax[0] + dy * ax[1]);
+    if (gap > halfExtent(a, ba, ax) + halfExtent(b, bb, ax)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 Summary summarize(const scenario::Scenario& sc, const TrajectoryLog& log, const ErrorLog& errors) {
   Summary s;
   s.scenario = sc.name;
@@ -48,14 +76,11 @@ Summary summarize(const scenario::Scenario& sc, const TrajectoryLog& log, const 
     s.followers.push_back(fs);
   }
 
-  // Pairwise distances; a collision episode starts when two bounding circles overlap.
+  // Pairwise distances; a collision episode starts when two bodies overlap.
   s.min_pair_distance_m = std::numeric_limits<double>::infinity();
   const std::size_t nr = log.ids.size();
-  std::vector<double> radius(nr);
-  for (std::size_t i = 0; i < nr; ++i) {
-    const auto& b = sc.robot(log.ids[i]).body;
-    radius[i] = 0.5 * std::min(b.length, b.width);
-  }
+  std::vector<scenario::BodyConfig> body(nr);
+  for (std::size_t i = 0; i < nr; ++i) body[i] = sc.robot(log.ids[i]).body;
   std::vector<char> touching(nr * nr, 0);
   for (const auto& row : log.rows) {
     for (std::size_t i = 0; i < nr; ++i) {
@@ -64,7 +89,7 @@ Summary summarize(const scenario::Scenario& sc, const TrajectoryLog& log, const 
       for (std::size_t j = i + 1; j < nr; ++j) {
         const double dist = std::hypot(row[i].x - row[j].x, row[i].y - row[j].y);
         s.min_pair_distance_m = std::min(s.min_pair_distance_m, dist);
-        const bool now = dist < radius[i] + radius[j];
+        const bool now = bodiesOverlap(row[i], body[i], row[j], body[j]);
         if (now && !touching[i * nr + j]) ++s.collisions;
         touching[i * nr + j] = now;
       }

@@ -62,6 +62,26 @@ TEST(Summary, NeverSettledIsNullAndCollisionsCount) {
   EXPECT_EQ(s.collisions, 3);
 }
 
+TEST(Summary, CollisionsUseTheBodiesOrientedBoxes) {
+  // Default bodies 0.50 x 0.46 m. Diagonal corner contact 0.60 m apart: a
+  // collision (circles inscribed in the bodies would miss it). Turned 45°
+  // at 0.68 m: the boxes' bounding squares overlap, the bodies do not.
+  auto sc = scenario::parseScenario(kPair, "pair.yaml");
+  auto count = [&](metrics::RobotSample b) {
+    metrics::TrajectoryLog log;
+    log.ids = {1, 2};
+    log.append(0.0, {{0, 0, 0, 0, 0}, b});
+    log.append(0.1, {{0, 0, 0, 0, 0}, {-5, 0, 0, 0, 0}});
+    return metrics::summarize(sc, log, metrics::computeErrors(sc, log)).collisions;
+  };
+  EXPECT_EQ(count({0.45, 0.40, 0, 0, 0}), 1);
+  EXPECT_EQ(count({0.50, 0.42, M_PI / 4, 0, 0}), 0);
+  EXPECT_EQ(count({0.51, 0.0, 0, 0, 0}), 0);   // in line, 1 cm apart
+  EXPECT_EQ(count({0.49, 0.0, 0, 0, 0}), 1);   // in line, 1 cm overlap
+  EXPECT_EQ(count({0.0, 0.45, 0, 0, 0}), 1);   // side by side, 1 cm overlap
+  EXPECT_EQ(count({0.0, 0.47, 0, 0, 0}), 0);
+}
+
 TEST(RunLog, CsvRoundTrip) {
   auto log = pairLog();
   log.rows[3][1].alive = false;

@@ -31,7 +31,7 @@ struct Summary {
   double duration_s = 0.0, dt_s = 0.0;
   std::vector<FollowerSummary> followers;
   double min_pair_distance_m = 0.0;
-  int collisions = 0;  // episodes in which two robots' bodies overlap (bounding circles)
+  int collisions = 0;  // episodes in which two robots' bodies (oriented boxes) overlap
   double max_abs_v = 0.0, max_abs_w = 0.0;  // over all robots
 };
 
