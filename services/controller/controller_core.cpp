@@ -8,18 +8,6 @@
 
 namespace visform::controller {
 
-namespace {
-
-control::FollowerSpec followerSpec(const formation::Spec& s) {
-  control::FollowerSpec f;
-  f.mode_leaders = static_cast<int>(s.leaders.size());
-  f.ell_d = s.ell;
-  f.second_d = s.second;
-  return f;
-}
-
-}  // namespace
-
 ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     : robot_(sc.robot(robot)), dt_(sc.time.dt), pose_(robot_.pose) {
   if (robot_.isLeader()) {
@@ -33,7 +21,7 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
   const formation::Spec& spec = *robot_.follow;
   leaders_ = spec.leaders;
   declared_fallback_ = spec.fallback;
-  law_ = control::makeFollowerController(robot_.law, robot_.limits, followerSpec(spec));
+  law_ = control::makeFollowerController(robot_.law, robot_.limits, scenario::followerSpec(spec));
   needs_leader_velocity_ = robot_.law.kind == control::LawKind::Psfb;
   for (int id : leaders_) tracks_[id] = {};
   if (declared_fallback_) tracks_[*declared_fallback_] = {};
@@ -112,7 +100,11 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
     fallback_.reset();
     fallback_leader_ = -1;
     mode_ = "acquiring";
-    return slowDown(v, w, "looking for both leaders");
+    // A never-seen leader's view is invalid, so the spec's law is already
+    // slowing down safely ("leader lost"): keep its command.
+    control::Command c = primary;
+    c.status = "looking for both leaders";
+    return c;
   }
   int alternative = -1;
   if (!all_visible) {
@@ -155,20 +147,6 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   control::Command c = fallback_->step(fs, dt_);
   c.status =
       "fallback to robot" + std::to_string(alternative) + (c.status == "ok" ? "" : ": " + c.status);
-  return c;
-}
-
-control::Command ControllerCore::slowDown(double v, double w, std::string status) const {
-  // Within the robot's force and torque limits (m = J = 1) and the law's safe deceleration.
-  const auto& lim = robot_.limits;
-  const double dv = std::min(robot_.law.safe_decel, lim.Fmax) * dt_;
-  const double dw = lim.Tmax * dt_;
-  control::Command c;
-  c.v = v - std::clamp(v, -dv, dv);
-  c.w = w - std::clamp(w, -dw, dw);
-  c.F = (c.v - v) / dt_;
-  c.T = (c.w - w) / dt_;
-  c.status = std::move(status);
   return c;
 }
 

@@ -52,7 +52,6 @@ class ControllerCore {
   control::Command followerStep(double t, double v, double w,
                                 const std::optional<std::vector<Seen>>& frame);
   control::Command sanitize(control::Command c);
-  control::Command slowDown(double v, double w, std::string status) const;
 
   const scenario::RobotConfig& robot_;
   double dt_;

@@ -28,14 +28,6 @@ struct Robot {
   std::string status = "ok";
 };
 
-control::FollowerSpec followerSpec(const formation::Spec& s) {
-  control::FollowerSpec f;
-  f.mode_leaders = static_cast<int>(s.leaders.size());
-  f.ell_d = s.ell;
-  f.second_d = s.second;
-  return f;
-}
-
 model::SpeedLimits speedLimits(const control::RobotLimits& l) { return {l.vmax, l.wmax}; }
 
 // Exact view of leader `l` from follower `k`, with the §4.5 measurement noise if enabled.
@@ -78,7 +70,7 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
     r.state = {cfg.pose.x, cfg.pose.y, cfg.pose.theta, cfg.speed, 0.0};
     r.rng = base.fork(static_cast<std::uint64_t>(cfg.id));
     if (cfg.trajectory) r.leader = std::make_unique<control::LeaderController>(*cfg.trajectory, cfg.limits);
-    else r.follower = control::makeFollowerController(cfg.law, cfg.limits, followerSpec(*cfg.follow));
+    else r.follower = control::makeFollowerController(cfg.law, cfg.limits, scenario::followerSpec(*cfg.follow));
     robots.emplace(cfg.id, std::move(r));
   }
 

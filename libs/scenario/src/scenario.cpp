@@ -338,4 +338,12 @@ Scenario loadScenario(const std::string& path) {
   return parseScenario(ss.str(), path);
 }
 
+control::FollowerSpec followerSpec(const formation::Spec& s) {
+  control::FollowerSpec f;
+  f.mode_leaders = static_cast<int>(s.leaders.size());
+  f.ell_d = s.ell;
+  f.second_d = s.second;
+  return f;
+}
+
 }  // namespace visform::scenario

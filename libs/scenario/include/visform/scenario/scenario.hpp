@@ -55,6 +55,9 @@ struct RobotConfig {
   bool isLeader() const { return trajectory.has_value(); }
 };
 
+// A follower's formation spec as its law takes it (lf: ell, alpha; 2lf: both ells).
+control::FollowerSpec followerSpec(const formation::Spec& s);
+
 struct CameraConfig {
   int width = 640, height = 480;
   double hfov_deg = 60.0;
