@@ -140,7 +140,7 @@ def main():
         # C
         if built("visform-vision"):
             out, p, _ = up(tmp, "vision", SCENARIO, ["--measure", "vision", "--mode", "lockstep"], state)
-            services = controllers + [f"robot{k}/vision" for k in (1, 2, 3)]
+            services = controllers + [f"robot{k}/vision" for k in (2, 3)]  # robot1 leads blind
             check_clean_run(out, finish(p), services, "vision lockstep")
         else:
             print("visform-vision not built: vision run skipped")

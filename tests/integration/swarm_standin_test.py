@@ -145,9 +145,10 @@ def main():
         check(rc == 0, f"normal run exits 0 (got {rc})")
         p = r.processes()
         names = sorted(by_name(p))
-        check(names == sorted(["audit", "world"] + [f"robot{k}/{s}" for k in (1, 2, 3)
-                                                    for s in ("vision", "controller")]),
-              f"processes.json lists audit, world and 6 services: {names}")
+        # robot1 leads on its trajectory: no vision service (nothing to look at).
+        services_expected = ["robot1/controller"] + [f"robot{k}/{s}" for k in (2, 3) for s in ("vision", "controller")]
+        check(names == sorted(["audit", "world"] + services_expected),
+              f"processes.json lists audit, world and 5 services: {names}")
         services = [x for x in p["processes"] if x["role"] == "service"]
         check(all(x["exit_code"] == 0 and x["stopped_by"] == "launcher SIGTERM" and x["end_utc"] for x in services),
               "services were stopped with SIGTERM and exited 0")
@@ -156,10 +157,10 @@ def main():
         with open(os.path.join(r.out, "audit.json")) as f:
             audit = json.load(f)
         seen = {x["name"] for x in audit["participants"]}
-        check(audit["clean"] and {f"robot{k}/{s}" for k in (1, 2, 3) for s in ("vision", "controller")} <= seen,
+        check(audit["clean"] and set(services_expected) <= seen,
               f"audit.json is clean and saw every service ({sorted(seen)})")
         check(all(os.path.getsize(os.path.join(r.out, "logs", f)) >= 0 for f in
-                  ["audit.log", "world.log", "robot1-vision.log", "robot3-controller.log"]), "one log per process")
+                  ["audit.log", "world.log", "robot2-vision.log", "robot3-controller.log"]), "one log per process")
         check(os.path.exists(os.path.join(r.out, "scenario.yaml")), "scenario.yaml copied into the run folder")
         check(not os.path.exists(r.state), "state file removed after the run")
         check(p["audit_clean"] is True and p["world_exit_code"] == 0, "processes.json records the outcome")
@@ -188,7 +189,7 @@ def main():
         check(procs["robot2/controller"]["signal"] == "SIGKILL" and procs["robot2/controller"]["stopped_by"] == "swarm kill",
               f"processes.json records the kill: {procs['robot2/controller']}")
         check(procs["world"]["signal"] == "SIGKILL", "world recorded as SIGKILLed")
-        check(procs["robot1/vision"]["exit_code"] == 0, "other services stopped cleanly after the world died")
+        check(procs["robot3/vision"]["exit_code"] == 0, "other services stopped cleanly after the world died")
         r.no_orphans("kill")
 
         # 3. Ctrl-C (SIGINT to the launcher) ends every process cleanly.

@@ -62,6 +62,8 @@ def plan(info, opt, run_dir):
     services = ["controller"] if opt.measure == "oracle" else ["vision", "controller"]
     for k in info.robots:
         for s in services:
+            if s == "vision" and k not in info.watchers:
+                continue
             # The vision service also logs what it saw: compare with ground truth by scripts/vision_errors.
             log = ["--log", os.path.join(logs, f"robot{k}-observations.csv")] if s == "vision" else []
             if s == "controller" and (opt.mode or info.mode) == "realtime":

@@ -7,9 +7,10 @@
 
 namespace visform::world {
 
-FramePipeline::FramePipeline(const scenario::Scenario& sc, Publish publish, int workers, int nice)
-    : publish_(std::move(publish)), nice_(nice) {
-  workers_ = std::clamp(workers, 1, std::max<int>(1, static_cast<int>(sc.robots.size())));
+FramePipeline::FramePipeline(const scenario::Scenario& sc, std::vector<int> cameras,
+                             Publish publish, int workers, int nice)
+    : cameras_(std::move(cameras)), publish_(std::move(publish)), nice_(nice) {
+  workers_ = std::clamp(workers, 1, std::max<int>(1, static_cast<int>(cameras_.size())));
   stages_.resize(static_cast<std::size_t>(workers_));
   for (int w = 0; w < workers_; ++w) threads_.emplace_back([this, &sc, w] { loop(sc, w); });
   std::unique_lock lock(mutex_);
@@ -61,8 +62,8 @@ void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
     lock.unlock();
     std::exception_ptr failed;
     try {
-      for (std::size_t k = static_cast<std::size_t>(worker); k < b.truth.size(); k += n)
-        publish_(b.truth[k].id, stage.render(b.truth[k].id, b.truth, b.stamp_ns));
+      for (std::size_t k = static_cast<std::size_t>(worker); k < cameras_.size(); k += n)
+        publish_(cameras_[k], stage.render(cameras_[k], b.truth, b.stamp_ns));
     } catch (...) {
       failed = std::current_exception();
     }

@@ -3,7 +3,7 @@
 // the world's loop keeps taking commands and stepping physics while frames
 // are drawn: with 7 robots a camera tick costs ~15 ms of rendering, longer
 // than a 10 ms control tick, and a realtime command must not wait for it.
-// Several workers share a batch (robot k to worker k mod n) so that the
+// Several workers share a batch (camera k to worker k mod n) so that the
 // world's rendering, its longest serial stretch in lockstep, uses both cores.
 // Each worker creates and uses its own renderer (EGL context).
 
@@ -33,7 +33,9 @@ class FramePipeline {
   // be called from several workers at once. nice > 0: the drawing threads run
   // at that lower priority (realtime: the robots' services preempt drawing;
   // lockstep keeps 0, drawing is on its critical path).
-  FramePipeline(const scenario::Scenario& sc, Publish publish, int workers = 2, int nice = 0);
+  // cameras: the robots whose frames are drawn (not empty).
+  FramePipeline(const scenario::Scenario& sc, std::vector<int> cameras, Publish publish,
+                int workers = 2, int nice = 0);
   ~FramePipeline();  // finishes the batch being drawn, then stops
   FramePipeline(const FramePipeline&) = delete;
   FramePipeline& operator=(const FramePipeline&) = delete;
@@ -55,6 +57,7 @@ class FramePipeline {
   };
   void loop(const scenario::Scenario& sc, int worker);
 
+  std::vector<int> cameras_;
   Publish publish_;
   int workers_ = 1;
   int nice_ = 0;                                      // of the drawing threads

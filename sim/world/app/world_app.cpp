@@ -33,7 +33,9 @@ struct WorldApp::RobotIo {
   std::int64_t commands = 0;
   std::int64_t last_pan_answer_ns = -1;  // newest pan command seen while dead (revival)
 
-  RobotIo(dds::Participant& p, int robot, bool lockstep, bool oracle)
+  // camera: with vision in the loop, the robot has leaders to look at (a
+  // formation leader follows its trajectory blind: no frames, no vision service).
+  RobotIo(dds::Participant& p, int robot, bool lockstep, bool oracle, bool camera)
       : id(robot),
         odom(p.makeWriter<visform::msg::OdometryPubSubType>(
             dds::topics::odom(robot), dds::qos::odom(), {dds::topics::robotPartition(robot)})),
@@ -48,7 +50,7 @@ struct WorldApp::RobotIo {
     if (oracle) {
       observations.emplace(p.makeWriter<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(robot), dds::qos::observations(), part));
-    } else {
+    } else if (camera) {
       image.emplace(p.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(
           dds::topics::image(robot), dds::qos::image(lockstep), part));
       info.emplace(p.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
@@ -91,14 +93,18 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
   log_file_.open(fs::path(opt_.out_dir) / "world.log");
   if (!log_file_)
     throw core::Error("cannot write " + (fs::path(opt_.out_dir) / "world.log").string());
+  std::vector<int> cameras;  // robots whose frames are drawn
   for (const auto& r : sc.robots) {
-    auto io = std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle);
-    io->leaders = sc.graph.leadersOf(r.id);
+    const auto leaders = sc.graph.leadersOf(r.id);
+    auto io = std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle,
+                                        !leaders.empty());
+    io->leaders = leaders;
+    if (io->image) cameras.push_back(r.id);
     robots_.push_back(std::move(io));
   }
-  if (!opt_.oracle)
+  if (!cameras.empty())
     frames_ = std::make_unique<FramePipeline>(
-        sc,
+        sc, cameras,
         [this](int id, const sensor_msgs::msg::dds_::Image_& frame) {
           for (auto& io : robots_)
             if (io->id == id) io->image->write(frame);
@@ -234,6 +240,8 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     odom.omega(o.w);
     io->odom.write(odom);
     if (!camera_tick) continue;
+    if (io->observations) publishObservations(*io, stamp_ns, truth);
+    if (!io->image) continue;
     // Pan state only with a frame: the vision service needs it for the frame's
     // tick, and every message wakes the reading process.
     const RobotTruth self = world_.truth(io->id);
@@ -242,7 +250,6 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     pan.angle(self.pan);
     pan.command(self.pan_command);
     io->pan.write(pan);
-    if (io->observations) publishObservations(*io, stamp_ns, truth);
   }
   // Frames after every robot's odometry and pan state of this tick (the
   // vision service pairs a frame with its tick's pan).
@@ -266,14 +273,13 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
   // Every live robot must answer this tick: cmd_vel stamped now, and with
   // vision in the loop a pan command for each frame (so pan is deterministic).
   const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
-  const bool need_pan = camera_tick && !opt_.oracle;
   for (auto& io : robots_) {
     if (!world_.alive(io->id)) {
       reviveIfBack(*io, stamp_ns);
       continue;
     }
     const auto deadline = Clock::now() + timeout;
-    bool got_cmd = false, got_pan = !need_pan;
+    bool got_cmd = false, got_pan = !(camera_tick && io->image);
     while (!(got_cmd && got_pan) && !shutdown_.requested()) {
       while (auto m = io->pan_cmd.take())
         if (dds::toNanoseconds(m->stamp()) == stamp_ns) {
@@ -322,12 +328,12 @@ void WorldApp::reviveIfBack(RobotIo& io, std::int64_t stamp_ns) {
     if (recent(dds::toNanoseconds(m->stamp())))
       io.last_pan_answer_ns = dds::toNanoseconds(m->stamp());
   const bool vision_back =
-      opt_.oracle || (io.last_pan_answer_ns >= 0 && recent(io.last_pan_answer_ns));
+      !io.image || (io.last_pan_answer_ns >= 0 && recent(io.last_pan_answer_ns));
   while (auto m = io.cmd.take()) {
     const std::int64_t s = dds::toNanoseconds(m->header().stamp());
     if (recent(s) && vision_back) {
       world_.revive(io.id, "cmd_vel for t=" + fmt(static_cast<double>(s) * 1e-9, 3) + " s" +
-                               (opt_.oracle ? "" : " and its vision answers again"));
+                               (io.image ? " and its vision answers again" : ""));
       applyCommand(io, *m);
       break;
     }
@@ -416,8 +422,8 @@ void WorldApp::finish(bool interrupted) {
 int WorldApp::run() {
   log("world: waiting for the robots' services ...");
   waitForServices();
-  if (frames_)
-    for (auto& io : robots_) io->info->write(frames_->info(io->id));
+  for (auto& io : robots_)
+    if (io->info) io->info->write(frames_->info(io->id));
   const std::int64_t last_tick = std::llround(sc_.time.duration / sc_.time.dt);
   if (!opt_.lockstep) {
     timing_.open((fs::path(opt_.out_dir) / "timing.csv").string());

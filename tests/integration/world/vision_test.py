@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Vision in the loop: visform-world renders every robot's camera, each
-robot's visform-vision reads its leader's markers, its visform-controller
+"""Vision in the loop: visform-world renders every follower's camera, each
+follower's visform-vision reads its leader's markers, its visform-controller
 closes the formation on those measurements alone. Lockstep, 3 robots, 3 s.
 
 Checks: every process exits 0; the run folder is labelled vision; every
@@ -17,7 +17,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from world_run import HERE, SKIP, Checks, Run, built, last_errors, load_json, read  # noqa: E402
 
 SCENARIO = os.path.join(HERE, "three.yaml")
-SERVICES = [(s, k) for k in (1, 2, 3) for s in ("vision", "controller")]
+# robot1 leads on its trajectory: the world draws no frames for it, it has no vision service.
+SERVICES = [("controller", 1)] + [(s, k) for k in (2, 3) for s in ("vision", "controller")]
 
 
 def main():
@@ -42,7 +43,7 @@ def main():
         a = outs[0]
         if os.path.exists(os.path.join(a, "run.json")):
             check(load_json(os.path.join(a, "run.json"))["measure"] == "vision", "run.json: measure vision")
-        for k in (1, 2, 3):
+        for k in (2, 3):
             with open(os.path.join(a, f"robot{k}-vision.log")) as f:
                 log = f.read()
             print(f"robot{k} vision: {log.strip().splitlines()[-1] if log.strip() else ''}")
