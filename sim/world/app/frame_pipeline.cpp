@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace visform::world {
 
@@ -62,8 +64,8 @@ void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
     lock.unlock();
     std::exception_ptr failed;
     try {
-      for (std::size_t k = static_cast<std::size_t>(worker); k < cameras_.size(); k += n)
-        publish_(cameras_[k], stage.render(cameras_[k], b.truth, b.stamp_ns));
+      for (std::size_t k = static_cast<std::size_t>(worker); k < b.ids.size(); k += n)
+        publish_(b.ids[k], stage.render(b.ids[k], b.truth, b.stamp_ns));
     } catch (...) {
       failed = std::current_exception();
     }
@@ -75,12 +77,18 @@ void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
   }
 }
 
-bool FramePipeline::submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth, bool wait) {
+bool FramePipeline::submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth,
+                           std::vector<int> ids, bool wait) {
+  for (int id : ids)
+    if (std::find(cameras_.begin(), cameras_.end(), id) == cameras_.end())
+      throw std::invalid_argument("FramePipeline::submit: robot" + std::to_string(id) +
+                                  " has no camera stage");
   std::unique_lock lock(mutex_);
   if (wait) cv_.wait(lock, [&] { return !batch_ || error_; });
   if (error_) std::rethrow_exception(error_);
   if (batch_) return false;
-  batch_ = Batch{stamp_ns, std::move(truth), ++seq_};
+  if (ids.empty()) return true;
+  batch_ = Batch{stamp_ns, std::move(truth), std::move(ids), ++seq_};
   pending_ = workers_;
   cv_.notify_all();
   return true;

@@ -40,11 +40,13 @@ class FramePipeline {
   FramePipeline(const FramePipeline&) = delete;
   FramePipeline& operator=(const FramePipeline&) = delete;
 
-  // Starts drawing each robot's frame of the scene `truth` at `stamp_ns`.
+  // Starts drawing the frames of cameras `ids` (a subset of the constructor's
+  // `cameras`) of the scene `truth` at `stamp_ns`.
   // wait: block until the previous batch is done (lockstep: every frame);
   // otherwise return false, drawing nothing, while it is still busy (realtime:
   // the frame is dropped, as a camera whose reader is behind drops frames).
-  bool submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth, bool wait);
+  bool submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth, std::vector<int> ids,
+              bool wait);
   void waitIdle();
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const { return stages_.front()->info(id); }
   int workers() const { return workers_; }
@@ -53,6 +55,7 @@ class FramePipeline {
   struct Batch {
     std::int64_t stamp_ns = 0;
     std::vector<RobotTruth> truth;
+    std::vector<int> ids;
     std::uint64_t seq = 0;
   };
   void loop(const scenario::Scenario& sc, int worker);

@@ -29,9 +29,14 @@ struct WorldApp::RobotIo {
   std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;   // oracle
   std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;      // vision
   std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
+  void answered(std::int64_t frame_ns) { frame_answered_ns = std::max(frame_answered_ns, frame_ns); }
   Clock::time_point last_command = Clock::now();
   std::int64_t commands = 0;
   std::int64_t last_pan_answer_ns = -1;  // newest pan command seen while dead (revival)
+  // Frames in flight: the newest frame sent and the newest one its vision
+  // answered (a pan command carries the frame's stamp).
+  std::int64_t frame_sent_ns = -1;
+  std::int64_t frame_answered_ns = -1;
 
   // camera: with vision in the loop, the robot has leaders to look at (a
   // formation leader follows its trajectory blind: no frames, no vision service).
@@ -253,7 +258,26 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
   }
   // Frames after every robot's odometry and pan state of this tick (the
   // vision service pairs a frame with its tick's pan).
-  if (camera_tick && frames_ && !frames_->submit(stamp_ns, truth, opt_.lockstep)) ++frames_dropped_;
+  if (camera_tick && frames_) {
+    // A camera sends a new frame only once its vision answered the last one,
+    // or a second after it (a probe a restarted vision service answers). A
+    // killed reader's shared-memory port keeps every frame pushed to it until
+    // discovery drops it (3 s): unbounded, 28 such frames filled the world's
+    // 8 MB segment and starved the live robots' cameras. In lockstep a live
+    // vision answers every frame, so nothing changes for it.
+    constexpr std::int64_t kProbeNs = 1'000'000'000;
+    std::vector<int> draw;
+    for (auto& io : robots_)
+      if (io->image && (io->frame_sent_ns < 0 || io->frame_answered_ns >= io->frame_sent_ns ||
+                        stamp_ns - io->frame_sent_ns >= kProbeNs))
+        draw.push_back(io->id);
+    if (frames_->submit(stamp_ns, truth, draw, opt_.lockstep)) {
+      for (auto& io : robots_)
+        if (std::find(draw.begin(), draw.end(), io->id) != draw.end()) io->frame_sent_ns = stamp_ns;
+    } else {
+      ++frames_dropped_;
+    }
+  }
   if (camera_tick) ++frame_seq_;
   rosgraph_msgs::msg::dds_::Clock_ clock;
   clock.clock(stamp);
@@ -281,11 +305,13 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
     const auto deadline = Clock::now() + timeout;
     bool got_cmd = false, got_pan = !(camera_tick && io->image);
     while (!(got_cmd && got_pan) && !shutdown_.requested()) {
-      while (auto m = io->pan_cmd.take())
+      while (auto m = io->pan_cmd.take()) {
+        io->answered(dds::toNanoseconds(m->stamp()));
         if (dds::toNanoseconds(m->stamp()) == stamp_ns) {
           world_.setPanCommand(io->id, m->command());
           got_pan = true;
         }
+      }
       while (auto m = io->cmd.take())
         if (dds::toNanoseconds(m->header().stamp()) == stamp_ns) {
           applyCommand(*io, *m);
@@ -324,9 +350,11 @@ void WorldApp::reviveIfBack(RobotIo& io, std::int64_t stamp_ns) {
   constexpr std::int64_t kReviveTicks = 10;
   const std::int64_t window = std::max<std::int64_t>(kReviveTicks, 2 * ticks_per_frame_) * dt_ns_;
   auto recent = [&](std::int64_t s) { return s + window >= stamp_ns && s <= stamp_ns; };
-  while (auto m = io.pan_cmd.take())
+  while (auto m = io.pan_cmd.take()) {
+    io.answered(dds::toNanoseconds(m->stamp()));
     if (recent(dds::toNanoseconds(m->stamp())))
       io.last_pan_answer_ns = dds::toNanoseconds(m->stamp());
+  }
   const bool vision_back =
       !io.image || (io.last_pan_answer_ns >= 0 && recent(io.last_pan_answer_ns));
   while (auto m = io.cmd.take()) {
@@ -350,7 +378,10 @@ void WorldApp::gatherRealtime() {
       }
       continue;
     }
-    if (auto m = io->pan_cmd.takeLatest()) world_.setPanCommand(io->id, m->command());
+    if (auto m = io->pan_cmd.takeLatest()) {
+      io->answered(dds::toNanoseconds(m->stamp()));
+      world_.setPanCommand(io->id, m->command());
+    }
     if (auto m = io->cmd.takeLatest()) {
       applyCommand(*io, *m);
       trace(io->id, "apply", dds::toNanoseconds(m->header().stamp()));
