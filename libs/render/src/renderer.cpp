@@ -11,7 +11,6 @@
 #include <string>
 
 #include "egl_context.hpp"
-#include "floor_texture.hpp"
 #include "marker_textures.hpp"
 #include "scene_mesh.hpp"
 #include "sensor_effects.hpp"
@@ -20,34 +19,13 @@
 #include "visform/markers/codebook.hpp"
 #include "visform/markers/face_image.hpp"
 
-#ifndef GL_TEXTURE_MAX_ANISOTROPY_EXT
-#define GL_TEXTURE_MAX_ANISOTROPY_EXT 0x84FE
-#define GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT 0x84FF
-#endif
 
 namespace visform::render {
 
 namespace {
 
 constexpr float kInkBlack = 0.05F;  // matte black ink reflects ~5 % of what white paper does
-
-// Mipmapped, linearly filtered: distant markers average to grey instead of
-// aliasing. `minFilter` GL_LINEAR_MIPMAP_NEAREST is cheaper on llvmpipe.
-GLuint uploadTexture(const cv::Mat& mono, float anisotropy, GLint wrap, GLint minFilter) {
-  GLuint tex = 0;
-  glGenTextures(1, &tex);
-  glBindTexture(GL_TEXTURE_2D, tex);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const cv::Mat img = mono.isContinuous() ? mono : mono.clone();
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, img.cols, img.rows, 0, GL_RED, GL_UNSIGNED_BYTE, img.data);
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, minFilter);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
-  if (anisotropy > 1.0F) glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, anisotropy);
-  return tex;
-}
+constexpr float kFloorJoint = 2.0F / 64.0F;  // joint width, fraction of a tile (2 px of 64)
 
 }  // namespace
 
@@ -73,8 +51,6 @@ struct Renderer::Impl {
   std::array<Targets, 2> targets;
   bool multisample = false;
   int lastTarget = 0;
-  float anisotropy = 1.0F;
-  GLuint floorTex = 0;
   std::map<markers::Family, std::unique_ptr<detail::MarkerTextures>> markerTex;
   CameraSpec lastCamera;
   bool hasLast = false;
@@ -100,7 +76,6 @@ struct Renderer::Impl {
       return;  // context lost: nothing we can free
     }
     markerTex.clear();
-    glDeleteTextures(1, &floorTex);
     for (Targets& t : targets) {
       for (Target* x : {&t.ms, &t.out}) {
         glDeleteFramebuffers(1, &x->fbo);
@@ -155,21 +130,6 @@ struct Renderer::Impl {
       if (multisample) makeTarget(targets[i].ms, format, samples);
     }
 
-    GLfloat maxAniso = 1.0F;
-    const char* ext = nullptr;
-    GLint n = 0;
-    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
-    for (GLint i = 0; i < n; ++i) {
-      ext = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
-      if (std::string(ext) == "GL_EXT_texture_filter_anisotropic" ||
-          std::string(ext) == "GL_ARB_texture_filter_anisotropic") {
-        glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &maxAniso);
-        break;
-      }
-    }
-    anisotropy = std::min(static_cast<float>(config.anisotropy), maxAniso);
-    floorTex = uploadTexture(floorTexture(detail::kFloorTilesPerTexture), anisotropy, GL_REPEAT,
-                             GL_LINEAR_MIPMAP_NEAREST);
 
     // The effect-free variants now, so shader errors surface here and the
     // first frame is not slow; effect variants compile on first use.
@@ -244,8 +204,8 @@ struct Renderer::Impl {
                     static_cast<float>(fx.gradient.y() / 255.0));
         glUniform2f(uniform("uCentre"), 0.5F * (config.width - 1), 0.5F * (config.height - 1));
       }
-      if (kind == detail::kKindFloor || kind == detail::kKindMarker)
-        glUniform1i(uniform("uTex"), 0);
+      if (kind == detail::kKindMarker) glUniform1i(uniform("uTex"), 0);
+      if (kind == detail::kKindFloor) glUniform1f(uniform("uJoint"), kFloorJoint);
       if (kind == detail::kKindMarker) glUniform1f(uniform("uInkBlack"), kInkBlack);
     };
 
@@ -299,9 +259,7 @@ struct Renderer::Impl {
           useVariant(want);
           kind = want;
         }
-        if (d.kind == detail::DrawKind::Floor) {
-          glBindTexture(GL_TEXTURE_2D, floorTex);
-        } else if (d.kind == detail::DrawKind::Marker) {
+        if (d.kind == detail::DrawKind::Marker) {
           glBindTexture(GL_TEXTURE_2D_ARRAY, texturesOf(d.family).texture());
           // The marker lies on its panel's plane: pull it forward in depth.
           glEnable(GL_POLYGON_OFFSET_FILL);

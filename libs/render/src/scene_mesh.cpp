@@ -145,7 +145,7 @@ Mesh buildMesh(const Scene& scene, const CameraSpec& camera, const Eigen::Vector
   mesh.draws.push_back(Draw{DrawKind::Plain, 0, b.size(), markers::Family::Visform});
   if (scene.floor.visible) {
     const double e = scene.floor.extent;
-    const double period = scene.floor.tileSize * kFloorTilesPerTexture;
+    const double period = scene.floor.tileSize;  // uv in tiles (the floor shader)
     const double cx = origin.x();
     const double cy = origin.y();
     std::array<Eigen::Vector3d, 4> p{

@@ -46,9 +46,6 @@ struct Mesh {
 // Texture array layer of a marker (allocating it if new).
 using LayerOf = std::function<int(const MarkerKey&)>;
 
-// Floor texture period in tiles: the texture holds kFloorTilesPerTexture² tiles.
-inline constexpr int kFloorTilesPerTexture = 4;
-
 Mesh buildMesh(const Scene& scene, const CameraSpec& camera, const Eigen::Vector3d& origin,
                const LayerOf& layerOf);
 

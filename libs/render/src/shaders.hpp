@@ -1,6 +1,6 @@
 #pragma once
 // GLSL 3.30 core shaders of the renderer, compiled in variants: KIND selects
-// what is drawn (plain colour, floor texture, marker texture, background) and
+// what is drawn (plain colour, procedural floor, marker texture, background) and
 // FOG / LIGHTING / MONO switch on only what a frame needs, because on
 // llvmpipe the fragment shader is most of a frame's cost. Shading (Lambert)
 // is folded into the vertex colours on the CPU.
@@ -63,7 +63,22 @@ uniform vec2 uGradient;      // [0,1] units per pixel
 uniform vec2 uCentre;        // image centre in pixel coordinates
 #endif
 #if KIND == 1
-uniform sampler2D uTex;
+// Procedural floor, vUv in tiles: the project's own rather than a texture
+// lookup, because a mipmapped lookup per floor pixel cost ~1 ms of a 640x480
+// frame on llvmpipe (measured: 1.55 -> 0.56 ms with one robot in view).
+// Tiles of brightness 0.72..0.95 with dark joints (the first uJoint of each
+// tile along x and y), box-filtered over the pixel's footprint so that
+// distant joints and tiles average to grey instead of aliasing.
+uniform float uJoint;
+float tileBrightness(vec2 cell) {
+  uvec2 q = uvec2(ivec2(cell) + ivec2(32768));  // |cell| < 32768 tiles
+  uint h = (q.x * 0x8da6b343u) ^ (q.y * 0xd8163841u);
+  h = (h ^ (h >> 13u)) * 0x27d4eb2du;
+  h ^= h >> 15u;
+  return 0.72 + 0.23 * float(h & 0xffffu) / 65535.0;
+}
+// Length of joint in [0, x] along one axis (tile units).
+vec2 jointLength(vec2 x) { return floor(x) * uJoint + min(fract(x), vec2(uJoint)); }
 #endif
 #if KIND == 2
 uniform sampler2DArray uTex;
@@ -73,7 +88,12 @@ out vec4 fragColour;
 void main() {
   vec3 c = vColour;
 #if KIND == 1
-  c *= texture(uTex, vUv.xy).r;
+  vec2 w = max(fwidth(vUv.xy), vec2(1.0e-4));
+  vec2 joint = (jointLength(vUv.xy + 0.5 * w) - jointLength(vUv.xy - 0.5 * w)) / w;
+  float onJoint = 1.0 - (1.0 - joint.x) * (1.0 - joint.y);
+  // A footprint wider than a tile sees many: their mean brightness.
+  float tile = mix(tileBrightness(floor(vUv.xy)), 0.835, clamp(max(w.x, w.y) - 0.5, 0.0, 1.0));
+  c *= mix(tile, 0.45, onJoint);
 #elif KIND == 2
   c *= mix(uInkBlack, 1.0, texture(uTex, vUv).r);
 #endif

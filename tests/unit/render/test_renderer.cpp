@@ -170,7 +170,7 @@ TEST_F(RenderTest, HiddenRobotIsNotDrawn) {
 }
 
 TEST_F(RenderTest, MonoIsTheGreenChannelOfRgb) {
-  Scene s;  // with the textured floor
+  Scene s;  // with the tiled floor
   s.robots = {robotAt(1, 1.5, 0.2, 0.3), robotAt(2, 2.5, -0.5, -0.2)};
   const cv::Mat mono = renderer->render(s, camera(PixelFormat::Mono8));
   const cv::Mat rgb = renderer->render(s, camera(PixelFormat::Rgb8));

@@ -36,9 +36,6 @@ struct RendererConfig {
   // default: 4 samples cost ~6 ms more CPU per 640x480 frame on llvmpipe.
   int samples = 0;
   int markerPxPerCell = 32;  // marker texture resolution (texels per code cell)
-  // Max anisotropic filtering of the floor texture (where supported). Off by default:
-  // llvmpipe's software anisotropic filtering made frames ~10x slower here.
-  double anisotropy = 1.0;
 };
 
 struct CameraSpec {

@@ -29,8 +29,8 @@ struct SceneRobot {
   markers::Family family = markers::Family::Visform;
 };
 
-// The floor is a plane z = 0 with a fixed, non-uniform tile texture (grey
-// tiles with mortar lines and texture noise) repeating every `tileSize` m.
+// The floor is a plane z = 0 of square tiles, `tileSize` m, each of a fixed
+// random brightness, with dark joints (drawn procedurally, shaders.hpp).
 struct Floor {
   bool visible = true;
   double tileSize = 0.5;  // m
