@@ -8,7 +8,6 @@ still answers), the other follower must be unaffected (settles, steady RMS
 < 0.05), and the launcher must report the killed process in processes.json.
 Exit 77 (ctest: skipped) when a program is not built.
 """
-import json
 import os
 import re
 import subprocess
@@ -18,23 +17,13 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
+from swarm_helpers import Checks, load_json as load, wait_running  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 SWARM = os.path.join(SRC, "deploy", "swarm")
 SCENARIO = os.path.join(SRC, "tests", "integration", "scenarios", "three_robots_short.yaml")
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
-
-
-def load(path):
-    with open(path) as f:
-        return json.load(f)
+check = Checks()
 
 
 def main():
@@ -56,16 +45,7 @@ def main():
         p = subprocess.Popen([SWARM, "up", scen, "--build", BIN, "--out", out, "--mode", "lockstep",
                               "--measure", "vision", "--no-plots", "--timeout", "240"],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-        running, deadline = False, time.monotonic() + 90
-        while time.monotonic() < deadline and p.poll() is None:
-            try:
-                s = load(os.path.join(out, "status.json"))
-                if s.get("state") == "running" and float(s.get("t", 0)) > 3.0:
-                    running = True
-                    break
-            except (OSError, ValueError):
-                pass
-            time.sleep(0.05)
+        running = wait_running(out, p, 3.0)
         check(running, "world is running past t = 3 s")
         k = subprocess.run([SWARM, "kill", "robot3/vision"], capture_output=True, text=True, env=env, timeout=30)
         check(k.returncode == 0, f"swarm kill robot3/vision ({k.stdout.strip()}{k.stderr.strip()})")
@@ -97,7 +77,7 @@ def main():
         r2 = next(f for f in summary["followers"] if f["id"] == 2)
         check(r2["settle_time_s"] is not None and max(r2["rms_last5s"]) < 0.05,
               f"robot2 unaffected: settles, steady RMS < 0.05 ({r2['settle_time_s']}, {r2['rms_last5s']})")
-    return 1 if failures else 0
+    return check.result()
 
 
 if __name__ == "__main__":

@@ -9,7 +9,6 @@ B: the fault rule: kill -9 of robot3's controller in a realtime run must not
 C: (when visform-vision is built) vision, lockstep, 3 s.
 Exit 77 (ctest: skipped) when the world or the controller is not built.
 """
-import json
 import os
 import re
 import subprocess
@@ -19,6 +18,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
+from swarm_helpers import Checks, load_json as load, wait_running  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -26,13 +26,7 @@ SWARM = os.path.join(SRC, "deploy", "swarm")
 SCENARIO = os.path.join(SRC, "tests", "integration", "scenarios", "three_robots_short.yaml")
 SKIP = 77
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
+check = Checks()
 
 
 def built(name):
@@ -67,11 +61,6 @@ def finish(p, timeout=240):
         check(False, f"launcher finished within {timeout} s")
     print(log)
     return p.returncode
-
-
-def load(path):
-    with open(path) as f:
-        return json.load(f)
 
 
 def procs(out):
@@ -110,17 +99,7 @@ def main():
         # B
         scen = scenario_with(tmp, 8)
         out, p, env = up(tmp, "fault", scen, ["--measure", "oracle", "--mode", "realtime"], state)
-        deadline = time.monotonic() + 60
-        running = False
-        while time.monotonic() < deadline and p.poll() is None:
-            try:
-                s = load(os.path.join(out, "status.json"))
-                if s.get("state") == "running" and float(s.get("t", 0)) > 1.0:
-                    running = True
-                    break
-            except (OSError, ValueError):
-                pass
-            time.sleep(0.1)
+        running = wait_running(out, p, 1.0, timeout=60, poll=0.1)
         check(running, "fault: world is running")
         k = subprocess.run([SWARM, "kill", "robot3/controller"], capture_output=True, text=True, env=env, timeout=30)
         check(k.returncode == 0, f"fault: swarm kill robot3/controller ({k.stdout}{k.stderr})")
@@ -145,8 +124,7 @@ def main():
         else:
             print("visform-vision not built: vision run skipped")
 
-    print("PASSED" if not failures else f"FAILED: {len(failures)} checks: {failures}")
-    return 0 if not failures else 1
+    return check.result()
 
 
 if __name__ == "__main__":

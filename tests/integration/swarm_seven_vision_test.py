@@ -18,17 +18,12 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
+from swarm_helpers import Checks  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 SCENARIO = os.path.join(SRC, "deploy", "scenarios", "seven.yaml")
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
+check = Checks()
 
 
 def main():
@@ -69,7 +64,7 @@ def main():
                 if r["leader_in_view_pct"]:
                     check(r["ell_err_pct_median"] < 1.0,
                           f"robot{r['robot']} median range error < 1 % (got {r['ell_err_pct_median']:.2f})")
-    return 1 if failures else 0
+    return check.result()
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
+from swarm_helpers import Checks  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -55,13 +56,7 @@ IGN=""
 exec {probe} --name "robot$K/{svc}" --partition "robot$K" --read "rt/robot$K/{read}" --write "rt/robot$K/{write}" --read rt/clock --duration 600 $IGN
 '''
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
+check = Checks()
 
 
 def make_build(tmp):
@@ -260,8 +255,7 @@ def main():
             h = subprocess.run([SWARM, sub, "--help"], capture_output=True, text=True, timeout=30)
             check(h.returncode == 0 and "usage" in h.stdout, f"swarm {sub} --help")
 
-    print("PASSED" if not failures else f"FAILED: {len(failures)} checks: {failures}")
-    return 0 if not failures else 1
+    return check.result()
 
 
 if __name__ == "__main__":

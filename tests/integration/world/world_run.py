@@ -1,11 +1,13 @@
 """Starts robot services and the world as real processes for one run (helpers
 for the world integration tests)."""
 import csv
-import json
 import os
 import signal
 import subprocess
-import time
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from swarm_helpers import Checks, load_json  # noqa: E402,F401 (re-exported to the world tests)
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
 BIN = os.path.join(os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build")), "bin")
@@ -56,11 +58,6 @@ class Run:
         return rc, codes
 
 
-def load_json(path):
-    with open(path) as f:
-        return json.load(f)
-
-
 def last_errors(out):
     with open(os.path.join(out, "errors.csv")) as f:
         rows = list(csv.DictReader(f))
@@ -70,17 +67,3 @@ def last_errors(out):
 def read(path):
     with open(path, "rb") as f:
         return f.read()
-
-
-class Checks:
-    def __init__(self):
-        self.failures = []
-
-    def __call__(self, cond, what):
-        print(("ok   " if cond else "FAIL ") + what, flush=True)
-        if not cond:
-            self.failures.append(what)
-
-    def result(self):
-        print("PASSED" if not self.failures else f"FAILED: {self.failures}")
-        return 0 if not self.failures else 1
