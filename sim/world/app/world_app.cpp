@@ -115,7 +115,7 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
             if (io->id == id) io->image->write(frame);
           trace(id, "frame", dds::toNanoseconds(frame.header().stamp()));
         },
-        2, opt_.lockstep ? 0 : 10);
+        2, opt_.lockstep ? 0 : 19);
   csv_ = std::make_unique<GroundTruthCsv>((fs::path(opt_.out_dir) / "ground_truth.csv").string(),
                                           world_.ids());
   trajectory_.ids = world_.ids();
