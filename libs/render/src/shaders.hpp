@@ -65,7 +65,8 @@ uniform vec2 uCentre;        // image centre in pixel coordinates
 #if KIND == 1
 // Procedural floor, vUv in tiles: the project's own rather than a texture
 // lookup, because a mipmapped lookup per floor pixel cost ~1 ms of a 640x480
-// frame on llvmpipe (measured: 1.55 -> 0.56 ms with one robot in view).
+// frame on llvmpipe (one robot in view: 1.55 ms of CPU with the texture,
+// ~1.0 ms with this, 0.56 ms with an untextured floor).
 // Tiles of brightness 0.72..0.95 with dark joints (the first uJoint of each
 // tile along x and y), box-filtered over the pixel's footprint so that
 // distant joints and tiles average to grey instead of aliasing.
