@@ -79,7 +79,10 @@ TEST(PubSub, PartitionsIsolateRobots) {
     return o;
   }());
   auto rw = c.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel(), {topics::robotPartition(1)});
+  // Both sides matched before writing: a volatile writer that has not yet
+  // matched the reader sends it nothing (this raced under load in CI).
   ASSERT_TRUE(rw.waitForWriters(1, kMatch));
+  ASSERT_TRUE(w.waitForReaders(1, kMatch));
   ASSERT_TRUE(w.write(twist(1.0, 0.0, 1)));
   EXPECT_TRUE(rw.waitForSample(milliseconds(2000)).has_value());
   EXPECT_FALSE(r.waitForSample(milliseconds(300)).has_value());
