@@ -17,18 +17,20 @@ namespace {
 bool bodiesOverlap(const RobotSample& a, const scenario::BodyConfig& ba, const RobotSample& b,
                    const scenario::BodyConfig& bb) {
   const double dx = b.x - a.x, dy = b.y - a.y;
+  // Each body's heading and lateral unit axes: axes[0..1] of a, axes[2..3] of b.
   const double axes[4][2] = {{std::cos(a.theta), std::sin(a.theta)},
                              {-std::sin(a.theta), std::cos(a.theta)},
                              {std::cos(b.theta), std::sin(b.theta)},
                              {-std::sin(b.theta), std::cos(b.theta)}};
-  auto halfExtent = [](const RobotSample& r, const scenario::BodyConfig& body, const double* ax) {
-    const double c = std::cos(r.theta), sn = std::sin(r.theta);
-    return 0.5 * body.length * std::abs(c * ax[0] + sn * ax[1]) +
-           0.5 * body.width * std::abs(-sn * ax[0] + c * ax[1]);
+  auto halfExtent = [](const double* u, const double* v, const scenario::BodyConfig& body,
+                       const double* ax) {
+    return 0.5 * body.length * std::abs(u[0] * ax[0] + u[1] * ax[1]) +
+           0.5 * body.width * std::abs(v[0] * ax[0] + v[1] * ax[1]);
   };
   for (const auto& ax : axes) {
     const double gap = std::abs(dx * ax[0] + dy * ax[1]);
-    if (gap > halfExtent(a, ba, ax) + halfExtent(b, bb, ax)) return false;
+    if (gap > halfExtent(axes[0], axes[1], ba, ax) + halfExtent(axes[2], axes[3], bb, ax))
+      return false;
   }
   return true;
 }

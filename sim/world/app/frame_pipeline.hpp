@@ -49,7 +49,6 @@ class FramePipeline {
               bool wait);
   void waitIdle();
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const { return stages_.front()->info(id); }
-  int workers() const { return workers_; }
 
  private:
   struct Batch {

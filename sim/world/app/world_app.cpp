@@ -29,7 +29,6 @@ struct WorldApp::RobotIo {
   std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;   // oracle
   std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;      // vision
   std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
-  void answered(std::int64_t frame_ns) { frame_answered_ns = std::max(frame_answered_ns, frame_ns); }
   Clock::time_point last_command = Clock::now();
   std::int64_t commands = 0;
   std::int64_t last_pan_answer_ns = -1;  // newest pan command seen while dead (revival)
@@ -37,6 +36,11 @@ struct WorldApp::RobotIo {
   // answered (a pan command carries the frame's stamp).
   std::int64_t frame_sent_ns = -1;
   std::int64_t frame_answered_ns = -1;
+  void answered(std::int64_t frame_ns) { frame_answered_ns = std::max(frame_answered_ns, frame_ns); }
+  bool frameDue(std::int64_t stamp_ns, std::int64_t probe_ns) const {
+    return frame_sent_ns < 0 || frame_answered_ns >= frame_sent_ns ||
+           stamp_ns - frame_sent_ns >= probe_ns;
+  }
 
   // camera: with vision in the loop, the robot has leaders to look at (a
   // formation leader follows its trajectory blind: no frames, no vision service).
@@ -266,14 +270,15 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     // 8 MB segment and starved the live robots' cameras. In lockstep a live
     // vision answers every frame, so nothing changes for it.
     constexpr std::int64_t kProbeNs = 1'000'000'000;
+    std::vector<RobotIo*> due;
     std::vector<int> draw;
     for (auto& io : robots_)
-      if (io->image && (io->frame_sent_ns < 0 || io->frame_answered_ns >= io->frame_sent_ns ||
-                        stamp_ns - io->frame_sent_ns >= kProbeNs))
+      if (io->image && io->frameDue(stamp_ns, kProbeNs)) {
+        due.push_back(io.get());
         draw.push_back(io->id);
-    if (frames_->submit(stamp_ns, truth, draw, opt_.lockstep)) {
-      for (auto& io : robots_)
-        if (std::find(draw.begin(), draw.end(), io->id) != draw.end()) io->frame_sent_ns = stamp_ns;
+      }
+    if (frames_->submit(stamp_ns, truth, std::move(draw), opt_.lockstep)) {
+      for (RobotIo* io : due) io->frame_sent_ns = stamp_ns;
     } else {
       ++frames_dropped_;
     }
