@@ -14,6 +14,7 @@
 #include <regex>
 
 #include "visform/dds/error.hpp"
+#include "visform/dds/tid_cache.hpp"
 
 namespace visform::dds::detail {
 namespace fdds = eprosima::fastdds::dds;
@@ -106,6 +107,8 @@ fdds::PartitionQosPolicy partitionPolicy(const std::vector<std::string>& partiti
 
 ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::DomainParticipantListener* listener)
     : impl_(std::make_unique<Impl>()) {
+  static const bool tid_cache = tidCacheActive();  // links tid_cache.cpp in (see there)
+  (void)tid_cache;
   impl_->name = options.name;
   impl_->domain = options.domain;
   impl_->partitions = options.partitions;
