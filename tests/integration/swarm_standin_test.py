@@ -34,7 +34,9 @@ stop = []
 signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
 def status(state, t):
     with open(os.path.join(out, "status.json.tmp"), "w") as f:
-        json.dump({"state": state, "t": t, "duration": duration, "rtf": 10.0, "alive": [1, 2, 3], "dead": []}, f)
+        dead = [int(x) for x in os.environ.get("STANDIN_DEAD", "").split(",") if x]
+        json.dump({"state": state, "t": t, "duration": duration, "rtf": 10.0,
+                   "alive": [k for k in (1, 2, 3) if k not in dead], "dead": dead}, f)
     os.replace(os.path.join(out, "status.json.tmp"), os.path.join(out, "status.json"))
 t0 = time.monotonic()
 print("stand-in world", sys.argv[1:], flush=True)
@@ -53,6 +55,8 @@ FAKE_SERVICE = '''#!/bin/sh
 K="$2"
 IGN=""
 [ "$STANDIN_IGNORE_TERM" = "robot$K/{svc}" ] && IGN="--ignore-term"
+# STANDIN_ABORT_TERM: this one crashes (SIGABRT) when told to stop
+[ "$STANDIN_ABORT_TERM" = "robot$K/{svc}" ] && exec python3 -c 'import os, signal, time; signal.signal(signal.SIGTERM, lambda *a: os.abort()); time.sleep(600)'
 exec {probe} --name "robot$K/{svc}" --partition "robot$K" --read "rt/robot$K/{read}" --write "rt/robot$K/{write}" --read rt/clock --duration 600 $IGN
 '''
 
@@ -105,6 +109,7 @@ class Run:
             log, _ = self.proc.communicate()
             check(False, f"launcher finished within {timeout} s")
         print(log)
+        self.log = log
         return self.proc.returncode
 
     def processes(self):
@@ -211,6 +216,18 @@ def main():
               f"stubborn process SIGKILLed: {procs['robot3/vision']}")
         check(rc == 0, f"the run itself still succeeded (got {rc})")
         r.no_orphans("stubborn")
+
+        # 4b. A crash while stopping and a robot dead at the end are reported, not hidden.
+        r = Run(tmp, build, "crash", env={"STANDIN_WORLD_S": "3", "STANDIN_ABORT_TERM": "robot2/vision",
+                                          "STANDIN_DEAD": "3"})
+        rc = r.finish()
+        procs = by_name(r.processes())
+        check(procs["robot2/vision"]["signal"] == "SIGABRT", f"crash recorded: {procs['robot2/vision']}")
+        check("robot2/vision ended badly while stopping: killed by SIGABRT" in r.log,
+              "the launcher reports the crash while stopping")
+        check("robots dead at the end [3]" in r.log, "the final line names the dead robot")
+        check(rc == 0, f"the run itself still succeeded (got {rc})")
+        r.no_orphans("crash")
 
         # 5. swarm down.
         r = Run(tmp, build, "down", env={"STANDIN_WORLD_S": "300"})

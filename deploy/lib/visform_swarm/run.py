@@ -90,6 +90,7 @@ class Swarm:
         self.run_dir = run_dir
         self.children = children
         self.stop_signal = None
+        self.reported = set()  # names of children whose end was already reported
         self.started_utc = utc_now()
         self.last_progress = ""
 
@@ -184,7 +185,7 @@ class Swarm:
         self.say(f"{len(self.children)} processes up (domain {self.opt.domain}), run folder {self.run_dir}")
 
     def watch(self):
-        known_dead = set()
+        known_dead = self.reported
         t0 = time.monotonic()
         next_progress = 0.0
         world = next(c for c in self.children if c.role == "world")
@@ -211,11 +212,17 @@ class Swarm:
             time.sleep(POLL_S)
 
     def stop(self):
-        """World first (it writes its outputs), then services, audit last."""
+        """World first (it writes its outputs), then services, audit last. A process that ends
+        badly while stopping (a crash in its DDS teardown, say) is reported: its outputs may
+        lack their last flush."""
         killed = []
         for role in ("world", "service", "audit"):
             group = [c for c in self.children if c.role == role]
             killed += stop_all(group, self.opt.grace, log=self.say)
+        for c in self.children:
+            if c.name not in self.reported and c.name not in killed and c.returncode not in (None, 0, -signal.SIGTERM):
+                self.reported.add(c.name)
+                self.say(f"{c.name} ended badly while stopping: {describe(c)} (log {c.log_path})")
         return killed
 
 
@@ -309,8 +316,10 @@ def up(info, opt):
                           f"{v.get('reason')}")
     for line in summary_lines(run_dir):
         swarm.say(line)
+    dead = (read_json(os.path.join(run_dir, "status.json")) or {}).get("dead") or []
     swarm.say(f"{'interrupted' if swarm.stop_signal else 'FAILED' if failed else 'done'}: world {describe(world)}"
               + (f", audit {'clean' if audit and audit.get('clean') else 'NOT clean'}" if opt.audit else "")
+              + (f", robots dead at the end {dead} (world.log says why)" if dead else "")
               + f"; run folder {run_dir}")
     if swarm.stop_signal is not None:
         return EXIT_INTERRUPTED
