@@ -38,6 +38,7 @@ visform_integration_test(swarm_standin swarm_standin_test.py DOMAIN 62 TIMEOUT 3
 visform_integration_test(swarm_real swarm_real_test.py DOMAIN 63 TIMEOUT 600)
 visform_integration_test(swarm_seven_vision swarm_seven_vision_test.py DOMAIN 66 TIMEOUT 420)
 visform_integration_test(swarm_kill_vision swarm_kill_vision_test.py DOMAIN 67 TIMEOUT 300)
+visform_integration_test(swarm_thesis_vision swarm_thesis_vision_test.py DOMAIN 68 TIMEOUT 240)
 
 # Tests of sim/world and the services (written by the world team), same helper.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world/CMakeLists.txt)

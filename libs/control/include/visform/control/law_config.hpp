@@ -31,7 +31,10 @@ struct LawConfig {
   double beta1 = 5.0, beta2 = 5.0;  // beta = diag(b1, b2)   (eq 5.40–5.43)
   RobustSwitch robust_switch = RobustSwitch::Tanh;
   double eps0 = 0.2;                // tanh width of eq 5.43
-  double hgo_eps = 0.01;            // HGO epsilon (eq 3.18, 5.44)
+  // HGO epsilon (eq 3.18, 5.44). 0.1 suits camera measurements (30 ms, noisy):
+  // under vision, PSFB and RSFB take their rates from it, and with 0.01 half of
+  // the thesis PSFB/RSFB scenarios did not settle in deploy/swarm (rates too noisy).
+  double hgo_eps = 0.1;
   std::vector<double> hgo_alpha = {2.0, 1.0};  // Hurwitz coefficients of the HGO
   double hgo_saturation = 10.0;     // bound on estimated rates (against peaking)
   bool hgo_model = true;            // feed the HGO the known part of s'' (eq 5.44's model term)
