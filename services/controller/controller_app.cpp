@@ -17,6 +17,7 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
       core_(sc, options.robot),
       dt_ns_(std::llround(sc.time.dt * 1e9)),
       ticks_per_frame_(std::max(1, static_cast<int>(std::lround(sc.camera.period / sc.time.dt)))),
+      latency_ns_(options.lockstep ? std::llround(sc.camera.latency / sc.time.dt) * dt_ns_ : 0),
       participant_(dds::Participant::forRobot(options.robot, "controller")),
       odom_(participant_.makeReader<visform::msg::OdometryPubSubType>(
           dds::topics::odom(options.robot), dds::qos::odom())),
@@ -46,9 +47,12 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, 
   used_frame_ns_ = -1;
   std::int64_t expect = -1;
   const std::int64_t frame_ns = ticks_per_frame_ * dt_ns_;
+  // Lockstep with camera.latency: this tick uses the frame taken that much earlier.
+  const std::int64_t due_ns = stamp_ns - latency_ns_;
+  camera_tick = opt_.lockstep ? due_ns >= 0 && (due_ns / dt_ns_) % ticks_per_frame_ == 0 : camera_tick;
   if (!core_.isLeader()) {
     if (opt_.lockstep) {
-      if (camera_tick) expect = stamp_ns;
+      if (camera_tick) expect = due_ns;
     } else if (newest_seen_ns_ >= 0 && stamp_ns - newest_seen_ns_ <= 5 * frame_ns) {
       expect = stamp_ns - stamp_ns % frame_ns;
     }
@@ -74,9 +78,9 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, 
     std::vector<visform::msg::Observations> later;
     for (auto& m : pending_) {
       const std::int64_t s = dds::toNanoseconds(m.stamp());
-      if (s > stamp_ns)
+      if (s > due_ns)
         later.push_back(std::move(m));  // a later frame's: keep for its tick
-      else if (camera_tick && s == stamp_ns)
+      else if (camera_tick && s == due_ns)
         use = std::move(m);
     }
     pending_ = std::move(later);

@@ -50,6 +50,7 @@ class ControllerApp {
   ControllerCore core_;
   std::int64_t dt_ns_;
   int ticks_per_frame_;
+  std::int64_t latency_ns_;  // lockstep: a frame's observations are used this much later
   dds::Participant participant_;
   dds::Reader<visform::msg::OdometryPubSubType> odom_;
   dds::Reader<visform::msg::ObservationsPubSubType> observations_;

@@ -234,6 +234,13 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     if (cam.hfov_deg >= 170) c.fail("hfov_deg", "must be < 170");
     cam.mount_height = c.positive("mount_height", cam.mount_height);
     cam.period = c.positive("period", cam.period);
+    cam.latency = c.nonNegative("latency", cam.latency);
+    if (cam.latency > 0) {
+      const double ticks = cam.latency / sc.time.dt;
+      if (std::abs(ticks - std::round(ticks)) > 1e-6)
+        c.fail("latency", "must be a whole multiple of time.dt");
+      if (cam.latency > cam.period + 1e-9) c.fail("latency", "must be at most camera.period");
+    }
     cam.pan = c.boolean("pan", cam.pan);
     cam.pan_rate = c.positive("pan_rate", cam.pan_rate);
     cam.rgb = c.boolean("rgb", cam.rgb);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <deque>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -36,6 +38,11 @@ struct WorldApp::RobotIo {
   // answered (a pan command carries the frame's stamp).
   std::int64_t frame_sent_ns = -1;
   std::int64_t frame_answered_ns = -1;
+  // Lockstep: frames whose pan command the world still waits for (oldest
+  // first; with camera.latency one period, the next frame is sent before the
+  // last one's command is due), and the commands received, by frame stamp.
+  std::deque<std::int64_t> pans_due;
+  std::map<std::int64_t, double> pan_answers;
   void answered(std::int64_t frame_ns) { frame_answered_ns = std::max(frame_answered_ns, frame_ns); }
   bool frameDue(std::int64_t stamp_ns, std::int64_t probe_ns) const {
     return frame_sent_ns < 0 || frame_answered_ns >= frame_sent_ns ||
@@ -92,6 +99,7 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
       world_(setupFromScenario(sc)),
       ticks_per_frame_(ticksPerFrame(sc)),
       dt_ns_(std::llround(sc.time.dt * 1e9)),
+      latency_ns_(opt_.lockstep ? std::llround(sc.camera.latency / sc.time.dt) * dt_ns_ : 0),
       participant_(dds::Participant::named("world", allPartitions(sc))),
       clock_(participant_.makeWriter<rosgraph_msgs::msg::dds_::Clock_PubSubType>(
           std::string(dds::topics::kClock), dds::qos::clock())),
@@ -131,6 +139,7 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
                      {"measure", opt_.oracle ? "oracle" : "vision"},
                      {"dt", sc.time.dt},
                      {"camera_period", sc.time.dt * ticks_per_frame_},
+                     {"camera_latency", static_cast<double>(latency_ns_) * 1e-9},
                      {"physics_rate", sc.world.physics_rate},
                      {"duration", sc.time.duration}};
   if (opt_.oracle)
@@ -270,15 +279,24 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     // 8 MB segment and starved the live robots' cameras. In lockstep a live
     // vision answers every frame, so nothing changes for it.
     constexpr std::int64_t kProbeNs = 1'000'000'000;
+    // Lockstep: a live robot's vision answers every frame (or the robot is
+    // declared dead), so its frames are always due; with camera.latency the
+    // last answer may still be on its way.
     std::vector<RobotIo*> due;
     std::vector<int> draw;
-    for (auto& io : robots_)
-      if (io->image && io->frameDue(stamp_ns, kProbeNs)) {
+    for (auto& io : robots_) {
+      if (!io->image) continue;
+      const bool live = opt_.lockstep && world_.alive(io->id);
+      if (live || io->frameDue(stamp_ns, kProbeNs)) {
         due.push_back(io.get());
         draw.push_back(io->id);
       }
+    }
     if (frames_->submit(stamp_ns, truth, std::move(draw), opt_.lockstep)) {
-      for (RobotIo* io : due) io->frame_sent_ns = stamp_ns;
+      for (RobotIo* io : due) {
+        io->frame_sent_ns = stamp_ns;
+        if (opt_.lockstep && world_.alive(io->id)) io->pans_due.push_back(stamp_ns);
+      }
     } else {
       ++frames_dropped_;
     }
@@ -298,9 +316,18 @@ void WorldApp::applyCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistSt
   ++io.commands;
 }
 
-void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
+void WorldApp::takePanAnswers(RobotIo& io) {
+  while (auto m = io.pan_cmd.take()) {
+    const std::int64_t s = dds::toNanoseconds(m->stamp());
+    io.answered(s);
+    if (!io.pans_due.empty() && s >= io.pans_due.front()) io.pan_answers[s] = m->command();
+  }
+}
+
+void WorldApp::gatherLockstep(std::int64_t stamp_ns) {
   // Every live robot must answer this tick: cmd_vel stamped now, and with
-  // vision in the loop a pan command for each frame (so pan is deterministic).
+  // vision in the loop the pan command of the frame due now (the frame of
+  // this tick, or camera.latency earlier), so pan is deterministic.
   const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
   for (auto& io : robots_) {
     if (!world_.alive(io->id)) {
@@ -308,12 +335,16 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
       continue;
     }
     const auto deadline = Clock::now() + timeout;
-    bool got_cmd = false, got_pan = !(camera_tick && io->image);
+    const bool need_pan = !io->pans_due.empty() && io->pans_due.front() + latency_ns_ <= stamp_ns;
+    const std::int64_t pan_frame = need_pan ? io->pans_due.front() : -1;
+    bool got_cmd = false, got_pan = !need_pan;
     while (!(got_cmd && got_pan) && !shutdown_.requested()) {
-      while (auto m = io->pan_cmd.take()) {
-        io->answered(dds::toNanoseconds(m->stamp()));
-        if (dds::toNanoseconds(m->stamp()) == stamp_ns) {
-          world_.setPanCommand(io->id, m->command());
+      takePanAnswers(*io);
+      if (!got_pan) {
+        if (auto it = io->pan_answers.find(pan_frame); it != io->pan_answers.end()) {
+          world_.setPanCommand(io->id, it->second);
+          io->pan_answers.erase(io->pan_answers.begin(), std::next(it));
+          io->pans_due.pop_front();
           got_pan = true;
         }
       }
@@ -325,10 +356,13 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool camera_tick) {
       if (got_cmd && got_pan) break;
       const auto now = Clock::now();
       if (now >= deadline) {
-        const std::string why = std::string("no ") + (got_cmd ? "pan command" : "cmd_vel") +
-                                " for t=" + fmt(static_cast<double>(stamp_ns) * 1e-9, 3) +
-                                " s within " + fmt(opt_.command_timeout, 1) + " s";
-        world_.kill(io->id, why);
+        const std::string why =
+            got_cmd ? "no pan command for the frame of t=" +
+                          fmt(static_cast<double>(pan_frame) * 1e-9, 3) + " s"
+                    : "no cmd_vel for t=" + fmt(static_cast<double>(stamp_ns) * 1e-9, 3) + " s";
+        world_.kill(io->id, why + " within " + fmt(opt_.command_timeout, 1) + " s");
+        io->pans_due.clear();  // a revived robot starts afresh
+        io->pan_answers.clear();
         break;
       }
       // Whichever arrives first wakes us; the other reader is polled right after.
@@ -479,7 +513,7 @@ int WorldApp::run() {
     const bool camera_tick = n % ticks_per_frame_ == 0;
     publishTick(stamp_ns, camera_tick);
     if (opt_.lockstep) {
-      gatherLockstep(stamp_ns, camera_tick);
+      gatherLockstep(stamp_ns);
       world_.advance();
     } else {
       // Realtime: each physics step at its own wall time, the newest commands

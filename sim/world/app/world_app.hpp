@@ -55,7 +55,8 @@ class WorldApp {
   void publishObservations(RobotIo& io, std::int64_t stamp_ns,
                            const std::vector<RobotTruth>& truth);
   void recordTruth(std::int64_t stamp_ns);
-  void gatherLockstep(std::int64_t stamp_ns, bool camera_tick);
+  void takePanAnswers(RobotIo& io);
+  void gatherLockstep(std::int64_t stamp_ns);
   void gatherRealtime();
   void reviveIfBack(RobotIo& io, std::int64_t stamp_ns);
   void applyCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistStamped_& cmd);
@@ -69,6 +70,7 @@ class WorldApp {
   World world_;
   int ticks_per_frame_ = 3;
   std::int64_t dt_ns_ = 10'000'000;
+  std::int64_t latency_ns_ = 0;  // lockstep: a frame's pan command is applied this much later
   std::int64_t frame_seq_ = 0;
 
   dds::Participant participant_;

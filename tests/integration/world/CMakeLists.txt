@@ -2,3 +2,4 @@
 # Included from tests/integration/CMakeLists.txt (visform_integration_test).
 visform_integration_test(world_oracle oracle_test.py DOMAIN 70 TIMEOUT 300)
 visform_integration_test(world_vision vision_test.py DOMAIN 71 TIMEOUT 600)
+visform_integration_test(world_latency latency_test.py DOMAIN 72 TIMEOUT 600)

@@ -72,6 +72,17 @@ TEST(Scenario, ContinuousMeasurement) {
   EXPECT_TRUE(sc.time.continuous());
 }
 
+TEST(Scenario, CameraLatency) {
+  EXPECT_DOUBLE_EQ(scenario::parseScenario(kGood).camera.latency, 0.0);  // default: none
+  const std::string with = replace(kGood, "seed: 7", "seed: 7\ncamera: {period: 0.03, latency: 0.03}");
+  EXPECT_DOUBLE_EQ(scenario::parseScenario(with).camera.latency, 0.03);
+  EXPECT_NE(errorOf(replace(with, "latency: 0.03", "latency: 0.015")).find("camera.latency: must be a whole multiple of time.dt"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replace(with, "latency: 0.03", "latency: 0.04")).find("camera.latency: must be at most camera.period"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replace(with, "latency: 0.03", "latency: -0.01")).find("camera.latency"), std::string::npos);
+}
+
 TEST(Scenario, ErrorsNameFileLineFieldAndReason) {
   EXPECT_EQ(errorOf(replace(kGood, "seed: 7", "seed: 7\nbogus: 1")), "s.yaml:3: bogus: unknown key");
   EXPECT_EQ(errorOf(replace(kGood, "dt: 0.01", "dt: -0.01")),

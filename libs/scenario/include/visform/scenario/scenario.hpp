@@ -63,6 +63,13 @@ struct CameraConfig {
   double hfov_deg = 60.0;
   double mount_height = 0.28;  // [m] above the floor (= the default marker centre height)
   double period = 0.03;        // frame period of the world's cameras [s]
+  // Lockstep only: a frame taken at tick t is used (its observations by the
+  // controller, its pan command by the world) at tick t + latency. 0 (the
+  // default, as in the thesis): at its own tick, drawing and vision on the
+  // critical path of every camera tick. One period: drawing and vision of a
+  // frame overlap the control ticks until the next frame. A multiple of
+  // time.dt, at most `period`. Realtime runs have their real latency. [s]
+  double latency = 0.0;
   bool pan = true;             // pan joint driven by the vision service
   double pan_rate = 3.0;       // pan joint rate limit [rad/s]
   bool rgb = false;            // publish rgb8 (else mono8)
