@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <iomanip>
-#include <deque>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -277,11 +277,10 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     // killed reader's shared-memory port keeps every frame pushed to it until
     // discovery drops it (3 s): unbounded, 28 such frames filled the world's
     // 8 MB segment and starved the live robots' cameras. In lockstep a live
-    // vision answers every frame, so nothing changes for it.
+    // robot's vision answers every frame (or the robot is declared dead), so
+    // its frames are always due: with camera.latency the last answer may
+    // still be on its way.
     constexpr std::int64_t kProbeNs = 1'000'000'000;
-    // Lockstep: a live robot's vision answers every frame (or the robot is
-    // declared dead), so its frames are always due; with camera.latency the
-    // last answer may still be on its way.
     std::vector<RobotIo*> due;
     std::vector<int> draw;
     for (auto& io : robots_) {
