@@ -150,6 +150,11 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
   log("world: scenario " + sc.name + ", " + std::to_string(sc.robots.size()) + " robots, " +
       (opt_.lockstep ? "lockstep" : "realtime") + ", measure " +
       (opt_.oracle ? "ORACLE" : "vision") + ", domain " + std::to_string(participant_.domain()));
+  if (latency_ns_ > 0)
+    log("world: camera.latency " + fmt(static_cast<double>(latency_ns_) * 1e-9, 3) +
+        " s: each frame is used that much after it was taken");
+  else if (sc.camera.latency > 0)
+    log("world: camera.latency ignored in realtime (the latency there is real)");
 }
 
 WorldApp::~WorldApp() = default;
