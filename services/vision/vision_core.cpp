@@ -73,15 +73,25 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
 
 double VisionCore::panCommand(double pan) {
   double cmd = pan;
+  const bool sweeping = !target_bearing_ && (!ever_seen_ || unseen_frames_ > pan_.hold_frames);
   if (target_bearing_) {
     cmd = pan + pan_.gain * *target_bearing_;
-  } else if (!ever_seen_ || unseen_frames_ > pan_.hold_frames) {
+  } else if (sweeping) {
     // Search: a triangle sweep; frame-driven, so lockstep runs stay deterministic.
-    if (pan >= pan_.sweep_limit) sweep_dir_ = -1.0;
-    if (pan <= -pan_.sweep_limit) sweep_dir_ = 1.0;
-    cmd = pan + sweep_dir_ * pan_.sweep_step;
+    // It steps on from the last sweep command, at most a step ahead of the
+    // frame's pan: with camera.latency that command is not applied yet when
+    // the next frame is taken, and stepping from the frame's pan swept at half
+    // speed. (Without latency the joint has reached it: the same as its pan.)
+    const double base =
+        last_sweep_cmd_ ? pan + std::clamp(*last_sweep_cmd_ - pan, -pan_.sweep_step, pan_.sweep_step)
+                        : pan;
+    if (base >= pan_.sweep_limit) sweep_dir_ = -1.0;
+    if (base <= -pan_.sweep_limit) sweep_dir_ = 1.0;
+    cmd = base + sweep_dir_ * pan_.sweep_step;
   }
-  return std::clamp(cmd, -pan_.limit, pan_.limit);
+  cmd = std::clamp(cmd, -pan_.limit, pan_.limit);
+  last_sweep_cmd_ = sweeping ? std::optional<double>(cmd) : std::nullopt;
+  return cmd;
 }
 
 }  // namespace visform::vision_service

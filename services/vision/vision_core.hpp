@@ -55,6 +55,7 @@ class VisionCore {
   int partial_frames_ = 0;                // frames with one of two leaders in view
   bool ever_seen_ = false;
   double sweep_dir_ = 1.0;
+  std::optional<double> last_sweep_cmd_;  // the previous frame's command, while sweeping
   int unseen_frames_ = 0;
 };
 

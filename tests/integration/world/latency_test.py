@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """camera.latency in lockstep: each follower uses a frame (its observations,
 its pan command) one camera period after it was taken, so drawing and vision
-overlap the control ticks. Three robots, 6 s (the pan loop then acts on
-one-frame-old pan state, so robot 3's search sweep finds its leader at ~2.8 s
-instead of ~1.4 s), vision in the loop.
+overlap the control ticks. Three robots, 6 s (robot 3 starts with its
+leader out of view and finds it by sweeping the pan, ~1.5 s), vision in the
+loop.
 
 Checks: every process exits 0; every follower's vision answered every frame
 and nobody was declared dead; run.json records the latency; the followers

@@ -4,3 +4,6 @@ visform_test(test_world SOURCES test_physics.cpp test_world.cpp DEPS visform::wo
 if(TARGET visform_controller_core)
   add_subdirectory(controller)
 endif()
+if(TARGET visform_vision_core)
+  add_subdirectory(vision)
+endif()
