@@ -16,8 +16,8 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
       shutdown_(shutdown),
       core_(sc, options.robot),
       dt_ns_(std::llround(sc.time.dt * 1e9)),
-      ticks_per_frame_(std::max(1, static_cast<int>(std::lround(sc.camera.period / sc.time.dt)))),
-      latency_ns_(options.lockstep ? std::llround(sc.camera.latency / sc.time.dt) * dt_ns_ : 0),
+      ticks_per_frame_(scenario::ticksPerFrame(sc)),
+      latency_ns_(options.lockstep ? scenario::latencyTicks(sc) * dt_ns_ : 0),
       participant_(dds::Participant::forRobot(options.robot, "controller")),
       odom_(participant_.makeReader<visform::msg::OdometryPubSubType>(
           dds::topics::odom(options.robot), dds::qos::odom())),
@@ -35,7 +35,7 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
   }
 }
 
-std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, bool camera_tick) {
+std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) {
   // The frame to wait for. Lockstep: this camera tick's (it carries this
   // tick's stamp; vision answers every frame, even with nothing seen).
   // Realtime: the newest camera tick's, on that tick and the ones after it
@@ -47,9 +47,10 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns, 
   used_frame_ns_ = -1;
   std::int64_t expect = -1;
   const std::int64_t frame_ns = ticks_per_frame_ * dt_ns_;
-  // Lockstep with camera.latency: this tick uses the frame taken that much earlier.
+  // Lockstep: this tick uses the frame taken camera.latency earlier, if that
+  // tick was a camera tick.
   const std::int64_t due_ns = stamp_ns - latency_ns_;
-  camera_tick = opt_.lockstep ? due_ns >= 0 && (due_ns / dt_ns_) % ticks_per_frame_ == 0 : camera_tick;
+  const bool camera_tick = due_ns >= 0 && (due_ns / dt_ns_) % ticks_per_frame_ == 0;
   if (!core_.isLeader()) {
     if (opt_.lockstep) {
       if (camera_tick) expect = due_ns;
@@ -131,8 +132,7 @@ int ControllerApp::run() {
     const std::int64_t stamp_ns = dds::toNanoseconds(odom->stamp());
     if (stamp_ns <= last_stamp) continue;  // duplicate or out of order
     last_stamp = stamp_ns;
-    const bool camera_tick = (stamp_ns / dt_ns_) % ticks_per_frame_ == 0;
-    const auto frame = frameFor(stamp_ns, camera_tick);
+    const auto frame = frameFor(stamp_ns);
     const int corrections_before = core_.corrections();
     const control::Command c =
         core_.step(static_cast<double>(stamp_ns) * 1e-9, odom->v(), odom->omega(), frame);

@@ -41,7 +41,7 @@ class ControllerApp {
   int run();
 
  private:
-  std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns, bool camera_tick);
+  std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns);
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
 
   const scenario::Scenario& sc_;

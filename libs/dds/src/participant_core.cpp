@@ -107,8 +107,7 @@ fdds::PartitionQosPolicy partitionPolicy(const std::vector<std::string>& partiti
 
 ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::DomainParticipantListener* listener)
     : impl_(std::make_unique<Impl>()) {
-  static const bool tid_cache = tidCacheActive();  // links tid_cache.cpp in (see there)
-  (void)tid_cache;
+  [[maybe_unused]] static const bool tid_cache = tidCacheActive();  // links tid_cache.cpp in (see there)
   impl_->name = options.name;
   impl_->domain = options.domain;
   impl_->partitions = options.partitions;

@@ -1,5 +1,6 @@
 #include "visform/scenario/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -351,6 +352,14 @@ control::FollowerSpec followerSpec(const formation::Spec& s) {
   f.ell_d = s.ell;
   f.second_d = s.second;
   return f;
+}
+
+int ticksPerFrame(const Scenario& sc) {
+  return std::max(1, static_cast<int>(std::lround(sc.camera.period / sc.time.dt)));
+}
+
+int latencyTicks(const Scenario& sc) {
+  return static_cast<int>(std::lround(sc.camera.latency / sc.time.dt));
 }
 
 }  // namespace visform::scenario

@@ -30,8 +30,4 @@ WorldSetup setupFromScenario(const scenario::Scenario& sc) {
   return s;
 }
 
-int ticksPerFrame(const scenario::Scenario& sc) {
-  return std::max(1, static_cast<int>(std::lround(sc.camera.period / sc.time.dt)));
-}
-
 }  // namespace visform::world

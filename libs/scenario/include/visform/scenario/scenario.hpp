@@ -113,4 +113,12 @@ struct Scenario {
 Scenario loadScenario(const std::string& path);
 Scenario parseScenario(const std::string& yaml_text, const std::string& origin = "<text>");
 
+// Control ticks per camera frame (camera.period / time.dt, at least 1). The
+// world and the controller service agree on it: frame n is taken at tick
+// n · ticksPerFrame.
+int ticksPerFrame(const Scenario& sc);
+// camera.latency in control ticks (lockstep: a frame taken at tick t is used at
+// tick t + latencyTicks).
+int latencyTicks(const Scenario& sc);
+
 }  // namespace visform::scenario
