@@ -4,11 +4,14 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -49,6 +52,18 @@ void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) 
     qos.transport().user_transports.push_back(udp);
   }
   if (qos.transport().user_transports.empty()) throw DdsError("no transport enabled");
+  if (t.receiveOverUdp) {
+    if (!t.udp) throw DdsError("receiveOverUdp needs the UDPv4 transport");
+    // User data only; discovery keeps its default locators (setting any of
+    // them would drop the multicast ones, and with them discovery).
+    // Port 0: Fast DDS fills in the domain's well-known unicast port.
+    eprosima::fastrtps::rtps::Locator_t loc;
+    loc.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(
+        loc, t.udpWhitelist.empty() ? std::string("127.0.0.1") : t.udpWhitelist.front());
+    loc.port = 0;
+    qos.wire_protocol().default_unicast_locator_list.push_back(loc);
+  }
 }
 
 // The participant profile of an XML file marked is_default_profile="true",
@@ -74,7 +89,24 @@ std::string defaultParticipantProfile(const std::string& file) {
   throw DdsError("'" + file + "': needs exactly one participant profile with is_default_profile=\"true\"");
 }
 
+// VISFORM_DDS_LOG=warning|info: Fast DDS's own log on stderr (default:
+// errors only), for transport trouble such as shared-memory ports found dead.
+void applyLogLevel() {
+  const char* v = std::getenv("VISFORM_DDS_LOG");
+  if (v == nullptr || *v == '\0') return;
+  const std::string level = v;
+  if (level == "warning")
+    fdds::Log::SetVerbosity(fdds::Log::Warning);
+  else if (level == "info")
+    fdds::Log::SetVerbosity(fdds::Log::Info);
+  else if (level == "error")
+    fdds::Log::SetVerbosity(fdds::Log::Error);
+  else
+    throw DdsError("VISFORM_DDS_LOG='" + level + "': use error, warning or info");
+}
+
 fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
+  applyLogLevel();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   if (!o.profileFile.empty()) {

@@ -83,6 +83,16 @@ std::vector<std::string> allPartitions(const scenario::Scenario& sc) {
   return p;
 }
 
+// Every robot's services send to the world: it receives over UDP so that a
+// service killed inside the world's shared-memory port lock cannot stall the
+// whole swarm (dds::TransportOptions::receiveOverUdp). An XML profile
+// (VISFORM_DDS_PROFILE) decides transports and locators itself.
+dds::ParticipantOptions worldParticipantOptions(const scenario::Scenario& sc) {
+  dds::ParticipantOptions o = dds::namedOptions("world", allPartitions(sc));
+  o.transport.receiveOverUdp = true;
+  return o;
+}
+
 std::string fmt(double x, int digits) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << x;
@@ -100,7 +110,7 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
       ticks_per_frame_(scenario::ticksPerFrame(sc)),
       dt_ns_(std::llround(sc.time.dt * 1e9)),
       latency_ns_(opt_.lockstep ? scenario::latencyTicks(sc) * dt_ns_ : 0),
-      participant_(dds::Participant::named("world", allPartitions(sc))),
+      participant_(worldParticipantOptions(sc)),
       clock_(participant_.makeWriter<rosgraph_msgs::msg::dds_::Clock_PubSubType>(
           std::string(dds::topics::kClock), dds::qos::clock())),
       ground_truth_(participant_.makeWriter<visform::msg::GroundTruthPubSubType>(
