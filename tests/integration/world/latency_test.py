@@ -16,14 +16,14 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from world_run import HERE, SKIP, Checks, Run, built, last_errors, load_json, read  # noqa: E402
+from world_run import (HERE, SKIP, VISION_BINARIES, VISION_SERVICES, Checks, Run,  # noqa: E402
+                       last_errors, load_json, read, skip_unless_built)
 
 SCENARIO = os.path.join(HERE, "three.yaml")
-SERVICES = [("controller", 1)] + [(s, k) for k in (2, 3) for s in ("vision", "controller")]
 
 
 def run(check, scenario, out, label):
-    rc, codes = Run(scenario, out, SERVICES, ["--measure", "vision"], timeout=400).finish()
+    rc, codes = Run(scenario, out, VISION_SERVICES, ["--measure", "vision"], timeout=400).finish()
     with open(os.path.join(out, "world.out")) as f:
         print(f"--- {label}\n" + f.read()[-1200:])
     check(rc == 0, f"{label}: world exits 0 (got {rc})")
@@ -32,8 +32,7 @@ def run(check, scenario, out, label):
 
 
 def main():
-    if not built("visform-world", "visform-controller", "visform-vision"):
-        print("visform-world / visform-controller / visform-vision not built: skipped")
+    if skip_unless_built(*VISION_BINARIES):
         return SKIP
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:

@@ -14,16 +14,14 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from world_run import HERE, SKIP, Checks, Run, built, last_errors, load_json, read  # noqa: E402
+from world_run import (HERE, SKIP, VISION_BINARIES, VISION_SERVICES, Checks, Run,  # noqa: E402
+                       last_errors, load_json, read, skip_unless_built)
 
 SCENARIO = os.path.join(HERE, "three.yaml")
-# robot1 leads on its trajectory: the world draws no frames for it, it has no vision service.
-SERVICES = [("controller", 1)] + [(s, k) for k in (2, 3) for s in ("vision", "controller")]
 
 
 def main():
-    if not built("visform-world", "visform-controller", "visform-vision"):
-        print("visform-world / visform-controller / visform-vision not built: skipped")
+    if skip_unless_built(*VISION_BINARIES):
         return SKIP
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:
@@ -31,7 +29,7 @@ def main():
         for label in ("a", "b"):
             out = os.path.join(tmp, label)
             t0 = time.monotonic()
-            rc, codes = Run(SCENARIO, out, SERVICES, ["--measure", "vision"], timeout=400).finish()
+            rc, codes = Run(SCENARIO, out, VISION_SERVICES, ["--measure", "vision"], timeout=400).finish()
             print(f"run {label}: {time.monotonic() - t0:.1f} s wall")
             with open(os.path.join(out, "world.out")) as f:
                 print(f.read()[-1500:])

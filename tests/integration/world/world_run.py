@@ -13,6 +13,18 @@ SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.abspath(os.path.join(os.path.
 BIN = os.path.join(os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build")), "bin")
 HERE = os.path.dirname(os.path.abspath(__file__))
 SKIP = 77
+# The vision-in-the-loop tests' services for three.yaml: robot1 leads on its
+# trajectory (the world draws no frames for it, it has no vision service).
+VISION_SERVICES = [("controller", 1)] + [(s, k) for k in (2, 3) for s in ("vision", "controller")]
+VISION_BINARIES = ("visform-world", "visform-controller", "visform-vision")
+
+
+def skip_unless_built(*names):
+    """True (after saying so) when a binary is missing: the test then returns SKIP."""
+    if built(*names):
+        return False
+    print(" / ".join(names) + " not built: skipped")
+    return True
 
 
 def built(*names):
