@@ -215,7 +215,15 @@ void applyEndpoint(EntityQos& q, const Qos& qos) {
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = qos.depth;
   if (qos.livelinessLease.count() > 0) {
-    q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    // Manual by topic: each write asserts the writer, and only its matched
+    // readers track the lease. Automatic liveliness is asserted by every
+    // participant's built-in WLP writer to every other participant: with a
+    // 1 s lease at 15 robots each process received ~60 WLP messages a
+    // second from its 30 peers (N², and each one a thread wake) though no
+    // one reads the status topic in a swarm. CPU s per simulated s, 15
+    // robots back to back: 3.30/3.13 -> 2.96/2.59. It also tells more: a
+    // service whose loop stalls looks dead, not only one whose process died.
+    q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = toDuration(qos.livelinessLease);
     q.liveliness().announcement_period = toDuration(qos.livelinessLease / 2);
   }

@@ -9,6 +9,7 @@
 #include <visform/msg/ServiceStatusPubSubTypes.h>
 
 #include <chrono>
+#include <thread>
 
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
@@ -201,6 +202,38 @@ TEST(PubSub, ObservationsSequence) {
   EXPECT_DOUBLE_EQ(a->robots()[0].covariance()[8], 0.01);
   EXPECT_EQ(b->frame_seq(), 18u);
   EXPECT_TRUE(b->robots().empty());
+}
+
+TEST(PubSub, StatusLivelinessFollowsWrites) {
+  // qos::status(): liveliness manual by topic, 1 s lease. A writer that keeps
+  // writing stays alive; one that stops writing (its loop stalled; the
+  // participant is still up) is noticed after the lease.
+  Participant a(options("controller", 1, test::domain()));
+  Participant b(options("launcher_side", 1, test::domain()));
+  auto w = a.makeWriter<visform::msg::ServiceStatusPubSubType>(topics::status(1), qos::status());
+  auto r = b.makeReader<visform::msg::ServiceStatusPubSubType>(topics::status(1), qos::status());
+  ASSERT_TRUE(r.waitForWriters(1, kMatch));
+  visform::msg::ServiceStatus s;
+  s.service("controller");
+  const auto until = [](auto pred, milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (!pred() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(milliseconds(20));
+    return pred();
+  };
+  for (int i = 0; i < 8; ++i) {  // 1.6 s of writes every 0.2 s
+    s.heartbeat(static_cast<std::uint32_t>(i));
+    ASSERT_TRUE(w.write(s));
+    std::this_thread::sleep_for(milliseconds(200));
+  }
+  EXPECT_EQ(r.aliveWriters(), 1);
+  EXPECT_EQ(r.takeAll().size() > 0, true);
+  // No writes: lost within the lease (1 s) plus slack, the writer still matched.
+  EXPECT_TRUE(until([&] { return r.aliveWriters() == 0; }, milliseconds(2500)));
+  EXPECT_EQ(r.matchedWriters(), 1);
+  // A write revives it.
+  ASSERT_TRUE(w.write(s));
+  EXPECT_TRUE(until([&] { return r.aliveWriters() == 1; }, milliseconds(2000)));
 }
 
 TEST(PubSub, TopicTypeNamesAreRos2) {

@@ -13,8 +13,10 @@ struct Qos {
   Reliability reliability = Reliability::Reliable;
   Durability durability = Durability::Volatile;
   int depth = 10;  // KEEP_LAST depth
-  // Automatic liveliness lease; zero means infinite. A reader notices a writer
-  // whose process died after this long (DESIGN §2, status topic).
+  // Liveliness lease; zero means infinite. Manual by topic: each write
+  // asserts the writer, so a reader notices after this long a writer that
+  // stopped writing, because its process died or its loop stalled (DESIGN
+  // §2, status topic: services write it every 0.5 s).
   std::chrono::milliseconds livelinessLease{0};
 };
 
