@@ -117,8 +117,10 @@ ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant, const std::
   auto& p = impl_->participant->impl();
   auto* t = p.topic(topic, type);
   impl_->subscriber = p.subscriber(partitions);
+  fdds::DataReaderQos rq = readerQos(qos);
+  if (!p.readerUnicast.empty()) rq.endpoint().unicast_locator_list = p.readerUnicast;
   impl_->reader = impl_->subscriber->create_datareader(
-      t, readerQos(qos), &impl_->listener,
+      t, rq, &impl_->listener,
       fdds::StatusMask::subscription_matched() << fdds::StatusMask::liveliness_changed());
   if (impl_->reader == nullptr) throw DdsError(p.name + ": cannot create reader on " + topic);
 }

@@ -11,7 +11,14 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -52,18 +59,30 @@ void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) 
     qos.transport().user_transports.push_back(udp);
   }
   if (qos.transport().user_transports.empty()) throw DdsError("no transport enabled");
-  if (t.receiveOverUdp) {
-    if (!t.udp) throw DdsError("receiveOverUdp needs the UDPv4 transport");
-    // User data only; discovery keeps its default locators (setting any of
-    // them would drop the multicast ones, and with them discovery).
-    // Port 0: Fast DDS fills in the domain's well-known unicast port.
-    eprosima::fastrtps::rtps::Locator_t loc;
-    loc.kind = LOCATOR_KIND_UDPv4;
-    eprosima::fastrtps::rtps::IPLocator::setIPv4(
-        loc, t.udpWhitelist.empty() ? std::string("127.0.0.1") : t.udpWhitelist.front());
-    loc.port = 0;
-    qos.wire_protocol().default_unicast_locator_list.push_back(loc);
-  }
+  if (t.receiveOverUdp && !t.udp) throw DdsError("receiveOverUdp needs the UDPv4 transport");
+}
+
+// A free UDP port on `ip` for the readers of a receiveOverUdp participant.
+// Fast DDS fills in port 0 only in participant-wide locator lists, so probe
+// one (bind to port 0, read it back); readers bind it right after.
+eprosima::fastrtps::rtps::Locator_t freeUdpLocator(const std::string& ip) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) throw DdsError(std::string("socket: ") + std::strerror(errno));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = 0;
+  ::inet_pton(AF_INET, ip.c_str(), &a.sin_addr);
+  socklen_t len = sizeof a;
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!ok) throw DdsError("no free UDP port on " + ip + ": " + std::strerror(err));
+  eprosima::fastrtps::rtps::Locator_t loc;
+  loc.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, ip);
+  loc.port = ntohs(a.sin_port);
+  return loc;
 }
 
 // The participant profile of an XML file marked is_default_profile="true",
@@ -148,6 +167,9 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::Domain
       static_cast<fdds::DomainId_t>(options.domain), participantQos(options), listener, mask);
   if (impl_->participant == nullptr)
     throw DdsError("cannot create participant '" + options.name + "' on domain " + std::to_string(options.domain));
+  const auto& t = options.transport;
+  if (t.receiveOverUdp && options.profileFile.empty())
+    impl_->readerUnicast.push_back(freeUdpLocator(t.udpWhitelist.empty() ? "127.0.0.1" : t.udpWhitelist.front()));
 }
 
 ParticipantCore::~ParticipantCore() {

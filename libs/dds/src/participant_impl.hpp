@@ -27,6 +27,9 @@ struct ParticipantCore::Impl {
   std::mutex mutex;
   std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> publishers;
   std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> subscribers;
+  // Unicast locators of every reader (TransportOptions::receiveOverUdp); empty:
+  // the participant's defaults.
+  eprosima::fastrtps::rtps::LocatorList_t readerUnicast;
 
   // Registers the type (once) and finds or creates the topic; owns newType.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TopicDataType* newType);

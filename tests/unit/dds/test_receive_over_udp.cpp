@@ -1,6 +1,8 @@
-// TransportOptions::receiveOverUdp: the participant advertises UDPv4 unicast
-// locators only for user data (so peers cannot stall its reception by dying
-// inside a shared-memory port lock), discovery still works, samples arrive.
+// TransportOptions::receiveOverUdp: the participant's readers advertise UDPv4
+// unicast locators only (so peers cannot stall its reception by dying inside
+// a shared-memory port lock), while the participant keeps its shared-memory
+// default locator (without one Fast DDS also sends over UDP only); samples
+// arrive.
 #include <gtest/gtest.h>
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -39,6 +41,16 @@ class LocatorWatch : public eprosima::fastdds::dds::DomainParticipantListener {
     seen_.emplace_back(info.info.m_participantName.to_string(), kinds);
     cv_.notify_all();
   }
+  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                               rtps::ReaderDiscoveryInfo&& info) override {
+    if (info.status != rtps::ReaderDiscoveryInfo::DISCOVERED_READER) return;
+    std::vector<std::int32_t> kinds;
+    for (const auto& l : info.info.remote_locators().unicast) kinds.push_back(l.kind);
+    std::lock_guard lock(mutex_);
+    seen_.emplace_back("reader:" + info.info.topicName().to_string(), kinds);
+    cv_.notify_all();
+  }
+  // Kinds advertised by a participant (its name) or a reader ("reader:" + topic).
   std::vector<std::int32_t> kindsOf(const std::string& name, milliseconds timeout) {
     std::unique_lock lock(mutex_);
     std::vector<std::int32_t> out;
@@ -65,7 +77,7 @@ ParticipantOptions inTestDomain(ParticipantOptions o) {
   return o;
 }
 
-TEST(ReceiveOverUdp, AdvertisesUdpOnlyAndReceives) {
+TEST(ReceiveOverUdp, ReadersAdvertiseUdpOnlyAndReceive) {
   LocatorWatch watch;
   Participant observer(inTestDomain(namedOptions("observer", {"robot1"})), &watch);
   ParticipantOptions wo = inTestDomain(namedOptions("udp_receiver", {"robot1"}));
@@ -73,15 +85,18 @@ TEST(ReceiveOverUdp, AdvertisesUdpOnlyAndReceives) {
   Participant world(wo);
   Participant robot(inTestDomain(robotOptions(1, "controller")));
 
-  const auto world_kinds = watch.kindsOf("udp_receiver", milliseconds(5000));
-  ASSERT_FALSE(world_kinds.empty());
-  for (auto k : world_kinds) EXPECT_EQ(k, LOCATOR_KIND_UDPv4);
-  // A default participant advertises shared memory too (the contrast).
-  const auto robot_kinds = watch.kindsOf("robot1/controller", milliseconds(5000));
-  EXPECT_NE(std::find(robot_kinds.begin(), robot_kinds.end(), LOCATOR_KIND_SHM), robot_kinds.end());
+  // The participant keeps shared memory (its writers send over it), like a
+  // default participant.
+  for (const char* name : {"udp_receiver", "robot1/controller"}) {
+    const auto kinds = watch.kindsOf(name, milliseconds(5000));
+    EXPECT_NE(std::find(kinds.begin(), kinds.end(), LOCATOR_KIND_SHM), kinds.end()) << name;
+  }
+  auto r = world.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  const auto reader_kinds = watch.kindsOf("reader:" + topics::cmdVel(1), milliseconds(5000));
+  ASSERT_FALSE(reader_kinds.empty());
+  for (auto k : reader_kinds) EXPECT_EQ(k, LOCATOR_KIND_UDPv4);
 
   auto w = robot.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
-  auto r = world.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
   ASSERT_TRUE(w.waitForReaders(1, milliseconds(5000)));
   geometry_msgs::msg::dds_::TwistStamped_ m;
   m.header().stamp(toTime(42'000'000));

@@ -33,12 +33,16 @@ struct TransportOptions {
   std::uint32_t shmSegmentSize = 8u * 1024u * 1024u;
   std::uint32_t udpMaxMessageSize = 65500;  // fragments carry large samples
   std::uint32_t udpSocketBuffer = 4u * 1024u * 1024u;
-  // Receive user data over UDPv4 only (discovery as before), still send
-  // over shared memory. A process killed while it pushes into a peer's SHM
-  // port dies holding that port's lock: Fast DDS 2.9 then stalls the peer's
-  // reception for about a second until it rebuilds the port. The world, which
-  // every robot's services send to, receives this way, so one robot's kill -9
-  // cannot stall the swarm. Needs udp.
+  // The participant's readers receive over UDPv4 only (on one port of
+  // their own), while its writers still send over shared memory and
+  // discovery keeps its default locators. A process killed while it pushes
+  // into a peer's SHM port dies holding that port's lock: Fast DDS 2.9 then
+  // stalls the peer's reception for about a second until it rebuilds the
+  // port. The world, which every robot's services send to, receives this
+  // way, so one robot's kill -9 cannot stall the swarm. (Per reader, not in
+  // the participant's default locators: without a default SHM locator Fast
+  // DDS 2.9 also *sends* over UDP only, every frame in 64 KB fragments.)
+  // Needs udp; ignored with an XML profile.
   bool receiveOverUdp = false;
 };
 
