@@ -130,7 +130,10 @@ int ControllerApp::run() {
       std::cerr << "controller robot" << opt_.robot
                 << ": no observations writer yet (vision not up?)\n";
     const std::int64_t stamp_ns = dds::toNanoseconds(odom->stamp());
-    if (stamp_ns <= last_stamp) continue;  // duplicate or out of order
+    // The world sends a tick's odometry again while it misses our command
+    // (best effort, dds::qos::odom): answer with the same command.
+    if (stamp_ns == last_stamp && last_cmd_) cmd_.write(*last_cmd_);
+    if (stamp_ns <= last_stamp) continue;  // repeated or out of order
     last_stamp = stamp_ns;
     const auto frame = frameFor(stamp_ns);
     const int corrections_before = core_.corrections();
@@ -151,6 +154,7 @@ int ControllerApp::run() {
     msg.twist().linear().x(c.v);
     msg.twist().angular().z(c.w);
     cmd_.write(msg);
+    last_cmd_ = std::move(msg);
     if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader())
       trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';
   }

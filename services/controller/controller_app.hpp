@@ -59,6 +59,7 @@ class ControllerApp {
   std::vector<visform::msg::Observations> pending_;  // observations not yet used (realtime / early)
   std::int64_t used_frame_ns_ = -1;                  // stamp of the frame frameFor() returned
   std::int64_t newest_seen_ns_ = -1;                 // stamp of the newest observations received
+  std::optional<geometry_msgs::msg::dds_::TwistStamped_> last_cmd_;  // answer to a repeated tick
   std::ofstream trace_;
   std::uint64_t heartbeat_ = 0;
   std::chrono::steady_clock::time_point next_status_;

@@ -31,6 +31,7 @@ struct WorldApp::RobotIo {
   std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;   // oracle
   std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;      // vision
   std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
+  visform::msg::Odometry last_odom;  // this tick's, sent again while its command is missing
   Clock::time_point last_command = Clock::now();
   std::int64_t commands = 0;
   std::int64_t last_pan_answer_ns = -1;  // newest pan command seen while dead (revival)
@@ -272,6 +273,7 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     odom.v(o.v);
     odom.omega(o.w);
     io->odom.write(odom);
+    io->last_odom = odom;
     if (!camera_tick) continue;
     if (io->observations) publishObservations(*io, stamp_ns, truth);
     if (!io->image) continue;
@@ -343,12 +345,18 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns) {
   // vision in the loop the pan command of the frame due now (the frame of
   // this tick, or camera.latency earlier), so pan is deterministic.
   const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
+  // Odometry and cmd_vel are best effort (dds::qos::odom): while a robot's
+  // command is missing, its odometry is sent again every kResend; its
+  // controller answers a repeated tick with the same command, so a lost
+  // sample costs time, never a different result.
+  constexpr auto kResend = std::chrono::milliseconds(50);
   for (auto& io : robots_) {
     if (!world_.alive(io->id)) {
       reviveIfBack(*io, stamp_ns);
       continue;
     }
     const auto deadline = Clock::now() + timeout;
+    auto next_resend = Clock::now() + kResend;
     const bool need_pan = !io->pans_due.empty() && io->pans_due.front() + latency_ns_ <= stamp_ns;
     const std::int64_t pan_frame = need_pan ? io->pans_due.front() : -1;
     bool got_cmd = false, got_pan = !need_pan;
@@ -378,6 +386,11 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns) {
         io->pans_due.clear();  // a revived robot starts afresh
         io->pan_answers.clear();
         break;
+      }
+      if (!got_cmd && now >= next_resend) {
+        io->odom.write(io->last_odom);
+        ++odom_resends_;
+        next_resend = now + kResend;
       }
       // Whichever arrives first wakes us; the other reader is polled right after.
       if (!got_cmd) {
@@ -486,6 +499,9 @@ void WorldApp::finish(bool interrupted) {
     std::lock_guard lock(timing_mutex_);
     if (timing_.is_open()) timing_.flush();
   }
+  if (odom_resends_ > 0)
+    log("world: odometry sent again " + std::to_string(odom_resends_) +
+        " times (a robot's cmd_vel was late or lost)");
   if (frames_dropped_ > 0)
     log("world: " + std::to_string(frames_dropped_) +
         " camera ticks dropped: the renderer was still drawing the previous one");

@@ -90,6 +90,7 @@ class WorldApp {
   std::vector<Event> events_;
   std::chrono::steady_clock::time_point wall_start_;
   std::int64_t frames_dropped_ = 0;  // realtime camera ticks skipped: renderer still busy
+  std::int64_t odom_resends_ = 0;    // lockstep: odometry sent again, a command missing
   // Vision mode only. Last member: its thread publishes through robots_ and
   // traces into timing_, so it stops before they go.
   std::unique_ptr<FramePipeline> frames_;

@@ -7,8 +7,13 @@ B: the same run again gives a bit-identical ground_truth.csv (determinism).
 C: robot3's controller is kill -9'd once the world runs: the world declares it dead after
    the command timeout, records it (events.json, world.log, status.json), the
    robot brakes to a stop, and the run completes.
+D: robot2's controller is stopped (SIGSTOP) for 0.4 s once the world runs: the
+   world sends its odometry again while the command is missing (odometry and
+   cmd_vel are best effort), the controller answers the repeated tick, nobody
+   is declared dead, and the ground truth is identical to A's.
 """
 import os
+import signal
 import sys
 import tempfile
 import time
@@ -85,6 +90,35 @@ def main():
         last = dict(zip(head, rows[-1].split(",")))
         check(last["alive_3"] == "0" and abs(float(last["v_3"])) < 1e-3, f"c: robot3 stopped, not alive ({last['v_3']})")
         check(last["alive_2"] == "1", "c: robot2 still alive")
+
+        # D: a controller pauses: resent odometry, same result.
+        out = os.path.join(tmp, "d")
+        r = Run(SCENARIO, out, CONTROLLERS, ["--measure", "oracle"])
+        deadline = time.monotonic() + 60
+        paused = False
+        while time.monotonic() < deadline and r.world.poll() is None:
+            try:
+                if load_json(os.path.join(out, "status.json")).get("state") == "running":
+                    r.kill("controller", 2, signal.SIGSTOP)
+                    paused = True
+                    time.sleep(0.4)
+                    r.kill("controller", 2, signal.SIGCONT)
+                    break
+            except (OSError, ValueError):
+                pass
+            time.sleep(0.02)
+        rc, codes = r.finish()
+        check(paused, "d: controller 2 paused while the world ran")
+        check(rc == 0 and all(c == 0 for c in codes.values()), f"d: every process exits 0 ({rc}, {codes})")
+        with open(os.path.join(out, "world.log")) as f:
+            log = f.read()
+        resent = [line for line in log.splitlines() if "odometry sent again" in line]
+        print("d:", resent)
+        check(len(resent) == 1, "d: world.log reports odometry sent again")
+        status = load_json(os.path.join(out, "status.json"))
+        check(status["state"] == "done" and status["dead"] == [], f"d: nobody dead ({status})")
+        check(read(os.path.join(out, "ground_truth.csv")) == read(os.path.join(a, "ground_truth.csv")),
+              "d: ground_truth.csv identical to run a's")
     return check.result()
 
 

@@ -46,6 +46,10 @@ TEST(QosPresets, MatchDesignTable) {
   EXPECT_EQ(qos::image(true).reliability, Qos::Reliability::Reliable);
   EXPECT_EQ(qos::cameraInfo().durability, Qos::Durability::TransientLocal);
   EXPECT_EQ(qos::cmdVel().depth, 1);
+  // Per-tick topics: best effort (the lockstep world resends odometry).
+  EXPECT_EQ(qos::odom().reliability, Qos::Reliability::BestEffort);
+  EXPECT_EQ(qos::cmdVel().reliability, Qos::Reliability::BestEffort);
+  EXPECT_EQ(qos::observations().reliability, Qos::Reliability::Reliable);
   EXPECT_EQ(qos::status().livelinessLease, std::chrono::milliseconds(1000));
 }
 

@@ -26,9 +26,9 @@ Qos clock();               // reliable, keep-last 1
 Qos image(bool lockstep);  // best-effort keep-last 1 (realtime) / reliable keep-last 2 (lockstep)
 Qos cameraInfo();          // reliable, transient-local, keep-last 1
 Qos pan();                 // reliable, keep-last 5
-Qos odom();                // reliable, keep-last 10
+Qos odom();                // best-effort, keep-last 10 (lockstep: the world resends)
 Qos observations();        // reliable, keep-last 10
-Qos cmdVel();              // reliable, keep-last 1
+Qos cmdVel();              // best-effort, keep-last 1 (lockstep: answers resent odometry)
 Qos status();              // reliable, keep-last 1, liveliness lease 1 s
 Qos groundTruth();         // reliable, keep-last 100
 
