@@ -9,6 +9,22 @@ namespace visform::controller {
 
 using Clock = std::chrono::steady_clock;
 
+namespace {
+
+// The controller's readers receive over UDP (dds::TransportOptions::
+// receiveOverUdp). Best-effort odometry to a reader with shared-memory and
+// UDP locators went over both (Fast DDS 2.9's stateless writers send to
+// every locator; strace: each sample a sendto and an SHM push, taken twice
+// by two listener threads), and a vision service killed inside the
+// controller's SHM port lock can no longer stall its odometry.
+dds::ParticipantOptions controllerParticipant(int robot) {
+  dds::ParticipantOptions o = dds::robotOptions(robot, "controller");
+  o.transport.receiveOverUdp = true;
+  return o;
+}
+
+}  // namespace
+
 ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions options,
                              const dds::ShutdownSignal& shutdown)
     : sc_(sc),
@@ -18,7 +34,7 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
       dt_ns_(std::llround(sc.time.dt * 1e9)),
       ticks_per_frame_(scenario::ticksPerFrame(sc)),
       latency_ns_(options.lockstep ? scenario::latencyTicks(sc) * dt_ns_ : 0),
-      participant_(dds::Participant::forRobot(options.robot, "controller")),
+      participant_(controllerParticipant(options.robot)),
       odom_(participant_.makeReader<visform::msg::OdometryPubSubType>(
           dds::topics::odom(options.robot), dds::qos::odom())),
       observations_(participant_.makeReader<visform::msg::ObservationsPubSubType>(
