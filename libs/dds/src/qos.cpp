@@ -36,7 +36,7 @@ Qos pan() { return make(kReliable, 5); }
 // about three more thread wakes per sample. Lockstep stays lossless: the
 // world sends a tick's odometry again while its command is missing, and the
 // controller answers a repeated tick with the same command (DESIGN §3).
-// Context switches of a 7-robot bench run 194k -> 144k.
+// Context switches of a 7-robot bench run 194k -> 147k.
 Qos odom() { return make(Qos::Reliability::BestEffort, 10); }
 Qos observations() { return make(kReliable, 10); }
 Qos cmdVel() { return make(Qos::Reliability::BestEffort, 1); }
