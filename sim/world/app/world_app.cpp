@@ -500,8 +500,9 @@ void WorldApp::finish(bool interrupted) {
     if (timing_.is_open()) timing_.flush();
   }
   if (odom_resends_ > 0)
-    log("world: odometry sent again " + std::to_string(odom_resends_) +
-        " times (a robot's cmd_vel was late or lost)");
+    log("world: odometry sent again " +
+        (odom_resends_ == 1 ? std::string("once") : std::to_string(odom_resends_) + " times") +
+        " (a robot's cmd_vel was late or lost)");
   if (frames_dropped_ > 0)
     log("world: " + std::to_string(frames_dropped_) +
         " camera ticks dropped: the renderer was still drawing the previous one");
