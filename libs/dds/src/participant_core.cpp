@@ -258,6 +258,14 @@ fdds::DataWriterQos writerQos(const Qos& qos) {
   applyEndpoint(q, qos);
   // Synchronous publication carries 921 KB frames fine (PLATFORM-NOTES).
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  // NACK suppression 50 ms instead of 0: Fast DDS restarts a writer's
+  // suppression timer for every sample it sends, and with a zero duration
+  // the timer has always expired, so each write woke the event thread
+  // (gdb: ResourceEvent::notify from ReaderProxy::from_unsent_to_status,
+  // once per reliable write). A NACK that comes within 50 ms of a sample's
+  // first sending is ignored; the next heartbeat asks again. 7-robot bench
+  // run: 130k -> 106-110k context switches.
+  q.reliable_writer_qos().times.nackSupressionDuration = toDuration(std::chrono::milliseconds(50));
   return q;
 }
 
