@@ -258,20 +258,30 @@ fdds::DataWriterQos writerQos(const Qos& qos) {
   applyEndpoint(q, qos);
   // Synchronous publication carries 921 KB frames fine (PLATFORM-NOTES).
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  // NACK suppression 50 ms instead of 0: Fast DDS restarts a writer's
-  // suppression timer for every sample it sends, and with a zero duration
-  // the timer has always expired, so each write woke the event thread
-  // (gdb: ResourceEvent::notify from ReaderProxy::from_unsent_to_status,
-  // once per reliable write). A NACK that comes within 50 ms of a sample's
-  // first sending is ignored; the next heartbeat asks again. 7-robot bench
-  // run: 130k -> 106-110k context switches.
-  q.reliable_writer_qos().times.nackSupressionDuration = toDuration(std::chrono::milliseconds(50));
+  // NACK suppression 200 ms instead of 0. Fast DDS starts a writer's
+  // suppression timer when it sends a sample, unless the timer is already
+  // running; with a zero duration it never is, so each write woke the event
+  // thread (gdb: ResourceEvent::notify from ReaderProxy::from_unsent_to_status,
+  // once per reliable write), and at 15 robots (a frame every ~45 ms of wall
+  // time) 50 ms still expired between frames. A NACK within 200 ms of a
+  // sample's first sending is ignored; the next heartbeat asks again.
+  // 7-robot bench run: 130k -> 106-110k context switches with 50 ms,
+  // 104-105k with 200 ms.
+  q.reliable_writer_qos().times.nackSupressionDuration = toDuration(std::chrono::milliseconds(200));
   return q;
 }
 
 fdds::DataReaderQos readerQos(const Qos& qos) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   applyEndpoint(q, qos);
+  // Heartbeat response after 50 ms instead of 5: a reliable KEEP_LAST writer
+  // piggybacks a heartbeat on every sample, and each one started the
+  // reader's response timer anew (an event-thread wake to arm it, another
+  // when it fired, then an ACKNACK). With 50 ms, heartbeats of the next
+  // samples find it running, and one ACKNACK answers them all; a lost sample
+  // is asked for 50 ms later. 7-robot bench run (with the 200 ms NACK
+  // suppression): 104-105k -> 98-99k context switches.
+  q.reliable_reader_qos().times.heartbeatResponseDelay = toDuration(std::chrono::milliseconds(50));
   return q;
 }
 
