@@ -9,6 +9,7 @@
 
 #include "controller_app.hpp"
 #include "visform/core/error.hpp"
+#include "visform/core/scheduling.hpp"
 
 int main(int argc, char** argv) {
   namespace core = visform::core;
@@ -38,6 +39,10 @@ int main(int argc, char** argv) {
     visform::controller::ControllerOptions opt;
     opt.robot = robot;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    // Lockstep is a throughput job: no wakeup preemption (core/scheduling.hpp).
+    if (opt.lockstep)
+      if (const std::string why = core::useBatchScheduling(); !why.empty())
+        std::cerr << "visform-controller: normal scheduling (" << why << ")\n";
     opt.observation_timeout = obs_timeout;
     opt.verbose = verbose;
     opt.trace_path = trace_path;

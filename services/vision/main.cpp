@@ -9,6 +9,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "visform/core/error.hpp"
+#include "visform/core/scheduling.hpp"
 #include "vision_app.hpp"
 
 int main(int argc, char** argv) {
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
     visform::vision_service::VisionOptions opt;
     opt.robot = robot;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    // Lockstep is a throughput job: no wakeup preemption (core/scheduling.hpp).
+    if (opt.lockstep)
+      if (const std::string why = core::useBatchScheduling(); !why.empty())
+        std::cerr << "visform-vision: normal scheduling (" << why << ")\n";
     opt.log_path = log_path;
     visform::vision_service::VisionApp app(sc, opt, shutdown);
     return app.run();

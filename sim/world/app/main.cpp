@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "visform/core/error.hpp"
+#include "visform/core/scheduling.hpp"
 #include "visform/dds/dds.hpp"
 #include "visform/scenario/scenario.hpp"
 #include "world_app.hpp"
@@ -40,6 +41,10 @@ int main(int argc, char** argv) {
     visform::world::WorldOptions opt;
     opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    // Lockstep is a throughput job: no wakeup preemption (core/scheduling.hpp).
+    if (opt.lockstep)
+      if (const std::string why = core::useBatchScheduling(); !why.empty())
+        std::cerr << "visform-world: normal scheduling (" << why << ")\n";
     opt.oracle = measure == "oracle";
     opt.command_timeout = timeout > 0 ? timeout : sc.world.command_timeout;
     opt.startup_timeout = startup;
