@@ -62,17 +62,9 @@ def main():
         # C: a controller dies.
         out = os.path.join(tmp, "c")
         r = Run(SCENARIO, out, CONTROLLERS, ["--measure", "oracle", "--command-timeout", "0.5"])
-        deadline = time.monotonic() + 60
-        killed = False
-        while time.monotonic() < deadline and r.world.poll() is None:
-            try:
-                if load_json(os.path.join(out, "status.json")).get("state") == "running":  # first write: t ≈ 0
-                    r.kill("controller", 3)
-                    killed = True
-                    break
-            except (OSError, ValueError):
-                pass
-            time.sleep(0.02)
+        killed = r.wait_running()
+        if killed:
+            r.kill("controller", 3)
         rc, codes = r.finish()
         check(killed, "c: controller 3 killed while the world ran")
         check(rc == 0, f"c: world completes after the kill (exit {rc})")
@@ -94,19 +86,11 @@ def main():
         # D: a controller pauses: resent odometry, same result.
         out = os.path.join(tmp, "d")
         r = Run(SCENARIO, out, CONTROLLERS, ["--measure", "oracle"])
-        deadline = time.monotonic() + 60
-        paused = False
-        while time.monotonic() < deadline and r.world.poll() is None:
-            try:
-                if load_json(os.path.join(out, "status.json")).get("state") == "running":
-                    r.kill("controller", 2, signal.SIGSTOP)
-                    paused = True
-                    time.sleep(0.4)
-                    r.kill("controller", 2, signal.SIGCONT)
-                    break
-            except (OSError, ValueError):
-                pass
-            time.sleep(0.02)
+        paused = r.wait_running()
+        if paused:
+            r.kill("controller", 2, signal.SIGSTOP)
+            time.sleep(0.4)
+            r.kill("controller", 2, signal.SIGCONT)
         rc, codes = r.finish()
         check(paused, "d: controller 2 paused while the world ran")
         check(rc == 0 and all(c == 0 for c in codes.values()), f"d: every process exits 0 ({rc}, {codes})")

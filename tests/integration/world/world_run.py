@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from swarm_helpers import Checks, load_json  # noqa: E402,F401 (re-exported to the world tests)
@@ -46,6 +47,19 @@ class Run:
         self.world_log = open(os.path.join(out, "world.out"), "w")
         self.world = subprocess.Popen([os.path.join(BIN, "visform-world"), scenario, "--out", out] + world_args,
                                       stdout=self.world_log, stderr=subprocess.STDOUT)
+
+    def wait_running(self, timeout=60):
+        """True once the world's status.json says running (its first write: t ≈ 0);
+        False if the world ended first or `timeout` wall seconds passed."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and self.world.poll() is None:
+            try:
+                if load_json(os.path.join(self.out, "status.json")).get("state") == "running":
+                    return True
+            except (OSError, ValueError):
+                pass
+            time.sleep(0.02)
+        return False
 
     def kill(self, service, k, sig=signal.SIGKILL):
         self.services[(service, k)].send_signal(sig)
