@@ -39,9 +39,9 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
-            <!-- a kill -9'd participant is dropped after 3 s, not 20 s -->
-            <leaseDuration><sec>3</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <!-- a kill -9'd participant is dropped after 10 s, not 20 s (domain.hpp says why not less) -->
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>3</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>
       </rtps>

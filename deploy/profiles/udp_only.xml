@@ -32,8 +32,8 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>3</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>3</sec></leaseAnnouncement>
           </discovery_config>
           <!-- no multicast: every host is listed as an initial peer -->
           <metatrafficUnicastLocatorList>

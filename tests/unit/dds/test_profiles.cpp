@@ -66,8 +66,8 @@ TEST(Profiles, LocalhostXmlEqualsInCodeDefault) {
   EXPECT_EQ(a.shmSegment, b.shmSegment);
   EXPECT_EQ(a.udpWhitelist, std::vector<std::string>{"127.0.0.1"});
   EXPECT_EQ(b.udpWhitelist, a.udpWhitelist);
-  EXPECT_EQ(a.leaseSec, 3u);
-  EXPECT_EQ(b.leaseSec, 3u);
+  EXPECT_EQ(a.leaseSec, 10u);
+  EXPECT_EQ(b.leaseSec, 10u);
   EXPECT_EQ(xml.name(), "robot1/profile_test");
 }
 
