@@ -292,8 +292,10 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     // A camera sends a new frame only once its vision answered the last one,
     // or a second after it (a probe a restarted vision service answers). A
     // killed reader's shared-memory port keeps every frame pushed to it until
-    // discovery drops it (3 s): unbounded, 28 such frames filled the world's
-    // 8 MB segment and starved the live robots' cameras. In lockstep a live
+    // discovery drops it (the participant lease, 10 s): unbounded, 28 such
+    // frames filled the world's 8 MB segment and starved the live robots'
+    // cameras. (Three vision services killed at once in seven.yaml: no gap in
+    // the others' frames, lockstep or realtime.) In lockstep a live
     // robot's vision answers every frame (or the robot is declared dead), so
     // its frames are always due: with camera.latency the last answer may
     // still be on its way.
