@@ -20,6 +20,7 @@ namespace {
 dds::ParticipantOptions controllerParticipant(int robot) {
   dds::ParticipantOptions o = dds::robotOptions(robot, "controller");
   o.transport.receiveOverUdp = true;
+  o.transport.receiveThreadPerReader = true;  // ControllerApp::run says why
   return o;
 }
 
@@ -130,52 +131,72 @@ int ControllerApp::run() {
   std::cout << "controller robot" << opt_.robot << ": " << core_.mode() << ", "
             << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain()
             << std::endl;
-  std::int64_t last_stamp = -1;
-  std::string last_status = "ok";
-  std::string last_mode = core_.mode();
+  last_mode_ = core_.mode();
+  // Each odometry sample is answered on the reader's own receive thread: a
+  // thread of ours waking for it cost a context switch per control tick
+  // (this VM's most expensive operation); the observations reader has a
+  // receive thread of its own (receiveThreadPerReader), so frameFor may wait
+  // there. This thread only writes the status.
+  odom_.onData([this] { onOdometry(); });
+  onOdometry();  // samples that came before the callback was set
   while (!shutdown_.requested()) {
-    const auto odom = odom_.waitForSample(std::chrono::milliseconds(100));
+    shutdown_.waitFor(std::chrono::milliseconds(100));
+    std::lock_guard lock(mutex_);
     if (Clock::now() >= next_status_) {
-      publishStatus(std::max<std::int64_t>(last_stamp, 0), last_status == "ok" ? "" : last_status);
+      publishStatus(std::max<std::int64_t>(last_stamp_, 0),
+                    last_status_ == "ok" ? "" : last_status_);
       next_status_ = Clock::now() + std::chrono::milliseconds(500);
       if (trace_.is_open()) trace_.flush();  // a killed service loses at most 0.5 s of it
     }
-    if (!odom) continue;
-    if (last_stamp < 0 && !core_.isLeader() &&
-        !observations_.waitForWriters(1, std::chrono::seconds(10)))
-      std::cerr << "controller robot" << opt_.robot
-                << ": no observations writer yet (vision not up?)\n";
-    const std::int64_t stamp_ns = dds::toNanoseconds(odom->stamp());
-    // The world sends a tick's odometry again while it misses our command
-    // (best effort, dds::qos::odom): answer with the same command.
-    if (stamp_ns == last_stamp && last_cmd_) cmd_.write(*last_cmd_);
-    if (stamp_ns <= last_stamp) continue;  // repeated or out of order
-    last_stamp = stamp_ns;
-    const auto frame = frameFor(stamp_ns);
-    const int corrections_before = core_.corrections();
-    const control::Command c =
-        core_.step(static_cast<double>(stamp_ns) * 1e-9, odom->v(), odom->omega(), frame);
-    if (core_.corrections() != corrections_before)
-      std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9
-                << " s: " << c.status << '\n';
-    if (core_.mode() != last_mode || (opt_.verbose && c.status != last_status)) {
-      std::cout << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: mode "
-                << core_.mode() << ", " << c.status << std::endl;
-      last_mode = core_.mode();
-    }
-    last_status = c.status;
-    geometry_msgs::msg::dds_::TwistStamped_ msg;
-    msg.header().stamp(odom->stamp());
-    msg.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");
-    msg.twist().linear().x(c.v);
-    msg.twist().angular().z(c.w);
-    cmd_.write(msg);
-    last_cmd_ = std::move(msg);
-    if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader())
-      trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';
   }
-  publishStatus(std::max<std::int64_t>(last_stamp, 0), "shutting down");
+  odom_.onData({});  // waits for a running call
+  std::lock_guard lock(mutex_);
+  publishStatus(std::max<std::int64_t>(last_stamp_, 0), "shutting down");
   return 0;
+}
+
+void ControllerApp::onOdometry() {
+  std::lock_guard lock(mutex_);
+  while (!shutdown_.requested())
+    if (auto odom = odom_.take())
+      answer(*odom);
+    else
+      break;
+}
+
+void ControllerApp::answer(const visform::msg::Odometry& odom) {
+  if (last_stamp_ < 0 && !core_.isLeader() &&
+      !observations_.waitForWriters(1, std::chrono::seconds(10)))
+    std::cerr << "controller robot" << opt_.robot
+              << ": no observations writer yet (vision not up?)\n";
+  const std::int64_t stamp_ns = dds::toNanoseconds(odom.stamp());
+  // The world sends a tick's odometry again while it misses our command
+  // (best effort, dds::qos::odom): answer with the same command.
+  if (stamp_ns == last_stamp_ && last_cmd_) cmd_.write(*last_cmd_);
+  if (stamp_ns <= last_stamp_) return;  // repeated or out of order
+  last_stamp_ = stamp_ns;
+  const auto frame = frameFor(stamp_ns);
+  const int corrections_before = core_.corrections();
+  const control::Command c =
+      core_.step(static_cast<double>(stamp_ns) * 1e-9, odom.v(), odom.omega(), frame);
+  if (core_.corrections() != corrections_before)
+    std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9
+              << " s: " << c.status << '\n';
+  if (core_.mode() != last_mode_ || (opt_.verbose && c.status != last_status_)) {
+    std::cout << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: mode "
+              << core_.mode() << ", " << c.status << std::endl;
+    last_mode_ = core_.mode();
+  }
+  last_status_ = c.status;
+  geometry_msgs::msg::dds_::TwistStamped_ msg;
+  msg.header().stamp(odom.stamp());
+  msg.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");
+  msg.twist().linear().x(c.v);
+  msg.twist().angular().z(c.w);
+  cmd_.write(msg);
+  last_cmd_ = std::move(msg);
+  if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader())
+    trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';
 }
 
 }  // namespace visform::controller

@@ -1,6 +1,7 @@
 #pragma once
 // The controller service's application class: robot k's DDS endpoints around
-// ControllerCore. One cmd_vel per odometry sample (= per world control tick).
+// ControllerCore. One cmd_vel per odometry sample (= per world control tick),
+// computed on the odometry reader's receive thread (dds::Reader::onData).
 
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
@@ -10,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +45,8 @@ class ControllerApp {
  private:
   std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns);
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
+  void onOdometry();  // takes and answers every odometry sample that has come
+  void answer(const visform::msg::Odometry& odom);
 
   const scenario::Scenario& sc_;
   ControllerOptions opt_;
@@ -63,6 +67,12 @@ class ControllerApp {
   std::ofstream trace_;
   std::uint64_t heartbeat_ = 0;
   std::chrono::steady_clock::time_point next_status_;
+  // Held by onOdometry (a Fast DDS thread) and by run() for the status; guards
+  // everything below and above that both use.
+  std::mutex mutex_;
+  std::int64_t last_stamp_ = -1;
+  std::string last_status_ = "ok";
+  std::string last_mode_;
 };
 
 }  // namespace visform::controller

@@ -6,6 +6,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <functional>
 #include <mutex>
 
 #include "participant_impl.hpp"
@@ -60,6 +61,10 @@ class WriterListener : public fdds::DataWriterListener {
 
 class ReaderListener : public fdds::DataReaderListener {
  public:
+  void on_data_available(fdds::DataReader*) override {
+    std::lock_guard lock(callback_mutex);
+    if (on_data) on_data();
+  }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
     state.setMatched(status.current_count);
   }
@@ -67,6 +72,10 @@ class ReaderListener : public fdds::DataReaderListener {
     state.setAlive(status.alive_count);
   }
   MatchState state;
+  // ReaderCore::onData; held while the callback runs, so that clearing it
+  // waits for a running one.
+  std::mutex callback_mutex;
+  std::function<void()> on_data;
 };
 
 }  // namespace
@@ -118,7 +127,10 @@ ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant, const std::
   auto* t = p.topic(topic, type);
   impl_->subscriber = p.subscriber(partitions);
   fdds::DataReaderQos rq = readerQos(qos);
-  if (!p.readerUnicast.empty()) rq.endpoint().unicast_locator_list = p.readerUnicast;
+  if (!p.readerUdpAddress.empty())
+    rq.endpoint().unicast_locator_list.push_back(freeUdpLocator(p.readerUdpAddress));
+  else if (!p.readerUnicast.empty())
+    rq.endpoint().unicast_locator_list = p.readerUnicast;
   impl_->reader = impl_->subscriber->create_datareader(
       t, rq, &impl_->listener,
       fdds::StatusMask::subscription_matched() << fdds::StatusMask::liveliness_changed());
@@ -133,6 +145,17 @@ bool ReaderCore::takeNext(void* sample) {
     if (info.valid_data) return true;  // skip dispose/unregister notices
   }
   return false;
+}
+
+void ReaderCore::onData(std::function<void()> callback) {
+  const bool on = static_cast<bool>(callback);
+  {
+    std::lock_guard lock(impl_->listener.callback_mutex);
+    impl_->listener.on_data = std::move(callback);
+  }
+  auto mask = fdds::StatusMask::subscription_matched() << fdds::StatusMask::liveliness_changed();
+  if (on) mask << fdds::StatusMask::data_available();
+  impl_->reader->set_listener(&impl_->listener, mask);
 }
 
 void ReaderCore::waitForUnread(std::chrono::nanoseconds timeout) {

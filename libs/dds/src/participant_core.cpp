@@ -65,6 +65,8 @@ void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) 
 // A free UDP port on `ip` for the readers of a receiveOverUdp participant.
 // Fast DDS fills in port 0 only in participant-wide locator lists, so probe
 // one (bind to port 0, read it back); readers bind it right after.
+}  // namespace
+
 eprosima::fastrtps::rtps::Locator_t freeUdpLocator(const std::string& ip) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) throw DdsError(std::string("socket: ") + std::strerror(errno));
@@ -84,6 +86,8 @@ eprosima::fastrtps::rtps::Locator_t freeUdpLocator(const std::string& ip) {
   loc.port = ntohs(a.sin_port);
   return loc;
 }
+
+namespace {
 
 // The participant profile of an XML file marked is_default_profile="true",
 // else its only participant profile. (Fast DDS 2.9 does not make a file
@@ -168,8 +172,13 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::Domain
   if (impl_->participant == nullptr)
     throw DdsError("cannot create participant '" + options.name + "' on domain " + std::to_string(options.domain));
   const auto& t = options.transport;
-  if (t.receiveOverUdp && options.profileFile.empty())
-    impl_->readerUnicast.push_back(freeUdpLocator(t.udpWhitelist.empty() ? "127.0.0.1" : t.udpWhitelist.front()));
+  if (t.receiveOverUdp && options.profileFile.empty()) {
+    const std::string ip = t.udpWhitelist.empty() ? "127.0.0.1" : t.udpWhitelist.front();
+    if (t.receiveThreadPerReader)
+      impl_->readerUdpAddress = ip;
+    else
+      impl_->readerUnicast.push_back(freeUdpLocator(ip));
+  }
 }
 
 ParticipantCore::~ParticipantCore() {

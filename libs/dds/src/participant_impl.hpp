@@ -27,9 +27,11 @@ struct ParticipantCore::Impl {
   std::mutex mutex;
   std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> publishers;
   std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> subscribers;
-  // Unicast locators of every reader (TransportOptions::receiveOverUdp); empty:
-  // the participant's defaults.
+  // TransportOptions::receiveOverUdp: the readers' UDPv4 unicast locator;
+  // empty: the participant's defaults. With receiveThreadPerReader each
+  // reader gets a port of its own on readerUdpAddress instead.
   eprosima::fastrtps::rtps::LocatorList_t readerUnicast;
+  std::string readerUdpAddress;
 
   // Registers the type (once) and finds or creates the topic; owns newType.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TopicDataType* newType);
@@ -37,6 +39,8 @@ struct ParticipantCore::Impl {
   eprosima::fastdds::dds::Subscriber* subscriber(const std::vector<std::string>& partitions);
 };
 
+// A UDPv4 locator on `ip` with a port free right now (probed by binding port 0).
+eprosima::fastrtps::rtps::Locator_t freeUdpLocator(const std::string& ip);
 eprosima::fastdds::dds::DataWriterQos writerQos(const Qos& qos);
 eprosima::fastdds::dds::DataReaderQos readerQos(const Qos& qos);
 eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds d);

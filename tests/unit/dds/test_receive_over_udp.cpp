@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "test_domain.hpp"
@@ -45,10 +47,29 @@ class LocatorWatch : public eprosima::fastdds::dds::DomainParticipantListener {
                                rtps::ReaderDiscoveryInfo&& info) override {
     if (info.status != rtps::ReaderDiscoveryInfo::DISCOVERED_READER) return;
     std::vector<std::int32_t> kinds;
-    for (const auto& l : info.info.remote_locators().unicast) kinds.push_back(l.kind);
+    std::vector<std::uint32_t> ports;
+    for (const auto& l : info.info.remote_locators().unicast) {
+      kinds.push_back(l.kind);
+      ports.push_back(l.port);
+    }
     std::lock_guard lock(mutex_);
     seen_.emplace_back("reader:" + info.info.topicName().to_string(), kinds);
+    ports_.emplace_back(info.info.topicName().to_string(), ports);
     cv_.notify_all();
+  }
+  // Unicast ports advertised by the reader on `topic`.
+  std::vector<std::uint32_t> portsOf(const std::string& topic, milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    std::vector<std::uint32_t> out;
+    cv_.wait_for(lock, timeout, [&] {
+      for (const auto& [n, p] : ports_)
+        if (n == topic) {
+          out = p;
+          return true;
+        }
+      return false;
+    });
+    return out;
   }
   // Kinds advertised by a participant (its name) or a reader ("reader:" + topic).
   std::vector<std::int32_t> kindsOf(const std::string& name, milliseconds timeout) {
@@ -69,6 +90,7 @@ class LocatorWatch : public eprosima::fastdds::dds::DomainParticipantListener {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::pair<std::string, std::vector<std::int32_t>>> seen_;
+  std::vector<std::pair<std::string, std::vector<std::uint32_t>>> ports_;
 };
 
 ParticipantOptions inTestDomain(ParticipantOptions o) {
@@ -106,6 +128,91 @@ TEST(ReceiveOverUdp, ReadersAdvertiseUdpOnlyAndReceive) {
   ASSERT_TRUE(got.has_value());
   EXPECT_EQ(toNanoseconds(got->header().stamp()), 42'000'000);
   EXPECT_DOUBLE_EQ(got->twist().linear().x(), 0.25);
+}
+
+// receiveThreadPerReader: each reader its own port (so its own Fast DDS
+// receive thread); without it all readers share one.
+TEST(ReceiveOverUdp, ThreadPerReaderGivesEachReaderItsOwnPort) {
+  for (const bool perReader : {false, true}) {
+    LocatorWatch watch;
+    Participant observer(inTestDomain(namedOptions("observer", {"robot1"})), &watch);
+    ParticipantOptions o = inTestDomain(robotOptions(1, "controller"));
+    o.transport.receiveOverUdp = true;
+    o.transport.receiveThreadPerReader = perReader;
+    Participant p(o);
+    auto a = p.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
+    auto b = p.makeReader<TwistType>(topics::odom(1), qos::cmdVel());
+    const auto pa = watch.portsOf(topics::cmdVel(1), milliseconds(5000));
+    const auto pb = watch.portsOf(topics::odom(1), milliseconds(5000));
+    ASSERT_EQ(pa.size(), 1u);
+    ASSERT_EQ(pb.size(), 1u);
+    if (perReader)
+      EXPECT_NE(pa.front(), pb.front());
+    else
+      EXPECT_EQ(pa.front(), pb.front());
+  }
+}
+
+// Reader::onData runs on the receive thread, and with a receive thread per
+// reader one reader's callback can wait for another reader's sample (the
+// controller waits in its odometry callback for the frame's observations).
+// With one shared receive thread that wait could only time out.
+TEST(ReceiveOverUdp, CallbackWaitsForAnotherReadersSample) {
+  // As between processes: without this Fast DDS hands a sample to a reader
+  // of the same process on the writing thread (this test's process runs it
+  // alone: ctest starts each test in a process of its own).
+  eprosima::fastrtps::LibrarySettingsAttributes lib;
+  lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
+  ParticipantOptions o = inTestDomain(robotOptions(1, "controller"));
+  o.transport.receiveOverUdp = true;
+  o.transport.receiveThreadPerReader = true;
+  Participant p(o);
+  Participant peer(inTestDomain(namedOptions("world", {"robot1"})));
+  auto first = p.makeReader<TwistType>(topics::odom(1), qos::cmdVel());
+  auto second = p.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  auto w1 = peer.makeWriter<TwistType>(topics::odom(1), qos::cmdVel());
+  auto w2 = peer.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  ASSERT_TRUE(w1.waitForReaders(1, milliseconds(5000)));
+  ASSERT_TRUE(w2.waitForReaders(1, milliseconds(5000)));
+
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<std::int64_t> got;  // stamps: first's, then the second's it waited for
+  bool other_thread = false;
+  const auto test_thread = std::this_thread::get_id();
+  first.onData([&] {
+    while (auto s = first.take()) {
+      auto t = second.waitForSample(milliseconds(3000));
+      std::lock_guard lock(m);
+      other_thread = std::this_thread::get_id() != test_thread;
+      got.push_back(toNanoseconds(s->header().stamp()));
+      got.push_back(t ? toNanoseconds(t->header().stamp()) : -1);
+      cv.notify_all();
+    }
+  });
+  geometry_msgs::msg::dds_::TwistStamped_ s;
+  s.header().stamp(toTime(1'000'000));
+  ASSERT_TRUE(w1.write(s));
+  std::this_thread::sleep_for(milliseconds(100));  // the callback is waiting now
+  s.header().stamp(toTime(2'000'000));
+  ASSERT_TRUE(w2.write(s));
+  {
+    std::unique_lock lock(m);
+    ASSERT_TRUE(cv.wait_for(lock, milliseconds(5000), [&] { return got.size() >= 2; }));
+    EXPECT_TRUE(other_thread);
+    EXPECT_EQ(got[0], 1'000'000);
+    EXPECT_EQ(got[1], 2'000'000);
+  }
+  // Switched off: later samples stay in the reader.
+  first.onData({});
+  s.header().stamp(toTime(3'000'000));
+  ASSERT_TRUE(w1.write(s));
+  auto later = first.waitForSample(milliseconds(3000));
+  ASSERT_TRUE(later.has_value());
+  EXPECT_EQ(toNanoseconds(later->header().stamp()), 3'000'000);
+  std::lock_guard lock(m);
+  EXPECT_EQ(got.size(), 2u);
 }
 
 TEST(ReceiveOverUdp, NeedsUdp) {

@@ -44,6 +44,10 @@ struct TransportOptions {
   // DDS 2.9 also *sends* over UDP only, every frame in 64 KB fragments.)
   // Needs udp; ignored with an XML profile.
   bool receiveOverUdp = false;
+  // With receiveOverUdp: a UDP port, so a Fast DDS receive thread, per reader
+  // instead of one for all of them, so that one reader's onData callback
+  // may wait for another reader's samples.
+  bool receiveThreadPerReader = false;
 };
 
 struct ParticipantOptions {

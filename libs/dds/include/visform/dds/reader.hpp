@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,6 +53,15 @@ class Reader {
       core_->waitForUnread(left);
     }
   }
+
+  // Calls `callback` on Fast DDS's receive thread whenever samples arrive
+  // (take them there), instead of a thread of ours waking to wait for them:
+  // one thread hand-off fewer per sample. With receiveOverUdp each reader
+  // has a receive thread of its own, so the callback may wait (bounded) for
+  // another reader's samples. An empty callback switches it off, after a
+  // running call has ended. The callback must not outlive what it uses:
+  // switch it off first.
+  void onData(std::function<void()> callback) { core_->onData(std::move(callback)); }
 
   int matchedWriters() const { return core_->matchedWriters(); }
   // Writers whose liveliness is currently asserted (needs a liveliness lease in the Qos).

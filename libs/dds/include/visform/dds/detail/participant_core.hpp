@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -73,6 +74,9 @@ class ReaderCore {
   bool takeNext(void* sample);
   // Blocks until an unread sample may be there or `timeout` passes.
   void waitForUnread(std::chrono::nanoseconds timeout);
+  // Calls `callback` on Fast DDS's receive thread when samples arrive (empty:
+  // no callback; returns once a running call has ended).
+  void onData(std::function<void()> callback);
   int matchedWriters() const;
   int aliveWriters() const;
   bool waitForWriters(int count, std::chrono::milliseconds timeout) const;
