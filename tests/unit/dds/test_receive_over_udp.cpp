@@ -173,8 +173,12 @@ TEST(ReceiveOverUdp, CallbackWaitsForAnotherReadersSample) {
   auto second = p.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
   auto w1 = peer.makeWriter<TwistType>(topics::odom(1), qos::cmdVel());
   auto w2 = peer.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  // Both sides matched: a best-effort reader drops samples of writers it has
+  // not matched yet.
   ASSERT_TRUE(w1.waitForReaders(1, milliseconds(5000)));
   ASSERT_TRUE(w2.waitForReaders(1, milliseconds(5000)));
+  ASSERT_TRUE(first.waitForWriters(1, milliseconds(5000)));
+  ASSERT_TRUE(second.waitForWriters(1, milliseconds(5000)));
 
   std::mutex m;
   std::condition_variable cv;
