@@ -137,11 +137,11 @@ int ControllerApp::run() {
   // (this VM's most expensive operation); the observations reader has a
   // receive thread of its own (receiveThreadPerReader), so frameFor may wait
   // there. This thread only writes the status.
-  odom_.onData([this] { onOdometry(); });
-  onOdometry();  // samples that came before the callback was set
+  odom_.onData([this] { pump_.kick(); });
+  pump_.kick();  // samples that came before the callback was set
   while (!shutdown_.requested()) {
     shutdown_.waitFor(std::chrono::milliseconds(100));
-    std::lock_guard lock(mutex_);
+    std::lock_guard lock(pump_.mutex());
     if (Clock::now() >= next_status_) {
       publishStatus(std::max<std::int64_t>(last_stamp_, 0),
                     last_status_ == "ok" ? "" : last_status_);
@@ -150,13 +150,12 @@ int ControllerApp::run() {
     }
   }
   odom_.onData({});  // waits for a running call
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(pump_.mutex());
   publishStatus(std::max<std::int64_t>(last_stamp_, 0), "shutting down");
   return 0;
 }
 
 void ControllerApp::onOdometry() {
-  std::lock_guard lock(mutex_);
   while (!shutdown_.requested())
     if (auto odom = odom_.take())
       answer(*odom);

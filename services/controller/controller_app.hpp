@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cstdint>
 #include <fstream>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,9 +66,10 @@ class ControllerApp {
   std::ofstream trace_;
   std::uint64_t heartbeat_ = 0;
   std::chrono::steady_clock::time_point next_status_;
-  // Held by onOdometry (a Fast DDS thread) and by run() for the status; guards
-  // everything below and above that both use.
-  std::mutex mutex_;
+  // Runs onOdometry on the odometry reader's receive thread (and once on
+  // run()'s); its mutex, held meanwhile, guards everything below and above
+  // that run() uses too.
+  dds::Pump pump_{[this] { onOdometry(); }};
   std::int64_t last_stamp_ = -1;
   std::string last_status_ = "ok";
   std::string last_mode_;

@@ -58,31 +58,41 @@ void VisionApp::logFrame(double t, double pan, double pan_cmd,
   }
 }
 
-double VisionApp::panAt(std::int64_t stamp_ns) {
-  // The world publishes its pan state every tick; a frame uses the state of
-  // its own tick (lockstep: wait for it briefly; realtime: the newest).
-  const auto deadline =
-      Clock::now() + std::chrono::milliseconds(std::llround(opt_.pan_timeout * 1e3));
-  for (;;) {
-    for (const auto& m : pan_state_.takeAll()) {
-      pan_by_stamp_[dds::toNanoseconds(m.stamp())] = m.angle();
-      last_pan_ = m.angle();
-    }
-    auto it = pan_by_stamp_.find(stamp_ns);
-    if (it != pan_by_stamp_.end() || !opt_.lockstep || Clock::now() >= deadline ||
-        shutdown_.requested()) {
-      const double pan = it != pan_by_stamp_.end() ? it->second : last_pan_;
-      pan_by_stamp_.erase(pan_by_stamp_.begin(), pan_by_stamp_.upper_bound(stamp_ns));
-      return pan;
-    }
-    if (auto m = pan_state_.waitForSample(std::chrono::milliseconds(5))) {
-      pan_by_stamp_[dds::toNanoseconds(m->stamp())] = m->angle();
-      last_pan_ = m->angle();
-    }
+void VisionApp::pump() {
+  // Runs on Fast DDS's receive threads whenever a frame or a pan state comes
+  // (dds::Reader::onData), so no thread of ours wakes per frame (a thread
+  // hand-off per message is this VM's most expensive operation), and on
+  // run()'s thread every 100 ms for the pan timeout. It never waits: the pan
+  // state of a frame's tick may come on the other receive thread, or after
+  // the frame.
+  for (const auto& m : pan_state_.takeAll()) {
+    pan_by_stamp_[dds::toNanoseconds(m.stamp())] = m.angle();
+    last_pan_ = m.angle();
+  }
+  // Lockstep answers every frame in order; realtime only the newest.
+  while (auto f = image_.take()) {
+    if (frames_waiting_.empty()) waiting_since_ = Clock::now();
+    if (!opt_.lockstep) frames_waiting_.clear();
+    frames_waiting_.push_back(std::move(*f));
+  }
+  const auto timeout = std::chrono::milliseconds(std::llround(opt_.pan_timeout * 1e3));
+  while (!frames_waiting_.empty() && !shutdown_.requested()) {
+    // A frame uses the world's pan state of its own tick (lockstep: once it
+    // has come, or after pan_timeout the newest; realtime: the newest).
+    const std::int64_t stamp_ns = dds::toNanoseconds(frames_waiting_.front().header().stamp());
+    const auto it = pan_by_stamp_.find(stamp_ns);
+    if (it == pan_by_stamp_.end() && opt_.lockstep && Clock::now() < waiting_since_ + timeout)
+      return;  // its pan state comes later
+    const double pan = it != pan_by_stamp_.end() ? it->second : last_pan_;
+    pan_by_stamp_.erase(pan_by_stamp_.begin(), pan_by_stamp_.upper_bound(stamp_ns));
+    last_stamp_ = stamp_ns;
+    handleFrame(frames_waiting_.front(), pan);
+    frames_waiting_.pop_front();
+    waiting_since_ = Clock::now();
   }
 }
 
-void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame) {
+void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan) {
   if (!have_info_)
     if (auto info = info_.takeLatest()) {
       const auto& k = info->k();
@@ -92,7 +102,6 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame) {
       have_info_ = true;
     }
   const std::int64_t stamp_ns = dds::toNanoseconds(frame.header().stamp());
-  const double pan = panAt(stamp_ns);
   const bool rgb = frame.encoding() == "rgb8";
   const int type = rgb ? CV_8UC3 : CV_8UC1;
   // A view on the message's bytes, no copy.
@@ -155,28 +164,26 @@ void VisionApp::publishStatus(std::int64_t stamp_ns, const std::string& message)
 int VisionApp::run() {
   std::cout << "vision robot" << opt_.robot << ": " << (opt_.lockstep ? "lockstep" : "realtime")
             << ", domain " << participant_.domain() << std::endl;
+  image_.onData([this] { pump_.kick(); });
+  pan_state_.onData([this] { pump_.kick(); });
   auto next_status = Clock::now();
-  std::int64_t last_stamp = 0;
   while (!shutdown_.requested()) {
-    if (Clock::now() >= next_status) {
-      publishStatus(last_stamp, std::to_string(frames_) + " frames, " +
-                                    std::to_string(processing_ms_) + " ms/frame");
-      next_status = Clock::now() + std::chrono::milliseconds(500);
-      if (log_.is_open()) log_.flush();  // a killed service loses at most 0.5 s of its log
+    pump_.kick();  // samples from before the callbacks were set; pan timeouts
+    {
+      std::lock_guard lock(pump_.mutex());
+      if (Clock::now() >= next_status) {
+        publishStatus(last_stamp_, std::to_string(frames_) + " frames, " +
+                                       std::to_string(processing_ms_) + " ms/frame");
+        next_status = Clock::now() + std::chrono::milliseconds(500);
+        if (log_.is_open()) log_.flush();  // a killed service loses at most 0.5 s of its log
+      }
     }
-    // Lockstep answers every frame in order; realtime only the newest.
-    std::optional<sensor_msgs::msg::dds_::Image_> frame =
-        opt_.lockstep ? image_.waitForSample(std::chrono::milliseconds(100)) : image_.takeLatest();
-    if (!frame && !opt_.lockstep) {
-      if (auto f = image_.waitForSample(std::chrono::milliseconds(100))) frame = std::move(f);
-      if (frame)
-        if (auto newer = image_.takeLatest()) frame = std::move(newer);
-    }
-    if (!frame) continue;
-    last_stamp = dds::toNanoseconds(frame->header().stamp());
-    handleFrame(*frame);
+    shutdown_.waitFor(std::chrono::milliseconds(100));
   }
-  publishStatus(last_stamp, "shutting down");
+  image_.onData({});  // each waits for a running call
+  pan_state_.onData({});
+  std::lock_guard lock(pump_.mutex());
+  publishStatus(last_stamp_, "shutting down");
   std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames, " << processing_ms_
             << " ms/frame" << std::endl;
   return 0;

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -35,8 +36,8 @@ class VisionApp {
   int run();
 
  private:
-  double panAt(std::int64_t stamp_ns);
-  void handleFrame(const sensor_msgs::msg::dds_::Image_& frame);
+  void pump();  // takes what has come and answers every frame it can
+  void handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan);
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
   void logFrame(double t, double pan, double pan_cmd,
                 const std::vector<vision::RobotObservation>& seen);
@@ -51,6 +52,12 @@ class VisionApp {
   dds::Writer<visform::msg::ObservationsPubSubType> observations_;
   dds::Writer<visform::msg::PanPubSubType> pan_cmd_;
   dds::Writer<visform::msg::ServiceStatusPubSubType> status_;
+  // Runs pump() on Fast DDS's receive threads, and on run()'s for pan
+  // timeouts; its mutex, held while pump() runs, guards everything below.
+  dds::Pump pump_{[this] { pump(); }};
+  std::deque<sensor_msgs::msg::dds_::Image_> frames_waiting_;  // for their tick's pan state
+  std::chrono::steady_clock::time_point waiting_since_;        // of frames_waiting_.front()
+  std::int64_t last_stamp_ = 0;
   std::map<std::int64_t, double> pan_by_stamp_;  // world's pan state per tick
   double last_pan_ = 0.0;
   std::uint64_t frames_ = 0, heartbeat_ = 0;

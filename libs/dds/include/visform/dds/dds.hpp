@@ -4,6 +4,7 @@
 #include "visform/dds/domain.hpp"
 #include "visform/dds/error.hpp"
 #include "visform/dds/participant.hpp"
+#include "visform/dds/pump.hpp"
 #include "visform/dds/qos.hpp"
 #include "visform/dds/reader.hpp"
 #include "visform/dds/shutdown_signal.hpp"

@@ -1,0 +1,30 @@
+// Runs a service's work from Fast DDS callbacks without lock-order trouble.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+
+namespace visform::dds {
+
+// kick() runs `work` on the calling thread unless it is running already;
+// then the running call runs it once more when it ends, so nothing that came
+// is left untaken. kick() never waits for the lock. Why: Fast DDS calls
+// Reader::onData callbacks holding that reader's lock, and `work` takes from
+// readers; a callback that waited for a lock held by a thread that is taking
+// from the same reader would deadlock (lock-order inversion).
+class Pump {
+ public:
+  explicit Pump(std::function<void()> work) : work_(std::move(work)) {}
+  void kick();
+  // Held while `work` runs. Lock it (from a thread that holds no reader's
+  // lock, i.e. not from an onData callback) to read what `work` writes.
+  std::mutex& mutex() { return mutex_; }
+
+ private:
+  std::function<void()> work_;
+  std::mutex mutex_;
+  std::atomic<bool> pending_{false};
+};
+
+}  // namespace visform::dds
