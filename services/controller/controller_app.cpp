@@ -138,16 +138,22 @@ int ControllerApp::run() {
   // receive thread of its own (receiveThreadPerReader), so frameFor may wait
   // there. This thread only writes the status.
   odom_.onData([this] { pump_.kick(); });
-  pump_.kick();  // samples that came before the callback was set
-  while (!shutdown_.requested()) {
-    shutdown_.waitFor(std::chrono::milliseconds(100));
-    std::lock_guard lock(pump_.mutex());
-    if (Clock::now() >= next_status_) {
-      publishStatus(std::max<std::int64_t>(last_stamp_, 0),
-                    last_status_ == "ok" ? "" : last_status_);
-      next_status_ = Clock::now() + std::chrono::milliseconds(500);
-      if (trace_.is_open()) trace_.flush();  // a killed service loses at most 0.5 s of it
+  try {
+    pump_.kick();  // samples that came before the callback was set
+    while (!shutdown_.requested()) {
+      shutdown_.waitFor(std::chrono::milliseconds(100));
+      pump_.rethrowFailure();  // what answering a sample threw
+      std::lock_guard lock(pump_.mutex());
+      if (Clock::now() >= next_status_) {
+        publishStatus(std::max<std::int64_t>(last_stamp_, 0),
+                      last_status_ == "ok" ? "" : last_status_);
+        next_status_ = Clock::now() + std::chrono::milliseconds(500);
+        if (trace_.is_open()) trace_.flush();  // a killed service loses at most 0.5 s of it
+      }
     }
+  } catch (...) {
+    odom_.onData({});  // no callback may outlive this object
+    throw;
   }
   odom_.onData({});  // waits for a running call
   std::lock_guard lock(pump_.mutex());

@@ -1,5 +1,7 @@
 #include "vision_app.hpp"
 
+#include "frame_check.hpp"
+
 #include <cstdio>
 #include <iostream>
 #include <opencv2/core.hpp>
@@ -102,15 +104,26 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
       have_info_ = true;
     }
   const std::int64_t stamp_ns = dds::toNanoseconds(frame.header().stamp());
-  const bool rgb = frame.encoding() == "rgb8";
-  const int type = rgb ? CV_8UC3 : CV_8UC1;
-  // A view on the message's bytes, no copy.
-  const cv::Mat image(static_cast<int>(frame.height()), static_cast<int>(frame.width()), type,
-                      const_cast<std::uint8_t*>(frame.data().data()), frame.step());
-  const auto t0 = Clock::now();
-  const auto seen = core_.process(image, pan);
-  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  processing_ms_ = frames_ == 0 ? ms : 0.95 * processing_ms_ + 0.05 * ms;
+  std::vector<vision::RobotObservation> seen;
+  // A frame whose header does not match its bytes is answered as one with
+  // nothing seen (lockstep goes on), and reported (the first, then every 100th).
+  if (const std::string why = frameProblem(frame.width(), frame.height(), frame.step(),
+                                           frame.encoding(), frame.data().size());
+      !why.empty()) {
+    if (bad_frames_++ % 100 == 0)
+      std::cerr << "vision robot" << opt_.robot << ": frame of t="
+                << static_cast<double>(stamp_ns) * 1e-9 << " s rejected (" << why << "); "
+                << bad_frames_ << " so far\n";
+  } else {
+    const int type = frame.encoding() == "rgb8" ? CV_8UC3 : CV_8UC1;
+    // A view on the message's bytes, no copy.
+    const cv::Mat image(static_cast<int>(frame.height()), static_cast<int>(frame.width()), type,
+                        const_cast<std::uint8_t*>(frame.data().data()), frame.step());
+    const auto t0 = Clock::now();
+    seen = core_.process(image, pan);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    processing_ms_ = frames_ == 0 ? ms : 0.95 * processing_ms_ + 0.05 * ms;
+  }
   ++frames_;
   last_seen_ = seen.size();
 
@@ -166,22 +179,31 @@ int VisionApp::run() {
             << ", domain " << participant_.domain() << std::endl;
   image_.onData([this] { pump_.kick(); });
   pan_state_.onData([this] { pump_.kick(); });
+  auto stopCallbacks = [this] {  // each waits for a running call
+    image_.onData({});
+    pan_state_.onData({});
+  };
   auto next_status = Clock::now();
-  while (!shutdown_.requested()) {
-    pump_.kick();  // samples from before the callbacks were set; pan timeouts
-    {
-      std::lock_guard lock(pump_.mutex());
-      if (Clock::now() >= next_status) {
-        publishStatus(last_stamp_, std::to_string(frames_) + " frames, " +
-                                       std::to_string(processing_ms_) + " ms/frame");
-        next_status = Clock::now() + std::chrono::milliseconds(500);
-        if (log_.is_open()) log_.flush();  // a killed service loses at most 0.5 s of its log
+  try {
+    while (!shutdown_.requested()) {
+      pump_.kick();  // samples from before the callbacks were set; pan timeouts
+      pump_.rethrowFailure();  // what handling a frame threw
+      {
+        std::lock_guard lock(pump_.mutex());
+        if (Clock::now() >= next_status) {
+          publishStatus(last_stamp_, std::to_string(frames_) + " frames, " +
+                                         std::to_string(processing_ms_) + " ms/frame");
+          next_status = Clock::now() + std::chrono::milliseconds(500);
+          if (log_.is_open()) log_.flush();  // a killed service loses at most 0.5 s of its log
+        }
       }
+      shutdown_.waitFor(std::chrono::milliseconds(100));
     }
-    shutdown_.waitFor(std::chrono::milliseconds(100));
+  } catch (...) {
+    stopCallbacks();  // no callback may outlive this object
+    throw;
   }
-  image_.onData({});  // each waits for a running call
-  pan_state_.onData({});
+  stopCallbacks();
   std::lock_guard lock(pump_.mutex());
   publishStatus(last_stamp_, "shutting down");
   std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames, " << processing_ms_

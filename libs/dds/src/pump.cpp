@@ -9,13 +9,24 @@ void Pump::kick() {
       std::unique_lock lock(mutex_, std::try_to_lock);
       if (!lock.owns_lock()) return;  // the holder checks pending_ after unlocking
       if (pending_.exchange(false)) {
-        work_();
+        if (failure_) return;
+        try {
+          work_();
+        } catch (...) {
+          failure_ = std::current_exception();
+          return;
+        }
         continue;
       }
     }
     // A kick that came while we held the lock, and returned: ours to run.
     if (!pending_.load()) return;
   }
+}
+
+void Pump::rethrowFailure() {
+  std::lock_guard lock(mutex_);
+  if (failure_) std::rethrow_exception(failure_);
 }
 
 }  // namespace visform::dds

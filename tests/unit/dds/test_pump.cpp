@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -75,6 +76,24 @@ TEST(Pump, KickWhileBusyReturnsAndIsRunLater) {
   release = true;
   first.join();
   EXPECT_EQ(runs.load(), 2);  // the running call ran it again for our kick
+}
+
+TEST(Pump, AFailureIsKeptForTheOwnerAndStopsTheWork) {
+  int runs = 0;
+  Pump pump([&] {
+    ++runs;
+    throw std::runtime_error("bad frame");
+  });
+  std::thread t([&] { pump.kick(); });  // as a Fast DDS thread would: must not throw there
+  t.join();
+  pump.kick();
+  EXPECT_EQ(runs, 1);
+  try {
+    pump.rethrowFailure();
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "bad frame");
+  }
 }
 
 }  // namespace

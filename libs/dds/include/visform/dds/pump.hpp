@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <exception>
 #include <functional>
 #include <mutex>
 
@@ -17,6 +18,11 @@ class Pump {
  public:
   explicit Pump(std::function<void()> work) : work_(std::move(work)) {}
   void kick();
+  // An exception `work` threw (on whichever thread kicked) is kept, and
+  // `work` not run again; rethrowFailure() throws it on the caller's thread
+  // (the service's main loop calls it: a Fast DDS thread must not end in an
+  // exception, and the service must fail with its message as before).
+  void rethrowFailure();
   // Held while `work` runs. Lock it (from a thread that holds no reader's
   // lock, i.e. not from an onData callback) to read what `work` writes.
   std::mutex& mutex() { return mutex_; }
@@ -25,6 +31,7 @@ class Pump {
   std::function<void()> work_;
   std::mutex mutex_;
   std::atomic<bool> pending_{false};
+  std::exception_ptr failure_;  // guarded by mutex_
 };
 
 }  // namespace visform::dds

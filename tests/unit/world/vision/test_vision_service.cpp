@@ -1,0 +1,123 @@
+// The visform-vision process against a world played by this test: a frame
+// whose header does not match its bytes is answered as one with nothing seen
+// (observations and pan command for its tick, so a lockstep world goes on),
+// and the service keeps answering good frames after it.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+#include <visform/msg/ObservationsPubSubTypes.h>
+#include <visform/msg/PanPubSubTypes.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "visform/dds/participant.hpp"
+#include "visform/dds/time.hpp"
+#include "visform/dds/topics.hpp"
+
+namespace visform {
+namespace {
+
+using std::chrono::milliseconds;
+
+// 156-159: free of the integration tests (60-155), test_controller_service
+// (160-169) and test_dds (170-229); Fast DDS's ports allow domains up to 232.
+int testDomain() { return 156 + static_cast<int>(::getpid() % 4); }
+
+class VisionProcess {
+ public:
+  VisionProcess() {
+    const std::string bin = std::string(VISFORM_BINARY_DIR) + "/bin/visform-vision";
+    const std::string scenario =
+        std::string(VISFORM_SOURCE_DIR) + "/tests/integration/world/three.yaml";
+    const std::string domain = std::to_string(testDomain());
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setenv("VISFORM_DOMAIN", domain.c_str(), 1);
+      ::execl(bin.c_str(), bin.c_str(), "--robot", "2", scenario.c_str(), nullptr);
+      ::_exit(127);
+    }
+  }
+  ~VisionProcess() {
+    if (pid_ > 0 && exit_code_ < 0) stop();
+  }
+  int stop() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    for (int i = 0; i < 500; ++i) {
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        return exit_code_;
+      }
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, &status, 0);
+    exit_code_ = 137;
+    return exit_code_;
+  }
+  bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+  int exit_code_ = -1;
+};
+
+TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
+  VisionProcess vision;
+  ASSERT_TRUE(vision.started());
+  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
+  o.domain = testDomain();
+  o.profileFile.clear();
+  dds::Participant world(o);
+  auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
+                                                                          dds::qos::image(true));
+  auto pan = world.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(2), dds::qos::pan());
+  auto obs = world.makeReader<visform::msg::ObservationsPubSubType>(dds::topics::observations(2),
+                                                                    dds::qos::observations());
+  auto pan_cmd =
+      world.makeReader<visform::msg::PanPubSubType>(dds::topics::panCommand(2), dds::qos::pan());
+  ASSERT_TRUE(image.waitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(pan.waitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(obs.waitForWriters(1, milliseconds(10000)));
+  ASSERT_TRUE(pan_cmd.waitForWriters(1, milliseconds(10000)));
+
+  auto frame = [&](std::int64_t stamp_ns, std::size_t bytes) {
+    visform::msg::Pan p;
+    p.stamp(dds::toTime(stamp_ns));
+    p.angle(0.0);
+    p.command(0.0);
+    EXPECT_TRUE(pan.write(p));
+    sensor_msgs::msg::dds_::Image_ m;
+    m.header().stamp(dds::toTime(stamp_ns));
+    m.width(640);
+    m.height(480);
+    m.step(640);
+    m.encoding("mono8");
+    m.data(std::vector<std::uint8_t>(bytes, 128));
+    EXPECT_TRUE(image.write(m));
+    return obs.waitForSample(milliseconds(5000));
+  };
+  // Header says 640x480, no bytes came (read as an image: a null pointer).
+  const auto bad = frame(0, 0);
+  ASSERT_TRUE(bad.has_value()) << "no answer to a wrong-sized frame";
+  EXPECT_EQ(dds::toNanoseconds(bad->stamp()), 0);
+  EXPECT_TRUE(bad->robots().empty());
+  const auto bad_pan = pan_cmd.waitForSample(milliseconds(5000));
+  ASSERT_TRUE(bad_pan.has_value());
+  EXPECT_EQ(dds::toNanoseconds(bad_pan->stamp()), 0);
+
+  const auto good = frame(30'000'000, 640 * 480);
+  ASSERT_TRUE(good.has_value()) << "the service stopped answering";
+  EXPECT_EQ(dds::toNanoseconds(good->stamp()), 30'000'000);
+  EXPECT_EQ(vision.stop(), 0);
+}
+
+}  // namespace
+}  // namespace visform
