@@ -41,8 +41,16 @@ class Child:
     def start(self):
         log = open(self.log_path, "wb")
         try:
+            # A process group of its own (swarm kill/down signal the group),
+            # but the launcher's session: with the kernel's autogroup
+            # scheduling (sched_autogroup_enabled, on by default) every
+            # session is a scheduling group of equal share, so a session per
+            # process gave the world, whose drawing is the critical path, the
+            # same CPU share as one controller, and starved load balancing
+            # (15-robot bench, three interleaved runs: RTF 0.86 -> 0.91,
+            # context switches -20 %; autogroup switched off: 0.93 -> 1.03).
             self.proc = subprocess.Popen(self.command, stdin=subprocess.DEVNULL, stdout=log,
-                                         stderr=subprocess.STDOUT, env=self.env, start_new_session=True,
+                                         stderr=subprocess.STDOUT, env=self.env, process_group=0,
                                          preexec_fn=_die_with_launcher)
         finally:
             log.close()  # the child holds its own descriptor
