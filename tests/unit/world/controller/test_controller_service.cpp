@@ -2,21 +2,18 @@
 // cmd_vel per tick of odometry, and the same command again when the world
 // repeats a tick (odometry and cmd_vel are best effort: the lockstep world
 // sends a tick's odometry again while its command is missing).
-#include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
 #include <visform/msg/OdometryPubSubTypes.h>
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "../service_process.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
 #include "visform/dds/topics.hpp"
@@ -30,57 +27,18 @@ using Twist = geometry_msgs::msg::dds_::TwistStamped_;
 // 160-169: free of the integration tests (60-155) and test_dds (170-229).
 int testDomain() { return 160 + static_cast<int>(::getpid() % 10); }
 
-// Starts `visform-controller --robot 1 three.yaml` in testDomain(); SIGTERMs
-// it (SIGKILL after 5 s) on destruction.
-class ControllerProcess {
- public:
-  ControllerProcess() {
-    const std::string bin = std::string(VISFORM_BINARY_DIR) + "/bin/visform-controller";
-    const std::string scenario =
-        std::string(VISFORM_SOURCE_DIR) + "/tests/integration/world/three.yaml";
-    const std::string domain = std::to_string(testDomain());
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setenv("VISFORM_DOMAIN", domain.c_str(), 1);
-      ::execl(bin.c_str(), bin.c_str(), "--robot", "1", scenario.c_str(), nullptr);
-      ::_exit(127);
-    }
-  }
-  ~ControllerProcess() {
-    if (pid_ > 0 && exit_code_ < 0) stop();
-  }
-  int stop() {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 500; ++i) {
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        return exit_code_;
-      }
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, &status, 0);
-    exit_code_ = 137;
-    return exit_code_;
-  }
-  bool started() const { return pid_ > 0; }
-
- private:
-  pid_t pid_ = -1;
-  int exit_code_ = -1;
-};
-
 TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
-  ControllerProcess controller;
+  test::ServiceProcess controller("visform-controller", 1, "tests/integration/world/three.yaml",
+                                  testDomain());
   ASSERT_TRUE(controller.started());
   dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(1)});
   o.domain = testDomain();
   o.profileFile.clear();
   dds::Participant world(o);
-  auto odom = world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(1), dds::qos::odom());
-  auto cmd = world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(dds::topics::cmdVel(1),
-                                                                                  dds::qos::cmdVel());
+  auto odom =
+      world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(1), dds::qos::odom());
+  auto cmd = world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
+      dds::topics::cmdVel(1), dds::qos::cmdVel());
   ASSERT_TRUE(odom.waitForReaders(1, milliseconds(10000)));
   ASSERT_TRUE(cmd.waitForWriters(1, milliseconds(10000)));
   std::this_thread::sleep_for(milliseconds(200));  // best effort: let the match settle both ways

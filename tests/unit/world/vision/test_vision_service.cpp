@@ -3,20 +3,17 @@
 // (observations and pan command for its tick, so a lockstep world goes on),
 // and the service keeps answering good frames after it.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
+#include <unistd.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "../service_process.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
 #include "visform/dds/topics.hpp"
@@ -30,47 +27,9 @@ using std::chrono::milliseconds;
 // (160-169) and test_dds (170-229); Fast DDS's ports allow domains up to 232.
 int testDomain() { return 156 + static_cast<int>(::getpid() % 4); }
 
-class VisionProcess {
- public:
-  VisionProcess() {
-    const std::string bin = std::string(VISFORM_BINARY_DIR) + "/bin/visform-vision";
-    const std::string scenario =
-        std::string(VISFORM_SOURCE_DIR) + "/tests/integration/world/three.yaml";
-    const std::string domain = std::to_string(testDomain());
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setenv("VISFORM_DOMAIN", domain.c_str(), 1);
-      ::execl(bin.c_str(), bin.c_str(), "--robot", "2", scenario.c_str(), nullptr);
-      ::_exit(127);
-    }
-  }
-  ~VisionProcess() {
-    if (pid_ > 0 && exit_code_ < 0) stop();
-  }
-  int stop() {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 500; ++i) {
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        return exit_code_;
-      }
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, &status, 0);
-    exit_code_ = 137;
-    return exit_code_;
-  }
-  bool started() const { return pid_ > 0; }
-
- private:
-  pid_t pid_ = -1;
-  int exit_code_ = -1;
-};
-
 TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
-  VisionProcess vision;
+  test::ServiceProcess vision("visform-vision", 2, "tests/integration/world/three.yaml",
+                              testDomain());
   ASSERT_TRUE(vision.started());
   dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
   o.domain = testDomain();
