@@ -62,11 +62,11 @@ void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) 
   if (t.receiveOverUdp && !t.udp) throw DdsError("receiveOverUdp needs the UDPv4 transport");
 }
 
+}  // namespace
+
 // A free UDP port on `ip` for the readers of a receiveOverUdp participant.
 // Fast DDS fills in port 0 only in participant-wide locator lists, so probe
 // one (bind to port 0, read it back); readers bind it right after.
-}  // namespace
-
 eprosima::fastrtps::rtps::Locator_t freeUdpLocator(const std::string& ip) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) throw DdsError(std::string("socket: ") + std::strerror(errno));
