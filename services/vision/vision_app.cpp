@@ -1,11 +1,11 @@
 #include "vision_app.hpp"
 
-#include "frame_check.hpp"
-
 #include <cstdio>
 #include <iostream>
 #include <opencv2/core.hpp>
 #include <stdexcept>
+
+#include "frame_check.hpp"
 
 namespace visform::vision_service {
 

@@ -30,55 +30,49 @@ using std::chrono::milliseconds;
 using TwistType = geometry_msgs::msg::dds_::TwistStamped_PubSubType;
 namespace rtps = eprosima::fastrtps::rtps;
 
-// Records the user-data unicast locator kinds each discovered participant
-// advertises, by participant name.
+// Records the user-data unicast locators each discovered participant (by
+// name) and reader (by "reader:" + topic) advertises.
 class LocatorWatch : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
-    std::vector<std::int32_t> kinds;
-    for (const auto& l : info.info.default_locators.unicast) kinds.push_back(l.kind);
     std::lock_guard lock(mutex_);
-    seen_.emplace_back(info.info.m_participantName.to_string(), kinds);
+    seen_.emplace_back(info.info.m_participantName.to_string(),
+                       std::vector<rtps::Locator_t>(info.info.default_locators.unicast.begin(),
+                                                    info.info.default_locators.unicast.end()));
     cv_.notify_all();
   }
   void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                rtps::ReaderDiscoveryInfo&& info) override {
     if (info.status != rtps::ReaderDiscoveryInfo::DISCOVERED_READER) return;
-    std::vector<std::int32_t> kinds;
-    std::vector<std::uint32_t> ports;
-    for (const auto& l : info.info.remote_locators().unicast) {
-      kinds.push_back(l.kind);
-      ports.push_back(l.port);
-    }
+    const auto& unicast = info.info.remote_locators().unicast;
     std::lock_guard lock(mutex_);
-    seen_.emplace_back("reader:" + info.info.topicName().to_string(), kinds);
-    ports_.emplace_back(info.info.topicName().to_string(), ports);
+    seen_.emplace_back("reader:" + info.info.topicName().to_string(),
+                       std::vector<rtps::Locator_t>(unicast.begin(), unicast.end()));
     cv_.notify_all();
-  }
-  // Unicast ports advertised by the reader on `topic`.
-  std::vector<std::uint32_t> portsOf(const std::string& topic, milliseconds timeout) {
-    std::unique_lock lock(mutex_);
-    std::vector<std::uint32_t> out;
-    cv_.wait_for(lock, timeout, [&] {
-      for (const auto& [n, p] : ports_)
-        if (n == topic) {
-          out = p;
-          return true;
-        }
-      return false;
-    });
-    return out;
   }
   // Kinds advertised by a participant (its name) or a reader ("reader:" + topic).
   std::vector<std::int32_t> kindsOf(const std::string& name, milliseconds timeout) {
-    std::unique_lock lock(mutex_);
     std::vector<std::int32_t> out;
+    for (const auto& l : locatorsOf(name, timeout)) out.push_back(l.kind);
+    return out;
+  }
+  // Unicast ports advertised by the reader on `topic`.
+  std::vector<std::uint32_t> portsOf(const std::string& topic, milliseconds timeout) {
+    std::vector<std::uint32_t> out;
+    for (const auto& l : locatorsOf("reader:" + topic, timeout)) out.push_back(l.port);
+    return out;
+  }
+
+ private:
+  std::vector<rtps::Locator_t> locatorsOf(const std::string& name, milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    std::vector<rtps::Locator_t> out;
     cv_.wait_for(lock, timeout, [&] {
-      for (const auto& [n, k] : seen_)
+      for (const auto& [n, l] : seen_)
         if (n == name) {
-          out = k;
+          out = l;
           return true;
         }
       return false;
@@ -86,11 +80,9 @@ class LocatorWatch : public eprosima::fastdds::dds::DomainParticipantListener {
     return out;
   }
 
- private:
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::vector<std::pair<std::string, std::vector<std::int32_t>>> seen_;
-  std::vector<std::pair<std::string, std::vector<std::uint32_t>>> ports_;
+  std::vector<std::pair<std::string, std::vector<rtps::Locator_t>>> seen_;
 };
 
 ParticipantOptions inTestDomain(ParticipantOptions o) {
