@@ -39,10 +39,10 @@ int main(int argc, char** argv) {
     visform::controller::ControllerOptions opt;
     opt.robot = robot;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
-    // Lockstep is a throughput job: no wakeup preemption (core/scheduling.hpp).
+    // Lockstep is a throughput job: SCHED_BATCH or SCHED_FIFO (core/scheduling.hpp).
     if (opt.lockstep)
-      if (const std::string why = core::useBatchScheduling(); !why.empty())
-        std::cerr << "visform-controller: normal scheduling (" << why << ")\n";
+      if (const std::string policy = core::useLockstepScheduling(); policy != "batch")
+        std::cerr << "visform-controller: lockstep scheduling " << policy << '\n';
     opt.observation_timeout = obs_timeout;
     opt.verbose = verbose;
     opt.trace_path = trace_path;

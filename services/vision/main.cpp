@@ -37,10 +37,10 @@ int main(int argc, char** argv) {
     visform::vision_service::VisionOptions opt;
     opt.robot = robot;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
-    // Lockstep is a throughput job: no wakeup preemption (core/scheduling.hpp).
+    // Lockstep is a throughput job: SCHED_BATCH or SCHED_FIFO (core/scheduling.hpp).
     if (opt.lockstep)
-      if (const std::string why = core::useBatchScheduling(); !why.empty())
-        std::cerr << "visform-vision: normal scheduling (" << why << ")\n";
+      if (const std::string policy = core::useLockstepScheduling(); policy != "batch")
+        std::cerr << "visform-vision: lockstep scheduling " << policy << '\n';
     opt.log_path = log_path;
     visform::vision_service::VisionApp app(sc, opt, shutdown);
     return app.run();

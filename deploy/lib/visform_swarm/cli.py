@@ -60,6 +60,11 @@ def parser():
     up.add_argument("--build", default=os.environ.get("VISFORM_BUILD_DIR", os.path.join(run.repo_root(), "build")),
                     help="build folder with bin/ (default: $VISFORM_BUILD_DIR or %(default)s)")
     up.add_argument("--domain", type=domain, help="DDS domain id (default: $VISFORM_DOMAIN or 42)")
+    up.add_argument("--sched", choices=["batch", "fifo", "normal"], default=os.environ.get("VISFORM_SCHED") or "batch",
+                    help="lockstep scheduling of the world and services: batch (SCHED_BATCH), fifo (SCHED_FIFO "
+                         "priority 1, needs root or RLIMIT_RTPRIO: faster, but other processes then get only ~5%% "
+                         "of the CPU until the run ends; for unattended runs and benchmarks) or normal "
+                         "(default: $VISFORM_SCHED or %(default)s; realtime mode always runs normal)")
     up.add_argument("--grace", type=positive, default=5.0,
                     help="seconds between SIGTERM and SIGKILL when stopping (default %(default)s)")
     up.add_argument("--timeout", type=positive, help="stop the run after this many wall seconds")
@@ -172,7 +177,7 @@ def cmd_up(args):
     opt = run.Options(scenario=args.scenario, out=args.out, mode=args.mode, measure=args.measure,
                       build=os.path.abspath(args.build),
                       domain=args.domain if args.domain is not None else default_domain(),
-                      grace=args.grace, timeout=args.timeout, audit=not args.no_audit, state_path=args.state,
+                      sched=args.sched, grace=args.grace, timeout=args.timeout, audit=not args.no_audit, state_path=args.state,
                       plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet)
     return run.up(info, opt)
 

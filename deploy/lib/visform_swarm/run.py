@@ -18,13 +18,14 @@ POLL_S = 0.2
 
 class Options:
     def __init__(self, scenario, out, mode, measure, build, domain, grace, timeout, audit, state_path,
-                 plots, dry_run, quiet):
+                 plots, dry_run, quiet, sched="batch"):
         self.scenario = scenario
         self.out = out
         self.mode = mode
         self.measure = measure
         self.build = build
         self.domain = domain
+        self.sched = sched  # lockstep scheduling (core/scheduling.hpp): batch, fifo or normal
         self.grace = grace
         self.timeout = timeout
         self.audit = audit
@@ -51,7 +52,7 @@ def default_run_dir(name):
 def plan(info, opt, run_dir):
     """The children to start, in start order: audit, services, world."""
     bin_dir = os.path.join(opt.build, "bin")
-    env = dict(os.environ, VISFORM_DOMAIN=str(opt.domain))
+    env = dict(os.environ, VISFORM_DOMAIN=str(opt.domain), VISFORM_SCHED=opt.sched)
     logs = os.path.join(run_dir, "logs")
     mode = ["--mode", opt.mode] if opt.mode else []
     children = []
@@ -122,7 +123,7 @@ class Swarm:
             procs.append(j)
         data = {"scenario": self.info.name, "scenario_path": self.info.path, "run_dir": os.path.abspath(self.run_dir),
                 "domain": self.opt.domain, "mode": self.opt.mode or self.info.mode, "measure": self.opt.measure,
-                "launcher_pid": os.getpid(), "started_utc": self.started_utc, "processes": procs}
+                "sched": self.opt.sched, "launcher_pid": os.getpid(), "started_utc": self.started_utc, "processes": procs}
         if extra:
             data.update(extra)
         statefile.write(os.path.join(self.run_dir, "processes.json"), data)
@@ -267,6 +268,19 @@ def post_process(run_dir, say, build=None):
             say(f"scripts/{name} failed ({rc}), see logs/{name}.log")
 
 
+def launcher_fifo(info, opt, say):
+    """--sched fifo in lockstep: the launcher, and so the audit it starts, run
+    SCHED_FIFO like the world and services, else the fair-class 5 % left
+    beside them would starve the audit's discovery reading and the launcher's
+    watch (core/scheduling.hpp). The services choose their own policy."""
+    if opt.sched != "fifo" or (opt.mode or info.mode) != "lockstep":
+        return
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(1))
+    except OSError as e:
+        say(f"--sched fifo not permitted ({e.strerror}): the processes run SCHED_BATCH")
+
+
 def up(info, opt):
     run_dir = opt.out or default_run_dir(info.name)
     old = statefile.read(opt.state_path)
@@ -283,6 +297,7 @@ def up(info, opt):
     if not os.path.exists(os.path.join(run_dir, "scenario.yaml")):
         shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
     swarm = Swarm(info, opt, run_dir, children)
+    launcher_fifo(info, opt, swarm.say)
     old_handlers = {s: signal.signal(s, swarm.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         try:
@@ -299,6 +314,8 @@ def up(info, opt):
         for s, h in old_handlers.items():
             signal.signal(s, h)
         statefile.remove(opt.state_path, os.getpid())
+        if os.sched_getscheduler(0) == os.SCHED_FIFO:  # the plots are no real-time work
+            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
     world = next(c for c in children if c.role == "world")
     audit = read_json(os.path.join(run_dir, "audit.json")) if opt.audit else None
     result = {"ended_utc": utc_now(), "end_reason": reason,

@@ -41,10 +41,12 @@ int main(int argc, char** argv) {
     visform::world::WorldOptions opt;
     opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
-    // Lockstep is a throughput job: no wakeup preemption (core/scheduling.hpp).
-    if (opt.lockstep)
-      if (const std::string why = core::useBatchScheduling(); !why.empty())
-        std::cerr << "visform-world: normal scheduling (" << why << ")\n";
+    // Lockstep is a throughput job: SCHED_BATCH or SCHED_FIFO (core/scheduling.hpp).
+    if (opt.lockstep) {
+      opt.scheduling = core::useLockstepScheduling();
+      if (opt.scheduling != "batch")
+        std::cerr << "visform-world: lockstep scheduling " << opt.scheduling << '\n';
+    }
     opt.oracle = measure == "oracle";
     opt.command_timeout = timeout > 0 ? timeout : sc.world.command_timeout;
     opt.startup_timeout = startup;

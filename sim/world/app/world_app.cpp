@@ -152,7 +152,8 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
                      {"camera_period", sc.time.dt * ticks_per_frame_},
                      {"camera_latency", static_cast<double>(latency_ns_) * 1e-9},
                      {"physics_rate", sc.world.physics_rate},
-                     {"duration", sc.time.duration}};
+                     {"duration", sc.time.duration},
+                     {"scheduling", opt_.scheduling}};
   if (opt_.oracle)
     run["note"] =
         "ORACLE MEASUREMENTS: observations computed by the world from true poses, no vision in the "

@@ -37,6 +37,7 @@ struct WorldOptions {
   double command_timeout = 2.0;   // lockstep: wall seconds before a silent robot is dead
   double startup_timeout = 30.0;  // wall seconds to wait for every robot's services
   double progress_period = 1.0;   // wall seconds between progress lines / status writes
+  std::string scheduling = "normal";  // the world's policy (core::useLockstepScheduling), for run.json
 };
 
 class WorldApp {

@@ -33,20 +33,22 @@ def built(*names):
 
 
 class Run:
-    """services: list of (service, robot); world_args: extra visform-world args."""
+    """services: list of (service, robot); world_args: extra visform-world args;
+    env: extra environment of every process."""
 
-    def __init__(self, scenario, out, services, world_args, timeout=120):
+    def __init__(self, scenario, out, services, world_args, timeout=120, env=None):
         self.scenario, self.out, self.timeout = scenario, out, timeout
+        env = dict(os.environ, **(env or {}))
         os.makedirs(out, exist_ok=True)
         self.services = {}
         for service, k in services:
             log = open(os.path.join(out, f"robot{k}-{service}.log"), "w")
             p = subprocess.Popen([os.path.join(BIN, f"visform-{service}"), "--robot", str(k), scenario],
-                                 stdout=log, stderr=subprocess.STDOUT)
+                                 stdout=log, stderr=subprocess.STDOUT, env=env)
             self.services[(service, k)] = p
         self.world_log = open(os.path.join(out, "world.out"), "w")
         self.world = subprocess.Popen([os.path.join(BIN, "visform-world"), scenario, "--out", out] + world_args,
-                                      stdout=self.world_log, stderr=subprocess.STDOUT)
+                                      stdout=self.world_log, stderr=subprocess.STDOUT, env=env)
 
     def wait_running(self, timeout=60):
         """True once the world's status.json says running (its first write: t ≈ 0);
