@@ -165,7 +165,7 @@ struct Renderer::Impl {
                           offset(offsetof(detail::Vertex, colour)));
   }
 
-  cv::Mat draw(const Scene& scene, const CameraSpec& cam, const Effects& fx) {
+  void draw(const Scene& scene, const CameraSpec& cam, const Effects& fx, cv::Mat& out) {
     const Eigen::Vector3d origin = cam.worldFromCamera.translation();
     const detail::Mesh mesh = detail::buildMesh(
         scene, cam, origin,
@@ -278,21 +278,20 @@ struct Renderer::Impl {
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, tg.out.fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    cv::Mat out;
-    if (cam.format == PixelFormat::Mono8) {
-      out.create(config.height, config.width, CV_8UC1);
-      glReadPixels(0, 0, config.width, config.height, GL_RED, GL_UNSIGNED_BYTE, out.data);
-    } else {
-      out.create(config.height, config.width, CV_8UC3);
-      glReadPixels(0, 0, config.width, config.height, GL_RGB, GL_UNSIGNED_BYTE, out.data);
-    }
+    // Read into `out` itself when it fits (it may wrap a message's buffer):
+    // rows packed (alignment 1), so it must be continuous.
+    const int type = mono ? CV_8UC1 : CV_8UC3;
+    if (out.rows != config.height || out.cols != config.width || out.type() != type ||
+        !out.isContinuous())
+      out = cv::Mat(config.height, config.width, type);
+    glReadPixels(0, 0, config.width, config.height, mono ? GL_RED : GL_RGB, GL_UNSIGNED_BYTE,
+                 out.data);
     const GLenum err = glGetError();
     if (err != GL_NO_ERROR) {
       throw core::Error("renderer: OpenGL error 0x" + std::to_string(err) + " while rendering");
     }
     lastCamera = cam;
     hasLast = true;
-    return out;
   }
 
   cv::Mat depth() {
@@ -346,17 +345,22 @@ cv::Mat Renderer::render(const Scene& scene, const CameraSpec& camera) {
 
 cv::Mat Renderer::render(const Scene& scene, const CameraSpec& camera, const Effects& effects,
                          core::Rng& rng) {
-  impl_->egl.makeCurrent();
   cv::Mat img;
+  renderInto(scene, camera, effects, rng, img);
+  return img;
+}
+
+void Renderer::renderInto(const Scene& scene, const CameraSpec& camera, const Effects& effects,
+                          core::Rng& rng, cv::Mat& out) {
+  impl_->egl.makeCurrent();
   try {
-    img = impl_->draw(scene, camera, effects);
+    impl_->draw(scene, camera, effects, out);
   } catch (...) {
     impl_->egl.release();
     throw;
   }
   impl_->egl.release();
-  applySensorEffects(img, effects, rng);
-  return img;
+  applySensorEffects(out, effects, rng);  // in place
 }
 
 cv::Mat Renderer::lastDepth() {

@@ -1,7 +1,6 @@
 #include "camera_stage.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <map>
 #include <string>
 
@@ -26,6 +25,9 @@ struct CameraStage::Impl {
   // Image noise per camera: a robot's frames are the same whichever of the
   // world's render threads draws them (lockstep stays deterministic).
   std::map<int, core::Rng> rngs;
+  // The message every frame of this stage is drawn into (render() returns it):
+  // its buffer keeps its size, so a frame costs no allocation and no copy.
+  sensor_msgs::msg::dds_::Image_ frame;
 
   explicit Impl(const scenario::Scenario& sc)
       : renderer(render::RendererConfig{sc.camera.width, sc.camera.height}),
@@ -58,8 +60,9 @@ struct CameraStage::Impl {
 CameraStage::CameraStage(const scenario::Scenario& sc)
     : sc_(sc), impl_(std::make_unique<Impl>(sc)) {}
 
-sensor_msgs::msg::dds_::Image_ CameraStage::render(int id, const std::vector<RobotTruth>& truth,
-                                                   std::int64_t stamp_ns) {
+const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
+                                                          const std::vector<RobotTruth>& truth,
+                                                          std::int64_t stamp_ns) {
   auto& im = *impl_;
   core::Pose2 self;
   double pan = 0.0;
@@ -75,19 +78,21 @@ sensor_msgs::msg::dds_::Image_ CameraStage::render(int id, const std::vector<Rob
   cam.worldFromCamera = render::cameraWorldPose(self, im.mounts.at(id), pan);
   cam.format = sc_.camera.rgb ? render::PixelFormat::Rgb8 : render::PixelFormat::Mono8;
   cam.hideRobot = id;
-  const cv::Mat img = im.renderer.render(im.scene, cam, im.effects, im.rngs.at(id));
-  sensor_msgs::msg::dds_::Image_ msg;
+  const int rows = sc_.camera.height, cols = sc_.camera.width, channels = sc_.camera.rgb ? 3 : 1;
+  const std::size_t step = static_cast<std::size_t>(cols) * static_cast<std::size_t>(channels);
+  sensor_msgs::msg::dds_::Image_& msg = im.frame;
+  msg.data().resize(step * static_cast<std::size_t>(rows));
+  // The renderer draws straight into the message's bytes.
+  cv::Mat img(rows, cols, CV_8UC(channels), msg.data().data(), step);
+  im.renderer.renderInto(im.scene, cam, im.effects, im.rngs.at(id), img);
+  if (img.data != msg.data().data()) throw core::Error("world: frame not drawn into its message");
   msg.header().stamp(dds::toTime(stamp_ns));
   msg.header().frame_id("robot" + std::to_string(id) + "/camera");
-  msg.height(static_cast<std::uint32_t>(img.rows));
-  msg.width(static_cast<std::uint32_t>(img.cols));
+  msg.height(static_cast<std::uint32_t>(rows));
+  msg.width(static_cast<std::uint32_t>(cols));
   msg.encoding(sc_.camera.rgb ? "rgb8" : "mono8");
   msg.is_bigendian(0);
-  const std::size_t step = static_cast<std::size_t>(img.cols) * img.elemSize();
   msg.step(static_cast<std::uint32_t>(step));
-  msg.data().resize(step * static_cast<std::size_t>(img.rows));
-  for (int r = 0; r < img.rows; ++r)
-    std::memcpy(msg.data().data() + step * static_cast<std::size_t>(r), img.ptr(r), step);
   return msg;
 }
 #else
@@ -97,8 +102,8 @@ CameraStage::CameraStage(const scenario::Scenario& sc) : sc_(sc) {
   throw core::Error("world: this build has no renderer (libs/render); use --measure oracle");
 }
 
-sensor_msgs::msg::dds_::Image_ CameraStage::render(int, const std::vector<RobotTruth>&,
-                                                   std::int64_t) {
+const sensor_msgs::msg::dds_::Image_& CameraStage::render(int, const std::vector<RobotTruth>&,
+                                                          std::int64_t) {
   throw core::Error("world: no renderer");
 }
 #endif

@@ -22,9 +22,10 @@ class CameraStage {
   explicit CameraStage(const scenario::Scenario& sc);
   ~CameraStage();
 
-  // Robot `id`'s frame of the scene `truth` (all robots, dead ones included).
-  sensor_msgs::msg::dds_::Image_ render(int id, const std::vector<RobotTruth>& truth,
-                                        std::int64_t stamp_ns);
+  // Robot `id`'s frame of the scene `truth` (all robots, dead ones included),
+  // in a message of this stage's own: valid until its next render().
+  const sensor_msgs::msg::dds_::Image_& render(int id, const std::vector<RobotTruth>& truth,
+                                               std::int64_t stamp_ns);
   // K = [fx 0 cx; 0 fy cy; 0 0 1] of §4.3.1 with fx = fy = (width / 2) / tan(hfov / 2).
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const;
 

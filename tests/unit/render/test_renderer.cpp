@@ -184,6 +184,40 @@ TEST_F(RenderTest, MonoIsTheGreenChannelOfRgb) {
   EXPECT_GT(cv::mean(channels[0](floorArea))[0], cv::mean(channels[2](floorArea))[0] + 10.0);
 }
 
+// renderInto writes into the caller's buffer (the world draws into its
+// message's bytes) the very pixels render() returns, with effects applied
+// in place; a buffer of the wrong size, type or layout is replaced.
+TEST_F(RenderTest, RenderIntoFillsTheCallersBuffer) {
+  Scene s;  // with the tiled floor
+  s.robots = {robotAt(1, 1.5, 0.2, 0.3)};
+  Effects fx;
+  fx.noiseStddev = 3.0;
+  fx.blurSigma = 0.8;
+  for (const PixelFormat format : {PixelFormat::Mono8, PixelFormat::Rgb8}) {
+    const int channels = format == PixelFormat::Mono8 ? 1 : 3;
+    core::Rng a(7), b(7);
+    const cv::Mat expected = renderer->render(s, camera(format), fx, a);
+    std::vector<std::uint8_t> bytes(640U * 480U * static_cast<unsigned>(channels), 0);
+    cv::Mat into(480, 640, CV_8UC(channels), bytes.data());
+    renderer->renderInto(s, camera(format), fx, b, into);
+    EXPECT_EQ(into.data, bytes.data());
+    EXPECT_EQ(cv::norm(expected, cv::Mat(480, 640, CV_8UC(channels), bytes.data()), cv::NORM_INF),
+              0.0);
+  }
+  core::Rng c(7);
+  cv::Mat small(10, 10, CV_8UC1, cv::Scalar(0));
+  const std::uint8_t* before = small.data;
+  renderer->renderInto(s, camera(), Effects{}, c, small);
+  EXPECT_EQ(small.rows, 480);
+  EXPECT_EQ(small.cols, 640);
+  EXPECT_NE(small.data, before);
+  cv::Mat wide(480, 700, CV_8UC1, cv::Scalar(0));
+  cv::Mat strided = wide(cv::Rect(0, 0, 640, 480));  // right size, rows not packed
+  renderer->renderInto(s, camera(), Effects{}, c, strided);
+  EXPECT_TRUE(strided.isContinuous());
+  EXPECT_EQ(cv::norm(strided, renderer->render(s, camera()), cv::NORM_INF), 0.0);
+}
+
 TEST_F(RenderTest, FloorIsTexturedNotUniform) {
   const cv::Mat img = renderer->render(Scene{}, camera());
   cv::Scalar mean;

@@ -66,6 +66,11 @@ class Renderer {
   // Renders with effects; `rng` is advanced only when an effect is random.
   cv::Mat render(const Scene& scene, const CameraSpec& camera, const Effects& effects,
                  core::Rng& rng);
+  // The same into `out`: when it already has the frame's size and type and
+  // is continuous, the pixels are written into its own buffer (which may be
+  // someone else's, e.g. a message's: no copy); else it is reallocated.
+  void renderInto(const Scene& scene, const CameraSpec& camera, const Effects& effects,
+                  core::Rng& rng, cv::Mat& out);
 
   // Camera-frame depth z (m) of every pixel of the last render, CV_32FC1;
   // +infinity where only background was drawn. Read on demand (costs a readback).
