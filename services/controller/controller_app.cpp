@@ -169,11 +169,35 @@ void ControllerApp::onOdometry() {
       break;
 }
 
+void ControllerApp::waitForVision() {
+  // Before the first answer: the vision service's writer, so that the first
+  // frame's observations are not missed (lockstep determinism). At most 10 s,
+  // in slices that see a shutdown: this runs in the odometry callback, and
+  // run() waits for that callback before it can end (a SIGTERM during this
+  // wait once left a controller alive 5 s later, SIGKILLed by the launcher).
+  const auto start = Clock::now();
+  bool said = false;
+  while (!observations_.waitForWriters(1, std::chrono::milliseconds(100))) {
+    if (shutdown_.requested()) return;
+    const auto waited = Clock::now() - start;
+    if (!said && waited >= std::chrono::seconds(1)) {
+      std::cerr << "controller robot" << opt_.robot
+                << ": waiting for the vision service's observations writer\n";
+      said = true;
+    }
+    if (waited >= std::chrono::seconds(10)) {
+      std::cerr << "controller robot" << opt_.robot
+                << ": no observations writer after 10 s (vision not up?); going on without\n";
+      return;
+    }
+  }
+  if (said)
+    std::cerr << "controller robot" << opt_.robot << ": observations writer matched after "
+              << std::chrono::duration<double>(Clock::now() - start).count() << " s\n";
+}
+
 void ControllerApp::answer(const visform::msg::Odometry& odom) {
-  if (last_stamp_ < 0 && !core_.isLeader() &&
-      !observations_.waitForWriters(1, std::chrono::seconds(10)))
-    std::cerr << "controller robot" << opt_.robot
-              << ": no observations writer yet (vision not up?)\n";
+  if (last_stamp_ < 0 && !core_.isLeader()) waitForVision();
   const std::int64_t stamp_ns = dds::toNanoseconds(odom.stamp());
   // The world sends a tick's odometry again while it misses our command
   // (best effort, dds::qos::odom): answer with the same command.

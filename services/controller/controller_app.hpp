@@ -45,6 +45,7 @@ class ControllerApp {
   std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns);
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
   void onOdometry();  // takes and answers every odometry sample that has come
+  void waitForVision();  // before the first answer (see there)
   void answer(const visform::msg::Odometry& odom);
 
   const scenario::Scenario& sc_;

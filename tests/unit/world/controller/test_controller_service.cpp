@@ -74,5 +74,33 @@ TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
   EXPECT_EQ(controller.stop(), 0);
 }
 
+// A follower's first answer waits (up to 10 s) for its vision service's
+// observations writer; a SIGTERM then must end it at once, not after the
+// wait (the launcher SIGKILLs what has not stopped within 5 s).
+TEST(ControllerService, StopsAtOnceWhileWaitingForItsVisionService) {
+  test::ServiceProcess controller("visform-controller", 2, "tests/integration/world/three.yaml",
+                                  testDomain());
+  ASSERT_TRUE(controller.started());
+  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
+  o.domain = testDomain();
+  o.profileFile.clear();
+  dds::Participant world(o);
+  auto odom =
+      world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(2), dds::qos::odom());
+  auto cmd = world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
+      dds::topics::cmdVel(2), dds::qos::cmdVel());
+  ASSERT_TRUE(odom.waitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(cmd.waitForWriters(1, milliseconds(10000)));
+  std::this_thread::sleep_for(milliseconds(200));
+  visform::msg::Odometry m;
+  m.stamp(dds::toTime(0));
+  ASSERT_TRUE(odom.write(m));
+  // No vision service runs: no answer, the controller waits for it.
+  EXPECT_FALSE(cmd.waitForSample(milliseconds(700)).has_value());
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(controller.stop(), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, milliseconds(2000));
+}
+
 }  // namespace
 }  // namespace visform
