@@ -343,11 +343,17 @@ void WorldApp::takePanAnswers(RobotIo& io) {
   }
 }
 
-void WorldApp::gatherLockstep(std::int64_t stamp_ns) {
+void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
   // Every live robot must answer this tick: cmd_vel stamped now, and with
   // vision in the loop the pan command of the frame due now (the frame of
   // this tick, or camera.latency earlier), so pan is deterministic.
-  const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
+  // The first tick waits longer: before its first answer a follower's
+  // controller waits (up to 10 s) for its vision service's writer, whose
+  // discovery the world's own start-up check cannot see; declaring it dead
+  // at t = 0 for that would make the run depend on discovery timing.
+  constexpr double kFirstAnswerGrace = 10.0;  // s: the controller's wait (ControllerApp::waitForVision)
+  const double timeout_s = opt_.command_timeout + (first_tick ? kFirstAnswerGrace : 0.0);
+  const auto timeout = std::chrono::milliseconds(std::llround(timeout_s * 1e3));
   // Odometry and cmd_vel are best effort (dds::qos::odom): while a robot's
   // command is missing, its odometry is sent again every kResend; its
   // controller answers a repeated tick with the same command, so a lost
@@ -385,7 +391,7 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns) {
             got_cmd ? "no pan command for the frame of t=" +
                           fmt(static_cast<double>(pan_frame) * 1e-9, 3) + " s"
                     : "no cmd_vel for t=" + fmt(static_cast<double>(stamp_ns) * 1e-9, 3) + " s";
-        world_.kill(io->id, why + " within " + fmt(opt_.command_timeout, 1) + " s");
+        world_.kill(io->id, why + " within " + fmt(timeout_s, 1) + " s");
         io->pans_due.clear();  // a revived robot starts afresh
         io->pan_answers.clear();
         break;
@@ -547,7 +553,7 @@ int WorldApp::run() {
     const bool camera_tick = n % ticks_per_frame_ == 0;
     publishTick(stamp_ns, camera_tick);
     if (opt_.lockstep) {
-      gatherLockstep(stamp_ns);
+      gatherLockstep(stamp_ns, n == 0);
       world_.advance();
     } else {
       // Realtime: each physics step at its own wall time, the newest commands

@@ -57,7 +57,7 @@ class WorldApp {
                            const std::vector<RobotTruth>& truth);
   void recordTruth(std::int64_t stamp_ns);
   void takePanAnswers(RobotIo& io);
-  void gatherLockstep(std::int64_t stamp_ns);
+  void gatherLockstep(std::int64_t stamp_ns, bool first_tick);
   void gatherRealtime();
   void reviveIfBack(RobotIo& io, std::int64_t stamp_ns);
   void applyCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistStamped_& cmd);
