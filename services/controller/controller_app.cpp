@@ -143,21 +143,21 @@ int ControllerApp::run() {
     while (!shutdown_.requested()) {
       shutdown_.waitFor(std::chrono::milliseconds(100));
       pump_.rethrowFailure();  // what answering a sample threw
-      std::lock_guard lock(pump_.mutex());
-      if (Clock::now() >= next_status_) {
-        publishStatus(std::max<std::int64_t>(last_stamp_, 0),
-                      last_status_ == "ok" ? "" : last_status_);
-        next_status_ = Clock::now() + std::chrono::milliseconds(500);
-        if (trace_.is_open()) trace_.flush();  // a killed service loses at most 0.5 s of it
-      }
+      pump_.locked([&] {
+        if (Clock::now() >= next_status_) {
+          publishStatus(std::max<std::int64_t>(last_stamp_, 0),
+                        last_status_ == "ok" ? "" : last_status_);
+          next_status_ = Clock::now() + std::chrono::milliseconds(500);
+          if (trace_.is_open()) trace_.flush();  // a killed service loses at most 0.5 s of it
+        }
+      });
     }
   } catch (...) {
     odom_.onData({});  // no callback may outlive this object
     throw;
   }
   odom_.onData({});  // waits for a running call
-  std::lock_guard lock(pump_.mutex());
-  publishStatus(std::max<std::int64_t>(last_stamp_, 0), "shutting down");
+  pump_.locked([&] { publishStatus(std::max<std::int64_t>(last_stamp_, 0), "shutting down"); });
   return 0;
 }
 

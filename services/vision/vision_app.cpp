@@ -188,15 +188,14 @@ int VisionApp::run() {
     while (!shutdown_.requested()) {
       pump_.kick();  // samples from before the callbacks were set; pan timeouts
       pump_.rethrowFailure();  // what handling a frame threw
-      {
-        std::lock_guard lock(pump_.mutex());
+      pump_.locked([&] {
         if (Clock::now() >= next_status) {
           publishStatus(last_stamp_, std::to_string(frames_) + " frames, " +
                                          std::to_string(processing_ms_) + " ms/frame");
           next_status = Clock::now() + std::chrono::milliseconds(500);
           if (log_.is_open()) log_.flush();  // a killed service loses at most 0.5 s of its log
         }
-      }
+      });
       shutdown_.waitFor(std::chrono::milliseconds(100));
     }
   } catch (...) {
@@ -204,8 +203,7 @@ int VisionApp::run() {
     throw;
   }
   stopCallbacks();
-  std::lock_guard lock(pump_.mutex());
-  publishStatus(last_stamp_, "shutting down");
+  pump_.locked([&] { publishStatus(last_stamp_, "shutting down"); });
   std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames, " << processing_ms_
             << " ms/frame" << std::endl;
   return 0;

@@ -7,7 +7,7 @@ void Pump::kick() {
   for (;;) {
     {
       std::unique_lock lock(mutex_, std::try_to_lock);
-      if (!lock.owns_lock()) return;  // the holder checks pending_ after unlocking
+      if (!lock.owns_lock()) return;  // the holder (a run, or locked()) checks pending_ after unlocking
       if (pending_.exchange(false)) {
         if (failure_) return;
         try {
@@ -25,8 +25,9 @@ void Pump::kick() {
 }
 
 void Pump::rethrowFailure() {
-  std::lock_guard lock(mutex_);
-  if (failure_) std::rethrow_exception(failure_);
+  std::exception_ptr failure;
+  locked([&] { failure = failure_; });
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace visform::dds

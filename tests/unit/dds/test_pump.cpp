@@ -78,6 +78,28 @@ TEST(Pump, KickWhileBusyReturnsAndIsRunLater) {
   EXPECT_EQ(runs.load(), 2);  // the running call ran it again for our kick
 }
 
+// A kick that finds the lock held by locked() (a service's main thread
+// writing its status) returns at once and is served when locked() ends.
+TEST(Pump, KickDuringLockedIsServedWhenItEnds) {
+  std::atomic<int> runs{0};
+  std::atomic<bool> inside{false}, release{false};
+  Pump pump([&] { runs.fetch_add(1); });
+  std::thread owner([&] {
+    pump.locked([&] {
+      inside = true;
+      while (!release.load()) std::this_thread::yield();
+    });
+  });
+  while (!inside.load()) std::this_thread::yield();
+  pump.kick();  // the lock is taken: must return at once, without running
+  EXPECT_EQ(runs.load(), 0);
+  release = true;
+  owner.join();
+  EXPECT_EQ(runs.load(), 1);  // served by locked() on the owner's thread
+  pump.locked([] {});
+  EXPECT_EQ(runs.load(), 1);  // nothing pending: nothing run
+}
+
 TEST(Pump, AFailureIsKeptForTheOwnerAndStopsTheWork) {
   int runs = 0;
   Pump pump([&] {

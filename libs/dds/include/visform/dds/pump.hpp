@@ -23,9 +23,19 @@ class Pump {
   // (the service's main loop calls it: a Fast DDS thread must not end in an
   // exception, and the service must fail with its message as before).
   void rethrowFailure();
-  // Held while `work` runs. Lock it (from a thread that holds no reader's
-  // lock, i.e. not from an onData callback) to read what `work` writes.
-  std::mutex& mutex() { return mutex_; }
+  // Runs `f` under the lock that `work` runs under (to read or write what
+  // `work` uses), from a thread that holds no reader's lock, i.e. not from
+  // an onData callback. A kick that came meanwhile found the lock taken and
+  // returned; it is served here, on this thread, once `f` is done (else it
+  // waited for the next sample: in lockstep the world's resend, 50 ms).
+  template <class F>
+  void locked(F&& f) {
+    {
+      std::lock_guard lock(mutex_);
+      f();
+    }
+    if (pending_.load()) kick();
+  }
 
  private:
   std::function<void()> work_;
