@@ -265,9 +265,14 @@ def main():
                            (["up", SCENARIO, "--build", build, "--mode", "fast"], "bad --mode"),
                            (["up", SCENARIO, "--build", os.path.join(tmp, "nobuild")], "missing build folder"),
                            (["up", os.path.join(SRC, "CMakeLists.txt"), "--build", build], "not a scenario"),
+                           (["up", SCENARIO, "--build", build, "--sched", "fast"], "bad --sched"),
                            (["frobnicate"], "unknown command")]:
             u = subprocess.run([SWARM] + args, capture_output=True, text=True, env=env, timeout=60)
             check(u.returncode == 2 and u.stderr.strip(), f"{what}: exit 2 with a message ({u.stderr.strip()[:120]})")
+        u = subprocess.run([SWARM, "up", SCENARIO, "--build", build], capture_output=True, text=True,
+                           env=dict(env, VISFORM_SCHED="fast"), timeout=60)
+        check(u.returncode == 2 and "VISFORM_SCHED='fast'" in u.stderr,
+              f"bad $VISFORM_SCHED: exit 2 before anything starts ({u.stderr.strip()[:120]})")
         for sub in ("up", "status", "down", "kill"):
             h = subprocess.run([SWARM, sub, "--help"], capture_output=True, text=True, timeout=30)
             check(h.returncode == 0 and "usage" in h.stdout, f"swarm {sub} --help")

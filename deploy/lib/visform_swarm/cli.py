@@ -171,6 +171,8 @@ def cmd_kill(args):
 
 
 def cmd_up(args):
+    if args.sched not in ("batch", "fifo", "normal"):  # a default from $VISFORM_SCHED skips argparse's check
+        raise UsageError(f"VISFORM_SCHED='{args.sched}': want batch, fifo or normal")
     if not os.path.isdir(os.path.join(args.build, "bin")):
         raise UsageError(f"build folder '{args.build}' has no bin/ (build first, or pass --build DIR)")
     info = scenario.load(args.scenario, args.build)
