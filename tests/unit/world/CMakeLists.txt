@@ -7,3 +7,8 @@ endif()
 if(TARGET visform_vision_core)
   add_subdirectory(vision)
 endif()
+# The world process against robots played by the test (DDS, one process).
+if(TARGET visform-world)
+  visform_test(test_world_service SOURCES test_world_service.cpp DEPS visform::dds LABELS system)
+  add_dependencies(test_world_service visform-world)
+endif()
