@@ -60,10 +60,8 @@ def parser():
     up.add_argument("--build", default=os.environ.get("VISFORM_BUILD_DIR", os.path.join(run.repo_root(), "build")),
                     help="build folder with bin/ (default: $VISFORM_BUILD_DIR or %(default)s)")
     up.add_argument("--domain", type=domain, help="DDS domain id (default: $VISFORM_DOMAIN or 42)")
-    up.add_argument("--sched", choices=["batch", "fifo", "normal"], default=os.environ.get("VISFORM_SCHED") or "batch",
-                    help="lockstep scheduling of the world and services: batch (SCHED_BATCH), fifo (SCHED_FIFO "
-                         "priority 1, needs root or RLIMIT_RTPRIO: faster, but other processes then get only ~5%% "
-                         "of the CPU until the run ends; for unattended runs and benchmarks) or normal "
+    up.add_argument("--sched", choices=["batch", "normal"], default=os.environ.get("VISFORM_SCHED") or "batch",
+                    help="lockstep scheduling of the world and services: batch (SCHED_BATCH) or normal "
                          "(default: $VISFORM_SCHED or %(default)s; realtime mode always runs normal)")
     up.add_argument("--grace", type=positive, default=5.0,
                     help="seconds between SIGTERM and SIGKILL when stopping (default %(default)s)")
@@ -171,8 +169,8 @@ def cmd_kill(args):
 
 
 def cmd_up(args):
-    if args.sched not in ("batch", "fifo", "normal"):  # a default from $VISFORM_SCHED skips argparse's check
-        raise UsageError(f"VISFORM_SCHED='{args.sched}': want batch, fifo or normal")
+    if args.sched not in ("batch", "normal"):  # a default from $VISFORM_SCHED skips argparse's check
+        raise UsageError(f"VISFORM_SCHED='{args.sched}': want batch or normal")
     if not os.path.isdir(os.path.join(args.build, "bin")):
         raise UsageError(f"build folder '{args.build}' has no bin/ (build first, or pass --build DIR)")
     info = scenario.load(args.scenario, args.build)

@@ -25,7 +25,7 @@ class Options:
         self.measure = measure
         self.build = build
         self.domain = domain
-        self.sched = sched  # lockstep scheduling (core/scheduling.hpp): batch, fifo or normal
+        self.sched = sched  # lockstep scheduling (core/scheduling.hpp): batch or normal
         self.grace = grace
         self.timeout = timeout
         self.audit = audit
@@ -268,19 +268,6 @@ def post_process(run_dir, say, build=None):
             say(f"scripts/{name} failed ({rc}), see logs/{name}.log")
 
 
-def launcher_fifo(info, opt, say):
-    """--sched fifo in lockstep: the launcher, and so the audit it starts, run
-    SCHED_FIFO like the world and services, else the fair-class 5 % left
-    beside them would starve the audit's discovery reading and the launcher's
-    watch (core/scheduling.hpp). The services choose their own policy."""
-    if opt.sched != "fifo" or (opt.mode or info.mode) != "lockstep":
-        return
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(1))
-    except OSError as e:
-        say(f"--sched fifo not permitted ({e.strerror}): the processes run SCHED_BATCH")
-
-
 def up(info, opt):
     run_dir = opt.out or default_run_dir(info.name)
     old = statefile.read(opt.state_path)
@@ -297,7 +284,6 @@ def up(info, opt):
     if not os.path.exists(os.path.join(run_dir, "scenario.yaml")):
         shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
     swarm = Swarm(info, opt, run_dir, children)
-    launcher_fifo(info, opt, swarm.say)
     old_handlers = {s: signal.signal(s, swarm.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         try:
@@ -314,8 +300,6 @@ def up(info, opt):
         for s, h in old_handlers.items():
             signal.signal(s, h)
         statefile.remove(opt.state_path, os.getpid())
-        if os.sched_getscheduler(0) == os.SCHED_FIFO:  # the plots are no real-time work
-            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
     world = next(c for c in children if c.role == "world")
     audit = read_json(os.path.join(run_dir, "audit.json")) if opt.audit else None
     result = {"ended_utc": utc_now(), "end_reason": reason,

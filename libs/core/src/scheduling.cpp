@@ -13,21 +13,17 @@ namespace visform::core {
 std::string useLockstepScheduling() {
   const char* env = std::getenv("VISFORM_SCHED");
   const std::string want = env == nullptr || *env == '\0' ? "batch" : env;
-  if (want != "fifo" && want != "batch" && want != "normal")
-    throw InputError("VISFORM_SCHED='" + want + "': want fifo, batch or normal");
+  if (want == "fifo")
+    throw InputError("VISFORM_SCHED=fifo is not offered: it livelocked a 15-robot swarm "
+                     "(core/scheduling.hpp); want batch or normal");
+  if (want != "batch" && want != "normal")
+    throw InputError("VISFORM_SCHED='" + want + "': want batch or normal");
   if (want == "normal") return "normal (VISFORM_SCHED=normal)";
-  std::string note;
-  if (want == "fifo") {
-    sched_param p{};
-    p.sched_priority = 1;
-    if (sched_setscheduler(0, SCHED_FIFO, &p) == 0) return "fifo";
-    note = std::string(" (fifo not permitted: ") + std::strerror(errno) + ")";
-  }
   sched_param p{};
   p.sched_priority = 0;
   if (sched_setscheduler(0, SCHED_BATCH, &p) != 0)
     return std::string("normal (sched_setscheduler: ") + std::strerror(errno) + ")";
-  return "batch" + note;
+  return "batch";
 }
 
 }  // namespace visform::core

@@ -3,7 +3,7 @@
 
 A: lockstep, 3 robots, 3 s: every process exits 0, the run folder is complete
    and labelled oracle, the followers converge (final |e| small).
-B: the same run again, under SCHED_BATCH instead of the default SCHED_FIFO
+B: the same run again, under the normal policy instead of SCHED_BATCH
    (core/scheduling.hpp), gives a bit-identical ground_truth.csv: lockstep
    results depend on neither the run nor the scheduling.
 C: robot3's controller is kill -9'd once the world runs: the world declares it dead after
@@ -34,7 +34,7 @@ def main():
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:
         runs = []
-        for label, sched in (("a", "fifo"), ("b", "batch")):
+        for label, sched in (("a", "batch"), ("b", "normal")):
             out = os.path.join(tmp, label)
             t0 = time.monotonic()
             rc, codes = Run(SCENARIO, out, CONTROLLERS, ["--measure", "oracle"], env={"VISFORM_SCHED": sched}).finish()
@@ -57,7 +57,7 @@ def main():
         gt = read(os.path.join(a, "ground_truth.csv"))
         lines = gt.count(b"\n")
         check(lines == 302, f"ground truth has 301 ticks + header ({lines} lines)")
-        check(gt == read(os.path.join(runs[1], "ground_truth.csv")), "two runs (fifo, batch): identical ground_truth.csv")
+        check(gt == read(os.path.join(runs[1], "ground_truth.csv")), "two runs (batch, normal): identical ground_truth.csv")
         status = load_json(os.path.join(a, "status.json"))
         check(status["state"] == "done" and status["dead"] == [], f"status.json done, nobody dead ({status})")
 

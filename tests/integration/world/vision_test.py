@@ -6,7 +6,7 @@ closes the formation on those measurements alone. Lockstep, 3 robots, 3 s.
 Checks: every process exits 0; the run folder is labelled vision; every
 follower's vision answered every frame (one Observations per frame) and saw
 its leader; the followers converge close to the spec (vision noise allowed);
-a second run, under SCHED_BATCH instead of the default SCHED_FIFO, gives the
+a second run, under the normal policy instead of SCHED_BATCH, gives the
 identical ground_truth.csv.
 """
 import os
@@ -27,7 +27,7 @@ def main():
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:
         outs = []
-        for label, sched in (("a", "fifo"), ("b", "batch")):
+        for label, sched in (("a", "batch"), ("b", "normal")):
             out = os.path.join(tmp, label)
             t0 = time.monotonic()
             rc, codes = Run(SCENARIO, out, VISION_SERVICES, ["--measure", "vision"], timeout=400,
@@ -57,7 +57,7 @@ def main():
             check(all(abs(v) < 0.1 for v in e.values()), "followers converged on vision: final |e| < 0.1")
         if len(outs) == 2:
             check(read(os.path.join(a, "ground_truth.csv")) == read(os.path.join(outs[1], "ground_truth.csv")),
-                  "two vision runs (fifo, batch): identical ground_truth.csv")
+                  "two vision runs (batch, normal): identical ground_truth.csv")
     return check.result()
 
 

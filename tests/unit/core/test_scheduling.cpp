@@ -1,14 +1,10 @@
 // core::useLockstepScheduling: the calling thread and the threads it starts
-// afterwards run under SCHED_BATCH, or with VISFORM_SCHED=fifo under
-// SCHED_FIFO priority 1 where that is permitted (else SCHED_BATCH), or with
-// VISFORM_SCHED=normal as they were. Each case runs
+// afterwards run under SCHED_BATCH, or with VISFORM_SCHED=normal as they
+// were; fifo (withdrawn) and unknown values are input errors. Each case runs
 // in a thread of its own (the policy is per thread), so the test process
-// keeps its own; the unprivileged case runs in a child process.
+// keeps its own.
 #include <gtest/gtest.h>
 #include <sched.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <string>
@@ -23,7 +19,6 @@ namespace {
 struct Seen {
   std::string policy;
   int self = -1;
-  int selfPriority = -1;
   int child = -1;
 };
 
@@ -32,19 +27,11 @@ Seen runInThread() {
   std::thread t([&] {
     s.policy = useLockstepScheduling();
     s.self = sched_getscheduler(0);
-    sched_param p{};
-    sched_getparam(0, &p);
-    s.selfPriority = p.sched_priority;
     std::thread c([&] { s.child = sched_getscheduler(0); });
     c.join();
   });
   t.join();
   return s;
-}
-
-bool fifoPermitted() {
-  rlimit r{};
-  return geteuid() == 0 || (getrlimit(RLIMIT_RTPRIO, &r) == 0 && r.rlim_cur >= 1);
 }
 
 class Scheduling : public ::testing::Test {
@@ -61,41 +48,6 @@ TEST_F(Scheduling, BatchByDefaultForTheThreadAndItsChildren) {
   EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);  // this thread untouched
 }
 
-TEST_F(Scheduling, FifoForTheThreadAndItsChildrenWherePermitted) {
-  ::setenv("VISFORM_SCHED", "fifo", 1);
-  const Seen s = runInThread();
-  if (fifoPermitted()) {
-    EXPECT_EQ(s.policy, "fifo");
-    EXPECT_EQ(s.self, SCHED_FIFO);
-    EXPECT_EQ(s.selfPriority, 1);
-    EXPECT_EQ(s.child, SCHED_FIFO);
-  } else {
-    EXPECT_EQ(s.policy.rfind("batch (fifo not permitted", 0), 0U) << s.policy;
-    EXPECT_EQ(s.self, SCHED_BATCH);
-    EXPECT_EQ(s.child, SCHED_BATCH);
-  }
-  EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);  // this thread untouched
-}
-
-TEST_F(Scheduling, FallsBackToBatchWhenFifoIsNotPermitted) {
-  if (geteuid() != 0) GTEST_SKIP() << "covered by the default case when not root";
-  // A child that gives up root and real-time rights: fifo is refused there.
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const rlimit none{0, 0};
-    if (setrlimit(RLIMIT_RTPRIO, &none) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(10);
-    ::setenv("VISFORM_SCHED", "fifo", 1);
-    const std::string policy = useLockstepScheduling();
-    if (policy.rfind("batch (fifo not permitted", 0) != 0) _exit(11);
-    _exit(sched_getscheduler(0) == SCHED_BATCH ? 0 : 12);
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "10: could not drop rights, 11: wrong answer, 12: not batch";
-}
-
 TEST_F(Scheduling, EnvironmentLeavesThePolicyAlone) {
   ::setenv("VISFORM_SCHED", "normal", 1);
   const Seen s = runInThread();
@@ -104,8 +56,8 @@ TEST_F(Scheduling, EnvironmentLeavesThePolicyAlone) {
   EXPECT_EQ(s.child, SCHED_OTHER);
 }
 
-TEST_F(Scheduling, UnknownPolicyIsAnInputError) {
-  ::setenv("VISFORM_SCHED", "fast", 1);
+std::string inputErrorOf(const char* value) {
+  ::setenv("VISFORM_SCHED", value, 1);
   std::string what;
   std::thread t([&] {
     try {
@@ -115,8 +67,16 @@ TEST_F(Scheduling, UnknownPolicyIsAnInputError) {
     }
   });
   t.join();
-  EXPECT_NE(what.find("VISFORM_SCHED='fast'"), std::string::npos) << what;
+  return what;
+}
+
+TEST_F(Scheduling, UnknownPolicyIsAnInputError) {
+  EXPECT_NE(inputErrorOf("fast").find("VISFORM_SCHED='fast'"), std::string::npos);
   EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);
+}
+
+TEST_F(Scheduling, FifoIsNotOffered) {
+  EXPECT_NE(inputErrorOf("fifo").find("livelocked"), std::string::npos);
 }
 
 }  // namespace

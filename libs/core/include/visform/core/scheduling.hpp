@@ -9,21 +9,20 @@
 //   thread does not preempt the running one. With wakeup preemption about
 //   half of the world's odometry sends switched it out on the spot (7-robot
 //   bench: 102k -> 66k context switches).
-// - fifo: SCHED_FIFO at priority 1 (root, or RLIMIT_RTPRIO >= 1; else
-//   batch). No wakeup preemption either, and the kernel pushes a woken
-//   thread at once to a CPU that runs nothing of real-time priority, where
-//   the fair class balances lazily (at 15 robots ~13 % of the CPU time was
-//   idle under batch, mostly while the other CPU had runnable threads
-//   waiting). 15-robot bench, 5 interleaved runs: RTF 0.96 -> 1.11, context
-//   switches -22 %; 7 robots 1.87 -> 2.35 (4 runs). The price: the swarm
-//   then takes nearly all of both CPUs, and every other process (a shell,
-//   `swarm status`) gets only the kernel's 5 % reserve for the fair class,
-//   so starting python3 took ~7 s during a 15-robot run. Hence opt-in, for
-//   unattended runs and benchmarks. Tried and slower: the world at a higher
-//   priority than the services (0.90 of equal priorities: it then preempts
-//   them on every wake-up), and the drawing threads under batch with the
-//   services under fifo (0.76: the services preempt the drawing).
 // - normal: the policy is left alone.
+//
+// Tried and withdrawn: SCHED_FIFO at priority 1. The kernel pushes a woken
+// real-time thread at once to a CPU running nothing real-time, where the
+// fair class balances lazily (at 15 robots ~13 % of the CPU time is idle
+// under batch, mostly while the other CPU has runnable threads waiting), and
+// interleaved bench runs gained a lot (15 robots RTF 0.96 -> 1.11, 7 robots
+// 1.87 -> 2.35). But once, at the start of a 15-robot run, two vision
+// services each had two threads spinning at 100 % under it: the world never
+// started, and the machine's other processes got the kernel's 5 % reserve
+// for half an hour (gdb and pkill took minutes). A real-time policy turns
+// any spin anywhere (ours, Fast DDS's, glibc's) into a livelock; until that
+// spin is found, it is not offered. Everything under fifo also starved the
+// user's shell: `swarm status` took 8 s.
 //
 // Realtime mode keeps the normal policy: there the robots' services must
 // preempt the drawing at once, and wall time is what is measured.
@@ -33,12 +32,10 @@
 namespace visform::core {
 
 // Puts the calling thread, and the threads it starts afterwards, under the
-// lockstep policy chosen by VISFORM_SCHED: "batch" (the default), "fifo"
-// (SCHED_FIFO priority 1, or SCHED_BATCH where that is not permitted) or
+// lockstep policy chosen by VISFORM_SCHED: "batch" (the default) or
 // "normal" (leave the policy alone). Call before any thread is started.
-// Returns what was applied: "fifo", "batch", "batch (fifo not permitted:
-// ...)" or "normal (VISFORM_SCHED=normal)". Throws core::InputError for any
-// other value of VISFORM_SCHED.
+// Returns what was applied: "batch" or "normal (...)". Throws
+// core::InputError for any other value of VISFORM_SCHED (fifo included).
 std::string useLockstepScheduling();
 
 }  // namespace visform::core
