@@ -45,15 +45,9 @@ class ServiceProcess {
   // Its exit code (128 + signal if a signal ended it; 137 if it needed SIGKILL).
   int stop() {
     ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 500; ++i) {
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        return exit_code_;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    if (wait(std::chrono::milliseconds(5000)) >= 0) return exit_code_;
     ::kill(pid_, SIGKILL);
+    int status = 0;
     ::waitpid(pid_, &status, 0);
     exit_code_ = 137;
     return exit_code_;

@@ -27,29 +27,46 @@ using Twist = geometry_msgs::msg::dds_::TwistStamped_;
 // 160-169: free of the integration tests (60-155) and test_dds (170-229).
 int testDomain() { return 160 + static_cast<int>(::getpid() % 10); }
 
+// Robot k's controller process and the world played by this test.
+struct PlayedWorld {
+  explicit PlayedWorld(int robot)
+      : controller("visform-controller", robot, "tests/integration/world/three.yaml", testDomain()),
+        world(options(robot)),
+        odom(world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(robot),
+                                                                dds::qos::odom())),
+        cmd(world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
+            dds::topics::cmdVel(robot), dds::qos::cmdVel())) {}
+  static dds::ParticipantOptions options(int robot) {
+    dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(robot)});
+    o.domain = testDomain();
+    o.profileFile.clear();
+    return o;
+  }
+  // Odometry and cmd_vel matched; best effort: the match is let settle both ways.
+  bool matched() {
+    const bool ok = odom.waitForReaders(1, milliseconds(10000)) &&
+                    cmd.waitForWriters(1, milliseconds(10000));
+    std::this_thread::sleep_for(milliseconds(200));
+    return ok;
+  }
+  test::ServiceProcess controller;
+  dds::Participant world;
+  dds::Writer<visform::msg::OdometryPubSubType> odom;
+  dds::Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd;
+};
+
 TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
-  test::ServiceProcess controller("visform-controller", 1, "tests/integration/world/three.yaml",
-                                  testDomain());
-  ASSERT_TRUE(controller.started());
-  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(1)});
-  o.domain = testDomain();
-  o.profileFile.clear();
-  dds::Participant world(o);
-  auto odom =
-      world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(1), dds::qos::odom());
-  auto cmd = world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
-      dds::topics::cmdVel(1), dds::qos::cmdVel());
-  ASSERT_TRUE(odom.waitForReaders(1, milliseconds(10000)));
-  ASSERT_TRUE(cmd.waitForWriters(1, milliseconds(10000)));
-  std::this_thread::sleep_for(milliseconds(200));  // best effort: let the match settle both ways
+  PlayedWorld w(1);
+  ASSERT_TRUE(w.controller.started());
+  ASSERT_TRUE(w.matched());
 
   auto tick = [&](std::int64_t stamp_ns) {
     visform::msg::Odometry m;
     m.stamp(dds::toTime(stamp_ns));
     m.v(0.0);
     m.omega(0.0);
-    EXPECT_TRUE(odom.write(m));
-    return cmd.waitForSample(milliseconds(3000));
+    EXPECT_TRUE(w.odom.write(m));
+    return w.cmd.waitForSample(milliseconds(3000));
   };
   const std::optional<Twist> first = tick(0);
   ASSERT_TRUE(first.has_value());
@@ -69,36 +86,25 @@ TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
   // An older tick is not answered.
   visform::msg::Odometry old;
   old.stamp(dds::toTime(0));
-  ASSERT_TRUE(odom.write(old));
-  EXPECT_FALSE(cmd.waitForSample(milliseconds(300)).has_value());
-  EXPECT_EQ(controller.stop(), 0);
+  ASSERT_TRUE(w.odom.write(old));
+  EXPECT_FALSE(w.cmd.waitForSample(milliseconds(300)).has_value());
+  EXPECT_EQ(w.controller.stop(), 0);
 }
 
 // A follower's first answer waits (up to 10 s) for its vision service's
 // observations writer; a SIGTERM then must end it at once, not after the
 // wait (the launcher SIGKILLs what has not stopped within 5 s).
 TEST(ControllerService, StopsAtOnceWhileWaitingForItsVisionService) {
-  test::ServiceProcess controller("visform-controller", 2, "tests/integration/world/three.yaml",
-                                  testDomain());
-  ASSERT_TRUE(controller.started());
-  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
-  o.domain = testDomain();
-  o.profileFile.clear();
-  dds::Participant world(o);
-  auto odom =
-      world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(2), dds::qos::odom());
-  auto cmd = world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
-      dds::topics::cmdVel(2), dds::qos::cmdVel());
-  ASSERT_TRUE(odom.waitForReaders(1, milliseconds(10000)));
-  ASSERT_TRUE(cmd.waitForWriters(1, milliseconds(10000)));
-  std::this_thread::sleep_for(milliseconds(200));
+  PlayedWorld w(2);
+  ASSERT_TRUE(w.controller.started());
+  ASSERT_TRUE(w.matched());
   visform::msg::Odometry m;
   m.stamp(dds::toTime(0));
-  ASSERT_TRUE(odom.write(m));
+  ASSERT_TRUE(w.odom.write(m));
   // No vision service runs: no answer, the controller waits for it.
-  EXPECT_FALSE(cmd.waitForSample(milliseconds(700)).has_value());
+  EXPECT_FALSE(w.cmd.waitForSample(milliseconds(700)).has_value());
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(controller.stop(), 0);
+  EXPECT_EQ(w.controller.stop(), 0);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, milliseconds(2000));
 }
 
