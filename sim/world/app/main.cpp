@@ -7,6 +7,7 @@
 // errors.csv, summary.json, run.json, status.json.
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 
 #include "visform/core/error.hpp"
@@ -35,13 +36,21 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(cli, argc, argv);
 
+  // llvmpipe rasterizes on the thread that draws: the world draws on threads
+  // of its own (FramePipeline, one per core), and handing each frame's tiles
+  // to llvmpipe's own rasterizer threads cost more in wake-ups than it
+  // parallelised (15-robot bench, 4 interleaved rounds: RTF +8 %, CPU per
+  // simulated s -10 %, context switches -13 %). Set before any thread starts
+  // (setenv is not thread-safe) and before EGL opens its display; a value
+  // the user set wins.
+  setenv("LP_NUM_THREADS", "0", 0);
   try {
     dds::ShutdownSignal shutdown;
     const scenario::Scenario sc = scenario::loadScenario(scenario_path);
     visform::world::WorldOptions opt;
     opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
-    // Lockstep is a throughput job: SCHED_BATCH or SCHED_FIFO (core/scheduling.hpp).
+    // Lockstep is a throughput job: SCHED_BATCH unless told otherwise (core/scheduling.hpp).
     if (opt.lockstep) {
       opt.scheduling = core::useLockstepScheduling();
       if (opt.scheduling != "batch")
