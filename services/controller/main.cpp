@@ -47,7 +47,10 @@ int main(int argc, char** argv) {
     opt.verbose = verbose;
     opt.trace_path = trace_path;
     visform::controller::ControllerApp app(sc, opt, shutdown);
-    return app.run();
+    const int rc = app.run();
+    if (const std::string note = core::realtimeDemotionNote(); !note.empty())
+      std::cerr << "visform-controller: " << note << '\n';
+    return rc;
   } catch (const core::InputError& e) {
     std::cerr << "visform-controller: " << e.what() << '\n';
     return 2;

@@ -43,7 +43,10 @@ int main(int argc, char** argv) {
         std::cerr << "visform-vision: lockstep scheduling " << policy << '\n';
     opt.log_path = log_path;
     visform::vision_service::VisionApp app(sc, opt, shutdown);
-    return app.run();
+    const int rc = app.run();
+    if (const std::string note = core::realtimeDemotionNote(); !note.empty())
+      std::cerr << "visform-vision: " << note << '\n';
+    return rc;
   } catch (const core::InputError& e) {
     std::cerr << "visform-vision: " << e.what() << '\n';
     return 2;

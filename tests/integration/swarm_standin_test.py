@@ -266,6 +266,9 @@ def main():
                            (["up", SCENARIO, "--build", os.path.join(tmp, "nobuild")], "missing build folder"),
                            (["up", os.path.join(SRC, "CMakeLists.txt"), "--build", build], "not a scenario"),
                            (["up", SCENARIO, "--build", build, "--sched", "fast"], "bad --sched"),
+                           (["up", SCENARIO, "--build", build, "--out", SCENARIO], "--out is a file"),
+                           (["up", SCENARIO, "--build", build, "--out", os.path.join(SCENARIO, "run")],
+                            "--out under a file"),
                            (["frobnicate"], "unknown command")]:
             u = subprocess.run([SWARM] + args, capture_output=True, text=True, env=env, timeout=60)
             check(u.returncode == 2 and u.stderr.strip(), f"{what}: exit 2 with a message ({u.stderr.strip()[:120]})")

@@ -60,9 +60,11 @@ def parser():
     up.add_argument("--build", default=os.environ.get("VISFORM_BUILD_DIR", os.path.join(run.repo_root(), "build")),
                     help="build folder with bin/ (default: $VISFORM_BUILD_DIR or %(default)s)")
     up.add_argument("--domain", type=domain, help="DDS domain id (default: $VISFORM_DOMAIN or 42)")
-    up.add_argument("--sched", choices=["batch", "normal"], default=os.environ.get("VISFORM_SCHED") or "batch",
-                    help="lockstep scheduling of the world and services: batch (SCHED_BATCH) or normal "
-                         "(default: $VISFORM_SCHED or %(default)s; realtime mode always runs normal)")
+    up.add_argument("--sched", choices=["batch", "fifo", "normal"], default=os.environ.get("VISFORM_SCHED") or "batch",
+                    help="lockstep scheduling of the world and services: batch (SCHED_BATCH), fifo (SCHED_FIFO "
+                         "priority 1 behind a spin watchdog, needs root or RLIMIT_RTPRIO: faster, but other "
+                         "processes then share ~5%% of the CPU until the run ends; for benchmarks and unattended "
+                         "runs) or normal (default: $VISFORM_SCHED or %(default)s; realtime mode always runs normal)")
     up.add_argument("--grace", type=positive, default=5.0,
                     help="seconds between SIGTERM and SIGKILL when stopping (default %(default)s)")
     up.add_argument("--timeout", type=positive, help="stop the run after this many wall seconds")
@@ -169,8 +171,10 @@ def cmd_kill(args):
 
 
 def cmd_up(args):
-    if args.sched not in ("batch", "normal"):  # a default from $VISFORM_SCHED skips argparse's check
-        raise UsageError(f"VISFORM_SCHED='{args.sched}': want batch or normal")
+    if args.sched not in ("batch", "fifo", "normal"):  # a default from $VISFORM_SCHED skips argparse's check
+        raise UsageError(f"VISFORM_SCHED='{args.sched}': want batch, fifo or normal")
+    if args.out and os.path.exists(args.out) and not os.path.isdir(args.out):
+        raise UsageError(f"--out {args.out}: exists and is not a folder")
     if not os.path.isdir(os.path.join(args.build, "bin")):
         raise UsageError(f"build folder '{args.build}' has no bin/ (build first, or pass --build DIR)")
     info = scenario.load(args.scenario, args.build)

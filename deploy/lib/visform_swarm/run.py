@@ -3,6 +3,7 @@ them; stop everything cleanly; write the run folder."""
 import datetime
 import json
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -25,7 +26,7 @@ class Options:
         self.measure = measure
         self.build = build
         self.domain = domain
-        self.sched = sched  # lockstep scheduling (core/scheduling.hpp): batch or normal
+        self.sched = sched  # lockstep scheduling (core/scheduling.hpp): batch, fifo or normal
         self.grace = grace
         self.timeout = timeout
         self.audit = audit
@@ -268,6 +269,29 @@ def post_process(run_dir, say, build=None):
             say(f"scripts/{name} failed ({rc}), see logs/{name}.log")
 
 
+def launcher_fifo(info, opt, say):
+    """--sched fifo in lockstep: the launcher runs SCHED_FIFO at priority 2,
+    above the world and services (1), so that its watch, --timeout, Ctrl-C
+    and `swarm kill` stay prompt however busy they are; it sleeps between
+    looks, so it takes little. SCHED_RESET_ON_FORK: its children start under
+    the normal policy and choose their own (core/scheduling.hpp; the audit
+    stays normal). Like theirs, its real-time time is guarded: SIGXCPU after
+    2 s of CPU without blocking puts it back under the normal policy."""
+    if opt.sched != "fifo" or (opt.mode or info.mode) != "lockstep":
+        return
+    try:
+        resource.setrlimit(resource.RLIMIT_RTTIME, (2_000_000, 12_000_000))  # µs
+        signal.signal(signal.SIGXCPU, lambda *_: launcher_normal())
+        os.sched_setscheduler(0, os.SCHED_FIFO | os.SCHED_RESET_ON_FORK, os.sched_param(2))
+    except OSError as e:
+        say(f"launcher: SCHED_FIFO not permitted ({e.strerror}); the world and services try it themselves")
+
+
+def launcher_normal():
+    if os.sched_getscheduler(0) & ~os.SCHED_RESET_ON_FORK == os.SCHED_FIFO:
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+
+
 def up(info, opt):
     run_dir = opt.out or default_run_dir(info.name)
     old = statefile.read(opt.state_path)
@@ -280,10 +304,14 @@ def up(info, opt):
             print(f"{c.name}: {' '.join(c.command)}  > {c.log_path}{built}")
         return EXIT_OK
     children = plan(info, opt, run_dir)
-    os.makedirs(os.path.join(run_dir, "logs"), exist_ok=True)
+    try:
+        os.makedirs(os.path.join(run_dir, "logs"), exist_ok=True)
+    except OSError as e:
+        raise UsageError(f"cannot create the run folder {run_dir}: {e.strerror}") from e
     if not os.path.exists(os.path.join(run_dir, "scenario.yaml")):
         shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
     swarm = Swarm(info, opt, run_dir, children)
+    launcher_fifo(info, opt, swarm.say)
     old_handlers = {s: signal.signal(s, swarm.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         try:
@@ -300,6 +328,7 @@ def up(info, opt):
         for s, h in old_handlers.items():
             signal.signal(s, h)
         statefile.remove(opt.state_path, os.getpid())
+        launcher_normal()  # the plots are no real-time work
     world = next(c for c in children if c.role == "world")
     audit = read_json(os.path.join(run_dir, "audit.json")) if opt.audit else None
     result = {"ended_utc": utc_now(), "end_reason": reason,

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     visform::world::WorldOptions opt;
     opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
-    // Lockstep is a throughput job: SCHED_BATCH unless told otherwise (core/scheduling.hpp).
+    // Lockstep is a throughput job: SCHED_BATCH or SCHED_FIFO (core/scheduling.hpp).
     if (opt.lockstep) {
       opt.scheduling = core::useLockstepScheduling();
       if (opt.scheduling != "batch")
@@ -60,7 +60,10 @@ int main(int argc, char** argv) {
     opt.command_timeout = timeout > 0 ? timeout : sc.world.command_timeout;
     opt.startup_timeout = startup;
     visform::world::WorldApp app(sc, opt, shutdown);
-    return app.run();
+    const int rc = app.run();
+    if (const std::string note = core::realtimeDemotionNote(); !note.empty())
+      std::cerr << "visform-world: " << note << '\n';
+    return rc;
   } catch (const core::InputError& e) {
     std::cerr << "visform-world: " << e.what() << '\n';
     return 2;

@@ -3,3 +3,6 @@
 visform_integration_test(world_oracle oracle_test.py DOMAIN 70 TIMEOUT 300)
 visform_integration_test(world_vision vision_test.py DOMAIN 71 TIMEOUT 600)
 visform_integration_test(world_latency latency_test.py DOMAIN 72 TIMEOUT 600)
+# world_oracle's second run is under SCHED_FIFO (core/scheduling.hpp), which
+# leaves a test beside it ~5 % of the CPU: run it alone.
+set_tests_properties(world_oracle PROPERTIES RUN_SERIAL TRUE)

@@ -3,9 +3,11 @@
 
 A: lockstep, 3 robots, 3 s: every process exits 0, the run folder is complete
    and labelled oracle, the followers converge (final |e| small).
-B: the same run again, under the normal policy instead of SCHED_BATCH
+B: the same run again, under SCHED_FIFO instead of SCHED_BATCH
    (core/scheduling.hpp), gives a bit-identical ground_truth.csv: lockstep
-   results depend on neither the run nor the scheduling.
+   results depend on neither the run nor the scheduling. Where fifo is
+   permitted, run.json says fifo and no process tripped the real-time
+   watchdog (lockstep work blocks every tick; only a spin trips it).
 C: robot3's controller is kill -9'd once the world runs: the world declares it dead after
    the command timeout, records it (events.json, world.log, status.json), the
    robot brakes to a stop, and the run completes.
@@ -34,7 +36,7 @@ def main():
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:
         runs = []
-        for label, sched in (("a", "batch"), ("b", "normal")):
+        for label, sched in (("a", "batch"), ("b", "fifo")):
             out = os.path.join(tmp, label)
             t0 = time.monotonic()
             rc, codes = Run(SCENARIO, out, CONTROLLERS, ["--measure", "oracle"], env={"VISFORM_SCHED": sched}).finish()
@@ -57,7 +59,16 @@ def main():
         gt = read(os.path.join(a, "ground_truth.csv"))
         lines = gt.count(b"\n")
         check(lines == 302, f"ground truth has 301 ticks + header ({lines} lines)")
-        check(gt == read(os.path.join(runs[1], "ground_truth.csv")), "two runs (batch, normal): identical ground_truth.csv")
+        check(gt == read(os.path.join(runs[1], "ground_truth.csv")), "two runs (batch, fifo): identical ground_truth.csv")
+        b_sched = load_json(os.path.join(runs[1], "run.json")).get("scheduling", "")
+        if os.geteuid() == 0:
+            check(b_sched == "fifo", f"b: run.json scheduling fifo ({b_sched!r})")
+        logs = ""
+        for name in sorted(os.listdir(runs[1])):
+            if name.endswith((".log", ".out")):
+                with open(os.path.join(runs[1], name)) as f:
+                    logs += f.read()
+        check("real-time watchdog" not in logs, "b: no thread tripped the real-time watchdog")
         status = load_json(os.path.join(a, "status.json"))
         check(status["state"] == "done" and status["dead"] == [], f"status.json done, nobody dead ({status})")
 

@@ -9,33 +9,52 @@
 //   thread does not preempt the running one. With wakeup preemption about
 //   half of the world's odometry sends switched it out on the spot (7-robot
 //   bench: 102k -> 66k context switches).
+// - fifo (root or RLIMIT_RTPRIO; else batch): SCHED_FIFO priority 1. The
+//   kernel pushes a woken real-time thread at once to a CPU running nothing
+//   real-time, where the fair class balances lazily: this VM kind reports no
+//   shared cache between its CPUs, so a woken fair thread queues behind the
+//   running one while the other CPU idles (~13 % idle at 15 robots under
+//   batch). Interleaved bench runs: 15 robots RTF 0.96 -> 1.11, 7 robots
+//   1.87 -> 2.35. The price: while the swarm runs, every other process of
+//   the machine shares the kernel's 5 % reserve (a shell command takes
+//   seconds); for benchmarks and unattended runs.
 // - normal: the policy is left alone.
 //
-// Tried and withdrawn: SCHED_FIFO at priority 1. The kernel pushes a woken
-// real-time thread at once to a CPU running nothing real-time, where the
-// fair class balances lazily (at 15 robots ~13 % of the CPU time is idle
-// under batch, mostly while the other CPU has runnable threads waiting), and
-// interleaved bench runs gained a lot (15 robots RTF 0.96 -> 1.11, 7 robots
-// 1.87 -> 2.35). But once, at the start of a 15-robot run, two vision
-// services each had two threads spinning at 100 % under it: the world never
-// started, and the machine's other processes got the kernel's 5 % reserve
-// for half an hour (gdb and pkill took minutes). A real-time policy turns
-// any spin anywhere (ours, Fast DDS's, glibc's) into a livelock; until that
-// spin is found, it is not offered. Everything under fifo also starved the
-// user's shell: `swarm status` took 8 s.
+// fifo is guarded by the kernel. A real-time thread that spins turns into a
+// livelock of the whole machine: once, before this guard, two vision
+// services had two threads each at 100 % at the start of a 15-robot run, the
+// world never started, and the rest of the machine had the 5 % reserve for
+// half an hour. So fifo also sets RLIMIT_RTTIME: a thread that runs
+// `realtimeWatchdog()` of CPU time without blocking gets SIGXCPU, whose
+// handler moves that thread to SCHED_BATCH (it carries on, no longer able to
+// starve anyone), and `realtimeDemotions()` counts it. Lockstep threads block
+// on every tick, so only a spin ever reaches the limit. A thread still real
+// time 10 s past the limit (its signal blocked, say) gets the kernel's SIGKILL.
 //
 // Realtime mode keeps the normal policy: there the robots' services must
 // preempt the drawing at once, and wall time is what is measured.
 
+#include <chrono>
 #include <string>
 
 namespace visform::core {
 
 // Puts the calling thread, and the threads it starts afterwards, under the
-// lockstep policy chosen by VISFORM_SCHED: "batch" (the default) or
+// lockstep policy chosen by VISFORM_SCHED: "batch" (the default), "fifo" or
 // "normal" (leave the policy alone). Call before any thread is started.
-// Returns what was applied: "batch" or "normal (...)". Throws
-// core::InputError for any other value of VISFORM_SCHED (fifo included).
+// Returns what was applied: "batch", "fifo", "batch (fifo not permitted:
+// ...)" or "normal (...)". Throws core::InputError for any other value.
 std::string useLockstepScheduling();
+
+// CPU time a fifo thread may run without blocking before it is demoted:
+// 2 s, or VISFORM_RT_WATCHDOG_MS (tests).
+std::chrono::milliseconds realtimeWatchdog();
+
+// Threads of this process demoted from fifo by the watchdog so far.
+int realtimeDemotions();
+
+// For the process's log at its end: "" when no thread was demoted, else how
+// many and why.
+std::string realtimeDemotionNote();
 
 }  // namespace visform::core
