@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
   std::string log_path;
   cli.add_option("--log", log_path,
                  "write every observation (and frames with none) to this CSV file");
+  bool whole = false;
+  cli.add_flag("--whole-frames", whole,
+               "search every frame whole (default: around the last frame's leaders, the whole "
+               "frame every 8th frame and whenever a leader is missing there)");
   CLI11_PARSE(cli, argc, argv);
   // One thread: a swarm runs a vision process per robot on few cores, and
   // OpenCV's worker pools would only hand frames between threads.
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
       if (const std::string policy = core::useLockstepScheduling(); policy != "batch")
         std::cerr << "visform-vision: lockstep scheduling " << policy << '\n';
     opt.log_path = log_path;
+    opt.roi = !whole;
     visform::vision_service::VisionApp app(sc, opt, shutdown);
     const int rc = app.run();
     if (const std::string note = core::realtimeDemotionNote(); !note.empty())

@@ -15,7 +15,7 @@ VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
                      const dds::ShutdownSignal& shutdown)
     : opt_(options),
       shutdown_(shutdown),
-      core_(sc, options.robot),
+      core_(sc, options.robot, PanConfig{}, RoiConfig{options.roi}),
       participant_(dds::Participant::forRobot(options.robot, "vision")),
       image_(participant_.makeReader<sensor_msgs::msg::dds_::Image_PubSubType>(
           dds::topics::image(options.robot), dds::qos::image(options.lockstep))),
@@ -204,8 +204,9 @@ int VisionApp::run() {
   }
   stopCallbacks();
   pump_.locked([&] { publishStatus(last_stamp_, "shutting down"); });
-  std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames, " << processing_ms_
-            << " ms/frame" << std::endl;
+  std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames (" << core_.wholeFrames()
+            << " searched whole, the others around the leaders), " << processing_ms_ << " ms/frame"
+            << std::endl;
   return 0;
 }
 

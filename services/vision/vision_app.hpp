@@ -27,6 +27,7 @@ struct VisionOptions {
   bool lockstep = true;
   double pan_timeout = 0.5;  // lockstep: wall s to wait for the pan state of a frame
   std::string log_path;      // if set: every observation as CSV (what this robot believed)
+  bool roi = true;           // search around the last frame's leaders (RoiConfig)
 };
 
 class VisionApp {

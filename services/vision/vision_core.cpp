@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "marker_setup.hpp"
 #include "visform/core/angles.hpp"
@@ -22,8 +23,8 @@ Eigen::Matrix3d intrinsicsOf(const scenario::CameraConfig& c) {
 
 }  // namespace
 
-VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan)
-    : robot_(robot), observer_(world::markerGeometry(sc)), pan_(pan) {
+VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan, RoiConfig roi)
+    : robot_(robot), observer_(world::markerGeometry(sc)), pan_(pan), roi_config_(roi) {
   const auto& r = sc.robot(robot);
   if (world::markerFamily(sc) != markers::Family::Visform)
     throw core::InputError(sc.path +
@@ -36,8 +37,48 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan)
   half_fov_ = core::deg2rad(sc.camera.hfov_deg) / 2.0;
 }
 
+const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan) {
+  const auto seesEveryLeader = [this](const vision::Detections& d) {
+    return std::all_of(leaders_.begin(), leaders_.end(), [&](int id) {
+      return std::any_of(d.markers.begin(), d.markers.end(),
+                         [&](const vision::Detection& m) { return m.robot == id; });
+    });
+  };
+  const vision::Detections* det = nullptr;
+  if (roi_config_.enabled && leader_box_ && last_pan_ && since_whole_ + 1 < roi_config_.full_every) {
+    // The pan's turn since the last frame shifts the view by about f·Δpan px.
+    const double turn = camera_.K(0, 0) * std::abs(pan - *last_pan_);
+    const cv::Rect& b = *leader_box_;
+    const int mx = static_cast<int>(std::ceil(
+        std::max<double>(roi_config_.min_margin_px, roi_config_.margin_x * b.width) + turn));
+    const int my = static_cast<int>(
+        std::ceil(std::max<double>(roi_config_.min_margin_px, roi_config_.margin_y * b.height)));
+    det = &detector_.detect(image, cv::Rect(b.x - mx, b.y - my, b.width + 2 * mx, b.height + 2 * my));
+    if (!seesEveryLeader(*det)) det = nullptr;  // lost one: the whole frame, now
+  }
+  if (det) {
+    ++since_whole_;
+  } else {
+    det = &detector_.detect(image);
+    since_whole_ = 0;
+    ++whole_frames_;
+  }
+  last_pan_ = pan;
+  leader_box_.reset();
+  if (seesEveryLeader(*det) && !leaders_.empty()) {
+    cv::Rect box;
+    for (const vision::Detection& m : det->markers) {
+      if (std::find(leaders_.begin(), leaders_.end(), m.robot) == leaders_.end()) continue;
+      const cv::Rect r = cv::boundingRect(std::vector<cv::Point2f>(m.corners.begin(), m.corners.end()));
+      box = box.empty() ? r : (box | r);
+    }
+    leader_box_ = box;
+  }
+  return *det;
+}
+
 std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, double pan) {
-  const vision::Detections& det = detector_.detect(image);
+  const vision::Detections& det = detect(image, pan);
   std::vector<vision::RobotObservation> seen = observer_.observe(det, camera_, pan);
   seen.erase(
       std::remove_if(seen.begin(), seen.end(), [&](const auto& o) { return o.robot == robot_; }),

@@ -26,9 +26,25 @@ struct PanConfig {
   double edge_margin = 0.12;  // [rad] kept between the seen leader and the image edge
 };
 
+// Where the next frame is searched. Threshold and contours take about half
+// of a frame's detection time, and a follower's leaders fill a part of its
+// view, so after a frame that showed every leader the next is searched only
+// around them (vision::Detector::detect with a region): the leaders' box,
+// widened by a margin and by the pan's turn between the two frames. A
+// leader missing from the region gets the whole frame searched at once (the
+// same frame: no observation is lost), and so does every `full_every`-th
+// frame, which finds robots that came into view elsewhere.
+struct RoiConfig {
+  bool enabled = true;
+  int full_every = 8;        // frames
+  double margin_x = 0.35;    // of the box's width, each side
+  double margin_y = 0.25;    // of the box's height, each side
+  int min_margin_px = 32;
+};
+
 class VisionCore {
  public:
-  VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan = {});
+  VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan = {}, RoiConfig roi = {});
 
   // Every other robot seen in `image` (mono8 or rgb8) taken with pan angle `pan`.
   std::vector<vision::RobotObservation> process(const cv::Mat& image, double pan);
@@ -39,17 +55,29 @@ class VisionCore {
   // field of view is still "kept looking for".
   double panCommand(double pan);
 
+  // Frames searched whole so far (the rest only in a region).
+  long wholeFrames() const { return whole_frames_; }
+
   void setIntrinsics(const Eigen::Matrix3d& K) { camera_.K = K; }
   const vision::CameraModel& camera() const { return camera_; }
   const std::vector<int>& leaders() const { return leaders_; }
 
  private:
+  // The frame's detections: in the region around the last frame's leaders
+  // when RoiConfig allows, else (or when one is missing there) the whole frame.
+  const vision::Detections& detect(const cv::Mat& image, double pan);
+
   int robot_;
   std::vector<int> leaders_;  // targets of the pan: leaders (and a declared fallback)
   vision::CameraModel camera_;
   vision::Detector detector_;
   vision::RobotObserver observer_;
   PanConfig pan_;
+  RoiConfig roi_config_;
+  std::optional<cv::Rect> leader_box_;  // every leader's markers in the last frame
+  std::optional<double> last_pan_;      // the last frame's pan
+  int since_whole_ = 0;                 // frames since the last whole one
+  long whole_frames_ = 0;
   std::optional<double> target_bearing_;  // theta_t of the pan target in the last frame
   double half_fov_ = 0.5;                 // [rad]
   int partial_frames_ = 0;                // frames with one of two leaders in view

@@ -20,6 +20,10 @@ Detector::Detector(const DetectorConfig& config)
       reader_(checked(config.codebook), config.reader) {}
 
 const Detections& Detector::detect(const cv::Mat& image) {
+  return detect(image, cv::Rect(0, 0, image.cols, image.rows));
+}
+
+const Detections& Detector::detect(const cv::Mat& image, const cv::Rect& roi) {
   if (image.empty()) throw core::InputError("Detector::detect: empty image");
   if (image.depth() != CV_8U) throw core::InputError("Detector::detect: image must be 8-bit");
   if (image.channels() == 1) {
@@ -31,9 +35,17 @@ const Detections& Detector::detect(const cv::Mat& image) {
   } else {
     throw core::InputError("Detector::detect: image must have 1, 3 or 4 channels");
   }
-  binary_ = &thresholder_.apply(gray_);
-  quads_ = &quadDetector_.detect(*binary_, gray_);
+  const cv::Rect region = roi & cv::Rect(0, 0, gray_.cols, gray_.rows);
   out_.markers.clear();
+  if (region.empty()) {  // nothing to look at
+    noQuads_.clear();
+    binary_ = &empty_;
+    quads_ = &noQuads_;
+    out_.contours = out_.quads = out_.rejected = 0;
+    return out_;
+  }
+  binary_ = &thresholder_.apply(gray_(region));
+  quads_ = &quadDetector_.detect(*binary_, gray_, region.tl());
   out_.contours = quadDetector_.contourCount();
   out_.quads = static_cast<int>(quads_->size());
   out_.rejected = 0;

@@ -105,16 +105,20 @@ bool refineByEdges(const cv::Mat& gray, Quad& q) {
   return true;
 }
 
-const std::vector<Quad>& QuadDetector::detect(const cv::Mat& binary, const cv::Mat& gray) {
+const std::vector<Quad>& QuadDetector::detect(const cv::Mat& binary, const cv::Mat& gray,
+                                              cv::Point offset) {
   quads_.clear();
   contours_.clear();
   // Outer boundaries of every dark component, also of those lying in a hole
   // of another (a marker's white panel inside a dark background region):
   // the two-level hierarchy's top level.
-  cv::findContours(binary, contours_, hierarchy_, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(binary, contours_, hierarchy_, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE, offset);
   contourCount_ = static_cast<int>(contours_.size());
-  const double maxArea = config_.maxAreaFraction * binary.rows * binary.cols;
-  const float w = static_cast<float>(binary.cols - 1), h = static_cast<float>(binary.rows - 1);
+  const double maxArea = config_.maxAreaFraction * gray.rows * gray.cols;
+  // The region's edges (the image's without an offset).
+  const float x0 = static_cast<float>(offset.x), y0 = static_cast<float>(offset.y);
+  const float x1 = static_cast<float>(offset.x + binary.cols - 1);
+  const float y1 = static_cast<float>(offset.y + binary.rows - 1);
   for (std::size_t ci = 0; ci < contours_.size(); ++ci) {
     const auto& contour = contours_[ci];
     if (hierarchy_[ci][3] >= 0) continue;  // a hole boundary
@@ -136,8 +140,8 @@ const std::vector<Quad>& QuadDetector::detect(const cv::Mat& binary, const cv::M
     double minSide = 1e9, maxSide = 0.0;
     for (int i = 0; i < 4 && ok; ++i) {
       const cv::Point2f& p = q.corners[i];
-      if (p.x < config_.borderMarginPx || p.y < config_.borderMarginPx ||
-          p.x > w - config_.borderMarginPx || p.y > h - config_.borderMarginPx) {
+      if (p.x < x0 + config_.borderMarginPx || p.y < y0 + config_.borderMarginPx ||
+          p.x > x1 - config_.borderMarginPx || p.y > y1 - config_.borderMarginPx) {
         ok = false;
       }
       const double ang = interiorAngleDeg(q.corners[(i + 3) % 4], p, q.corners[(i + 1) % 4]);

@@ -120,6 +120,58 @@ TEST(Detector, SeveralMarkersAndPartialOcclusion) {
   }
 }
 
+cv::Rect boxOf(const PlacedFace& f, int margin) {
+  cv::Rect b = cv::boundingRect(std::vector<cv::Point2f>(f.corners.begin(), f.corners.end()));
+  return cv::Rect(b.x - margin, b.y - margin, b.width + 2 * margin, b.height + 2 * margin);
+}
+
+// Searching a region (a tracker's shortcut): inside it the same markers as in
+// the whole image, with the same corners; outside it nothing; a marker cut by
+// its edge rejected; a region partly off the image clipped; none at all
+// when it is wholly off the image.
+TEST(Detector, ARegionFindsWhatTheWholeImageFindsInsideIt) {
+  core::Rng rng(107);
+  const auto K = testing::testK();
+  Detector whole, part;
+  int compared = 0;
+  for (int k = 0; k < 20; ++k) {
+    cv::Mat img = testing::background(rng);
+    std::vector<PlacedFace> faces;
+    for (int j = 0; j < 3; ++j) {
+      RigidPose p;
+      p.R = Eigen::AngleAxisd(rng.uniform(-0.5, 0.5), Eigen::Vector3d::UnitY()).toRotationMatrix();
+      p.t = Eigen::Vector3d(-0.45 + 0.45 * j, rng.uniform(-0.1, 0.1), rng.uniform(1.2, 1.8));
+      faces.push_back(drawFace(img, K, p, 3 * k % 40 + j, j + 2));
+    }
+    const Detections& all = whole.detect(img);
+    const PlacedFace& mid = faces[1];
+    const Detection* m = find(all, mid.robot, mid.face);
+    ASSERT_TRUE(m) << k;
+    const Detections& in = part.detect(img, boxOf(mid, 30));
+    ASSERT_EQ(in.markers.size(), 1U) << k;  // the middle face only
+    EXPECT_EQ(in.markers[0].robot, mid.robot);
+    EXPECT_EQ(in.markers[0].face, mid.face);
+    for (int i = 0; i < 4; ++i) EXPECT_LT(cv::norm(in.markers[0].corners[i] - m->corners[i]), 0.05) << k;
+    ++compared;
+    // The region's edge through the middle of the face: cut off, rejected.
+    cv::Rect cut = boxOf(mid, 30);
+    cut.width = static_cast<int>(0.5F * (mid.corners[0].x + mid.corners[1].x)) - cut.x;
+    EXPECT_FALSE(find(part.detect(img, cut), mid.robot, mid.face)) << k;
+  }
+  EXPECT_EQ(compared, 20);
+  // Partly off the image: clipped, and what lies inside is found.
+  cv::Mat img = testing::background(rng);
+  RigidPose p;
+  p.t = Eigen::Vector3d(-0.45, 0.0, 1.4);
+  const PlacedFace left = drawFace(img, K, p, 5, 1);
+  const cv::Rect b = boxOf(left, 30);
+  EXPECT_TRUE(find(part.detect(img, cv::Rect(-200, b.y, b.x + b.width + 200, b.height)), 5, 1));
+  const Detections& none = part.detect(img, cv::Rect(700, 500, 50, 50));
+  EXPECT_TRUE(none.markers.empty());
+  EXPECT_EQ(none.contours, 0);
+  EXPECT_TRUE(part.lastQuads().empty());
+}
+
 // A face seen at a grazing angle is rejected rather than misread.
 TEST(Detector, GrazingViewsAreRejectedNotMisread) {
   core::Rng rng(104);

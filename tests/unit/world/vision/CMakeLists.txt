@@ -1,5 +1,7 @@
 # The vision service's pure core (services/vision/vision_core.hpp): no DDS.
-visform_test(test_vision_core SOURCES test_pan_sweep.cpp test_frame_check.cpp DEPS visform::vision_core)
+visform_test(test_vision_core SOURCES test_pan_sweep.cpp test_frame_check.cpp test_roi.cpp DEPS visform::vision_core)
+# test_roi draws marker faces with the vision tests' synthetic scenes.
+target_include_directories(test_vision_core PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/vision)
 # The vision process against a world played by the test (DDS, one process).
 if(TARGET visform-vision)
   visform_test(test_vision_service SOURCES test_vision_service.cpp DEPS visform::dds LABELS system)

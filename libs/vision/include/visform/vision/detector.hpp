@@ -54,8 +54,14 @@ class Detector {
   // Detects the markers of a CV_8UC1 image or the green channel of a
   // CV_8UC3/CV_8UC4 image (§4.2.2). The result is valid until the next call.
   const Detections& detect(const cv::Mat& image);
+  // The same, looking only inside `roi` (clipped to the image): threshold and
+  // contours run on the region alone, corners and codes are read on the whole
+  // image, and a marker cut by the region's edge is rejected. Lets a tracker
+  // skip the rest of the frame (services/vision/vision_core.hpp says when).
+  const Detections& detect(const cv::Mat& image, const cv::Rect& roi);
 
-  // Intermediate images of the last call (for tools and debugging).
+  // Intermediate images of the last call (for tools and debugging; binary()
+  // covers the last call's region only).
   const cv::Mat& gray() const { return gray_; }
   const cv::Mat& binary() const { return *binary_; }
   const std::vector<Quad>& lastQuads() const { return *quads_; }
@@ -71,6 +77,8 @@ class Detector {
   cv::Mat green_;  // green channel buffer, reused
   const cv::Mat* binary_ = nullptr;
   const std::vector<Quad>* quads_ = nullptr;
+  cv::Mat empty_;               // binary() after an empty region
+  std::vector<Quad> noQuads_;   // lastQuads() after an empty region
   Detections out_;
 };
 

@@ -36,8 +36,12 @@ class QuadDetector {
   explicit QuadDetector(const QuadConfig& config = {});
 
   // Quads in `binary` (255 = dark); `gray` is used for sub-pixel refinement.
-  // The returned vector is reused by the next call.
-  const std::vector<Quad>& detect(const cv::Mat& binary, const cv::Mat& gray);
+  // `binary` may cover only a region of `gray` whose top-left corner is at
+  // `offset`: quads come in `gray`'s coordinates, and a quad touching the
+  // region's edge is cut off and rejected as one at the image's edge is.
+  // maxAreaFraction is of `gray`. The returned vector is reused by the next call.
+  const std::vector<Quad>& detect(const cv::Mat& binary, const cv::Mat& gray,
+                                  cv::Point offset = {});
 
   const QuadConfig& config() const { return config_; }
   int contourCount() const { return contourCount_; }
