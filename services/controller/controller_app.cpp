@@ -171,10 +171,11 @@ void ControllerApp::onOdometry() {
 
 void ControllerApp::waitForVision() {
   // Before the first answer: the vision service's writer, so that the first
-  // frame's observations are not missed (lockstep determinism). At most 10 s,
-  // in slices that see a shutdown: this runs in the odometry callback, and
-  // run() waits for that callback before it can end (a SIGTERM during this
-  // wait once left a controller alive 5 s later, SIGKILLed by the launcher).
+  // frame's observations are not missed (lockstep determinism). At most
+  // dds::qos::kFirstAnswerWait, in slices that see a shutdown: this runs in
+  // the odometry callback, and run() waits for that callback before it can
+  // end (a SIGTERM during this wait once left a controller alive 5 s later,
+  // SIGKILLed by the launcher).
   const auto start = Clock::now();
   bool said = false;
   while (!observations_.waitForWriters(1, std::chrono::milliseconds(100))) {
@@ -185,9 +186,9 @@ void ControllerApp::waitForVision() {
                 << ": waiting for the vision service's observations writer\n";
       said = true;
     }
-    if (waited >= std::chrono::seconds(10)) {
-      std::cerr << "controller robot" << opt_.robot
-                << ": no observations writer after 10 s (vision not up?); going on without\n";
+    if (waited >= dds::qos::kFirstAnswerWait) {
+      std::cerr << "controller robot" << opt_.robot << ": no observations writer after "
+                << dds::qos::kFirstAnswerWait.count() << " s (vision not up?); going on without\n";
       return;
     }
   }
@@ -209,8 +210,8 @@ void ControllerApp::answer(const visform::msg::Odometry& odom) {
   const control::Command c =
       core_.step(static_cast<double>(stamp_ns) * 1e-9, odom.v(), odom.omega(), frame);
   if (core_.corrections() != corrections_before)
-    std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9
-              << " s: " << c.status << '\n';
+    std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: " << c.status
+              << '\n';
   if (core_.mode() != last_mode_ || (opt_.verbose && c.status != last_status_)) {
     std::cout << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: mode "
               << core_.mode() << ", " << c.status << std::endl;

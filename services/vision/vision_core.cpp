@@ -45,7 +45,8 @@ const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan) {
     });
   };
   const vision::Detections* det = nullptr;
-  if (roi_config_.enabled && leader_box_ && last_pan_ && since_whole_ + 1 < roi_config_.full_every) {
+  if (roi_config_.enabled && leader_box_ && last_pan_ &&
+      since_whole_ + 1 < roi_config_.full_every) {
     // The pan's turn since the last frame shifts the view by about f·Δpan px.
     const double turn = camera_.K(0, 0) * std::abs(pan - *last_pan_);
     const cv::Rect& b = *leader_box_;
@@ -53,7 +54,8 @@ const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan) {
         std::max<double>(roi_config_.min_margin_px, roi_config_.margin_x * b.width) + turn));
     const int my = static_cast<int>(
         std::ceil(std::max<double>(roi_config_.min_margin_px, roi_config_.margin_y * b.height)));
-    det = &detector_.detect(image, cv::Rect(b.x - mx, b.y - my, b.width + 2 * mx, b.height + 2 * my));
+    det =
+        &detector_.detect(image, cv::Rect(b.x - mx, b.y - my, b.width + 2 * mx, b.height + 2 * my));
     if (!seesEveryLeader(*det)) det = nullptr;  // lost one: the whole frame, now
   }
   if (det) {
@@ -69,7 +71,8 @@ const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan) {
     cv::Rect box;
     for (const vision::Detection& m : det->markers) {
       if (std::find(leaders_.begin(), leaders_.end(), m.robot) == leaders_.end()) continue;
-      const cv::Rect r = cv::boundingRect(std::vector<cv::Point2f>(m.corners.begin(), m.corners.end()));
+      const cv::Rect r =
+          cv::boundingRect(std::vector<cv::Point2f>(m.corners.begin(), m.corners.end()));
       box = box.empty() ? r : (box | r);
     }
     leader_box_ = box;
@@ -123,9 +126,9 @@ double VisionCore::panCommand(double pan) {
     // frame's pan: with camera.latency that command is not applied yet when
     // the next frame is taken, and stepping from the frame's pan swept at half
     // speed. (Without latency the joint has reached it: the same as its pan.)
-    const double base =
-        last_sweep_cmd_ ? pan + std::clamp(*last_sweep_cmd_ - pan, -pan_.sweep_step, pan_.sweep_step)
-                        : pan;
+    const double base = last_sweep_cmd_ ? pan + std::clamp(*last_sweep_cmd_ - pan, -pan_.sweep_step,
+                                                           pan_.sweep_step)
+                                        : pan;
     if (base >= pan_.sweep_limit) sweep_dir_ = -1.0;
     if (base <= -pan_.sweep_limit) sweep_dir_ = 1.0;
     cmd = base + sweep_dir_ * pan_.sweep_step;

@@ -36,9 +36,9 @@ struct PanConfig {
 // frame, which finds robots that came into view elsewhere.
 struct RoiConfig {
   bool enabled = true;
-  int full_every = 8;        // frames
-  double margin_x = 0.35;    // of the box's width, each side
-  double margin_y = 0.25;    // of the box's height, each side
+  int full_every = 8;      // frames
+  double margin_x = 0.35;  // of the box's width, each side
+  double margin_y = 0.25;  // of the box's height, each side
   int min_margin_px = 32;
 };
 

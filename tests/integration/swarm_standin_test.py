@@ -6,6 +6,7 @@ process that ignores SIGTERM, `swarm down`, and bad usage. Every step is
 bounded; no process may outlive its run.
 """
 import json
+import mmap
 import os
 import signal
 import stat
@@ -139,10 +140,27 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         build = make_build(tmp)
 
-        # 1. A normal run.
+        # 1. A normal run. Before it starts, the launcher removes Fast DDS
+        # shared-memory files that nobody has open (left by kill -9), and
+        # only those: one this test holds mapped stays.
+        stale = f"/dev/shm/fastrtps_port_visform_test_stale_{os.getpid()}"
+        held = f"/dev/shm/fastrtps_port_visform_test_held_{os.getpid()}"
+        for path in (stale, held):
+            with open(path, "wb") as f:
+                f.write(b"\0" * 4096)
+        held_f = open(held, "r+b")
+        held_map = mmap.mmap(held_f.fileno(), 4096)
+        held_f.close()  # mapped, no descriptor left: still in use
         r = Run(tmp, build, "normal", env={"STANDIN_WORLD_S": "10"})
         rc = r.finish()
         check(rc == 0, f"normal run exits 0 (got {rc})")
+        check(not os.path.exists(stale) and "stale Fast DDS shared-memory files" in r.log,
+              "a shared-memory file nobody had open was removed, and the launcher said so")
+        check(os.path.exists(held), "a shared-memory file still mapped was kept")
+        held_map.close()
+        for path in (stale, held):
+            if os.path.exists(path):
+                os.unlink(path)
         p = r.processes()
         names = sorted(by_name(p))
         # robot1 leads on its trajectory: no vision service (nothing to look at).

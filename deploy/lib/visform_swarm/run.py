@@ -10,6 +10,7 @@ import subprocess
 import sys
 import time
 
+from . import shm
 from . import state as statefile
 from .errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from .procs import Child, stop_all, utc_now
@@ -311,6 +312,7 @@ def up(info, opt):
     if not os.path.exists(os.path.join(run_dir, "scenario.yaml")):
         shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
     swarm = Swarm(info, opt, run_dir, children)
+    shm.remove_stale(swarm.say)
     launcher_fifo(info, opt, swarm.say)
     old_handlers = {s: signal.signal(s, swarm.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
@@ -324,6 +326,7 @@ def up(info, opt):
         killed = swarm.stop()
         if killed or any((c.returncode or 0) == -signal.SIGKILL for c in children):
             clean_shm(swarm.say)
+            shm.remove_stale(swarm.say)
     finally:
         for s, h in old_handlers.items():
             signal.signal(s, h)
@@ -377,5 +380,7 @@ def summary_lines(run_dir):
                    + (f"{settle:.2f} s" if isinstance(settle, (int, float)) else "never")
                    + ", rms last 5 s " + ", ".join(f"{x:.4f}" for x in rms if isinstance(x, (int, float))))
     if "collisions" in s:
-        out.append(f"collisions {s['collisions']}, min pair distance {s.get('min_pair_distance_m')} m")
+        d = s.get("min_pair_distance_m")
+        out.append(f"collisions {s['collisions']}, min pair distance "
+                   + (f"{d:.3f} m" if isinstance(d, (int, float)) else "unknown"))
     return out

@@ -36,7 +36,8 @@ void onRealtimeLimit(int /*sig*/) {
 std::string tryFifo() {
   const auto soft = static_cast<rlim_t>(realtimeWatchdog().count()) * 1000;  // µs
   const rlimit limit{soft, soft + 10'000'000};
-  if (setrlimit(RLIMIT_RTTIME, &limit) != 0) return std::string("RLIMIT_RTTIME: ") + std::strerror(errno);
+  if (setrlimit(RLIMIT_RTTIME, &limit) != 0)
+    return std::string("RLIMIT_RTTIME: ") + std::strerror(errno);
   struct sigaction sa {};
   sa.sa_handler = onRealtimeLimit;
   sigemptyset(&sa.sa_mask);

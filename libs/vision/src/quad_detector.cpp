@@ -1,13 +1,12 @@
 #include "visform/vision/quad_detector.hpp"
 
-#include "visform/vision/code_reader.hpp"
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "visform/core/angles.hpp"
+#include "visform/vision/code_reader.hpp"
 
 namespace visform::vision {
 

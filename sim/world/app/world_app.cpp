@@ -348,11 +348,13 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
   // vision in the loop the pan command of the frame due now (the frame of
   // this tick, or camera.latency earlier), so pan is deterministic.
   // The first tick waits longer: before its first answer a follower's
-  // controller waits (up to 10 s) for its vision service's writer, whose
-  // discovery the world's own start-up check cannot see; declaring it dead
-  // at t = 0 for that would make the run depend on discovery timing.
-  constexpr double kFirstAnswerGrace = 10.0;  // s: the controller's wait (ControllerApp::waitForVision)
-  const double timeout_s = opt_.command_timeout + (first_tick ? kFirstAnswerGrace : 0.0);
+  // controller waits (up to dds::qos::kFirstAnswerWait) for its vision
+  // service's writer, whose discovery the world's own start-up check cannot
+  // see; declaring it dead at t = 0 for that would make the run depend on
+  // discovery timing.
+  const double grace_s =
+      first_tick ? static_cast<double>(dds::qos::kFirstAnswerWait.count()) : 0.0;
+  const double timeout_s = opt_.command_timeout + grace_s;
   const auto timeout = std::chrono::milliseconds(std::llround(timeout_s * 1e3));
   // Odometry and cmd_vel are best effort (dds::qos::odom): while a robot's
   // command is missing, its odometry is sent again every kResend; its

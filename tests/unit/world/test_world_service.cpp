@@ -2,7 +2,7 @@
 // measurements: the world needs controllers only). A follower's first
 // answer may come late: its controller first waits for its vision
 // service's writer, which the world's start-up check cannot see, so the
-// first lockstep tick allows command_timeout + 10 s (world_app.cpp).
+// first lockstep tick allows command_timeout + dds::qos::kFirstAnswerWait (10 s, world_app.cpp).
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <gtest/gtest.h>
 #include <unistd.h>

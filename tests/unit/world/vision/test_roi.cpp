@@ -8,8 +8,8 @@
 #include <opencv2/core.hpp>
 
 #include "face_scene.hpp"
-#include "vision_core.hpp"
 #include "visform/scenario/scenario.hpp"
+#include "vision_core.hpp"
 
 using namespace visform;
 

@@ -77,8 +77,8 @@ class Detector {
   cv::Mat green_;  // green channel buffer, reused
   const cv::Mat* binary_ = nullptr;
   const std::vector<Quad>* quads_ = nullptr;
-  cv::Mat empty_;               // binary() after an empty region
-  std::vector<Quad> noQuads_;   // lastQuads() after an empty region
+  cv::Mat empty_;              // binary() after an empty region
+  std::vector<Quad> noQuads_;  // lastQuads() after an empty region
   Detections out_;
 };
 
