@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "two_robots.hpp"
 #include "vision_core.hpp"
 #include "visform/scenario/scenario.hpp"
 
@@ -15,19 +16,13 @@ using namespace visform;
 
 namespace {
 
-const char* kTwo = R"(name: two
-seed: 1
-time: {dt: 0.01, duration: 3, measurement_period: 0.03}
-robots:
-  - {id: 1, pose: [0, 0, 0], trajectory: {type: line, v: 0.5}}
-  - {id: 2, pose: [-1.5, 0, 0], follow: {leader: 1, ell: 1.5, alpha_deg: 0}}
-)";
+using vision_service::testing::kTwoRobots;
 
 // Commands of `frames` frames with nothing in view. The joint ends each frame
 // at the command of `lag` frames before (0: the last one), moving at most
 // `rate` per frame.
 std::vector<double> sweep(int frames, int lag, double rate = 1e9) {
-  const auto sc = scenario::parseScenario(kTwo);
+  const auto sc = scenario::parseScenario(kTwoRobots);
   vision_service::VisionCore core(sc, 2);
   const cv::Mat blank(sc.camera.height, sc.camera.width, CV_8UC1, cv::Scalar(128));
   std::vector<double> cmds, pans{0.0};

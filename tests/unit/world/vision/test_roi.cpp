@@ -9,19 +9,14 @@
 
 #include "face_scene.hpp"
 #include "visform/scenario/scenario.hpp"
+#include "two_robots.hpp"
 #include "vision_core.hpp"
 
 using namespace visform;
 
 namespace {
 
-const char* kTwo = R"(name: two
-seed: 1
-time: {dt: 0.01, duration: 3, measurement_period: 0.03}
-robots:
-  - {id: 1, pose: [0, 0, 0], trajectory: {type: line, v: 0.5}}
-  - {id: 2, pose: [-1.5, 0, 0], follow: {leader: 1, ell: 1.5, alpha_deg: 0}}
-)";
+using vision_service::testing::kTwoRobots;
 
 // Robot 1's face 4 at (x, 0, z) in front of the camera of `core`.
 cv::Mat leaderAt(const vision_service::VisionCore& core, double x, double z = 1.4) {
@@ -42,7 +37,7 @@ bool seesLeader(const std::vector<vision::RobotObservation>& seen) {
 }  // namespace
 
 TEST(VisionRoi, AroundTheLeaderWithAWholeFrameEveryEighth) {
-  const auto sc = scenario::parseScenario(kTwo);
+  const auto sc = scenario::parseScenario(kTwoRobots);
   vision_service::VisionCore core(sc, 2);
   const cv::Mat img = leaderAt(core, 0.0);
   for (int k = 0; k < 20; ++k) EXPECT_TRUE(seesLeader(core.process(img, 0.0))) << k;
@@ -50,7 +45,7 @@ TEST(VisionRoi, AroundTheLeaderWithAWholeFrameEveryEighth) {
 }
 
 TEST(VisionRoi, ALeaderOutsideTheRegionIsFoundInTheSameFrame) {
-  const auto sc = scenario::parseScenario(kTwo);
+  const auto sc = scenario::parseScenario(kTwoRobots);
   vision_service::VisionCore core(sc, 2);
   ASSERT_TRUE(seesLeader(core.process(leaderAt(core, 0.0), 0.0)));
   ASSERT_TRUE(seesLeader(core.process(leaderAt(core, 0.0), 0.0)));
@@ -64,7 +59,7 @@ TEST(VisionRoi, ALeaderOutsideTheRegionIsFoundInTheSameFrame) {
 }
 
 TEST(VisionRoi, ThePansTurnWidensTheRegion) {
-  const auto sc = scenario::parseScenario(kTwo);
+  const auto sc = scenario::parseScenario(kTwoRobots);
   // The face moves ~60 px between frames, more than the region's fixed margin
   // (32 px for a face ~55 px wide) ...
   const double shift_m = 0.15;
@@ -82,7 +77,7 @@ TEST(VisionRoi, ThePansTurnWidensTheRegion) {
 }
 
 TEST(VisionRoi, OffSearchesEveryFrameWhole) {
-  const auto sc = scenario::parseScenario(kTwo);
+  const auto sc = scenario::parseScenario(kTwoRobots);
   vision_service::RoiConfig off;
   off.enabled = false;
   vision_service::VisionCore core(sc, 2, {}, off);
@@ -92,7 +87,7 @@ TEST(VisionRoi, OffSearchesEveryFrameWhole) {
 }
 
 TEST(VisionRoi, NoLeaderInViewMeansWholeFrames) {
-  const auto sc = scenario::parseScenario(kTwo);
+  const auto sc = scenario::parseScenario(kTwoRobots);
   vision_service::VisionCore core(sc, 2);
   core::Rng rng(9);
   const cv::Mat empty = vision::testing::background(rng);

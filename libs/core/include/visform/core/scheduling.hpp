@@ -43,7 +43,8 @@ namespace visform::core {
 // lockstep policy chosen by VISFORM_SCHED: "batch" (the default), "fifo" or
 // "normal" (leave the policy alone). Call before any thread is started.
 // Returns what was applied: "batch", "fifo", "batch (fifo not permitted:
-// ...)" or "normal (...)". Throws core::InputError for any other value.
+// ...)" or "normal (...)". Throws core::InputError for any other value, and
+// under fifo for a bad VISFORM_RT_WATCHDOG_MS.
 std::string useLockstepScheduling();
 
 // CPU time a fifo thread may run without blocking before it is demoted:
