@@ -76,5 +76,5 @@ def remove_stale(say, shm_dir="/dev/shm"):
             pass
     if removed:
         say(f"removed {len(removed)} stale Fast DDS shared-memory files from {shm_dir} "
-            f"(no process had them open; left by processes killed outside the launcher)")
+            f"(no process had them open: left by killed Fast DDS processes)")
     return removed
