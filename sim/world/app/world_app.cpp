@@ -366,8 +366,9 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
       reviveIfBack(*io, stamp_ns);
       continue;
     }
-    const auto deadline = Clock::now() + timeout;
-    auto next_resend = Clock::now() + kResend;
+    const auto asked = Clock::now();
+    const auto deadline = asked + timeout;
+    auto next_resend = asked + kResend;
     const bool need_pan = !io->pans_due.empty() && io->pans_due.front() + latency_ns_ <= stamp_ns;
     const std::int64_t pan_frame = need_pan ? io->pans_due.front() : -1;
     bool got_cmd = false, got_pan = !need_pan;
@@ -415,6 +416,12 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
     }
+    // A stall of a second or more is worth a line: it costs the run's
+    // real-time factor and would otherwise leave no trace.
+    if (const double waited = std::chrono::duration<double>(Clock::now() - asked).count();
+        got_cmd && got_pan && waited >= 1.0)
+      log("world: robot" + std::to_string(io->id) + " answered t=" +
+          fmt(static_cast<double>(stamp_ns) * 1e-9, 3) + " s after " + fmt(waited, 1) + " s");
   }
 }
 

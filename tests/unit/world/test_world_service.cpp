@@ -74,7 +74,7 @@ TEST(WorldService, FirstTickWaitsLongerThanTheCommandTimeout) {
                                                            dds::qos::observations(), part)});
   }
   // Robot 2 answers its first tick 1.5 s late: three command timeouts, well
-  // inside the first tick's 10 s more.
+  // inside the first tick's dds::qos::kFirstAnswerWait more.
   const auto late = milliseconds(1500);
   std::optional<std::chrono::steady_clock::time_point> first_seen;
   int exit_code = -1;
@@ -102,6 +102,10 @@ TEST(WorldService, FirstTickWaitsLongerThanTheCommandTimeout) {
   ASSERT_TRUE(first_seen.has_value()) << "robot2's first tick never came";
   const std::string log = readFile(out / "world.log");
   EXPECT_EQ(log.find("dead robot"), std::string::npos) << log;
+  // The stall is in the log, and only robot 2's (the others answered at once).
+  EXPECT_NE(log.find("world: robot2 answered t=0.000 s after 1."), std::string::npos) << log;
+  EXPECT_EQ(log.find("world: robot1 answered"), std::string::npos) << log;
+  EXPECT_EQ(log.find("world: robot3 answered"), std::string::npos) << log;
   const std::string status = readFile(out / "status.json");
   EXPECT_NE(status.find("\"dead\":[]"), std::string::npos) << status;
   fs::remove_all(out);
