@@ -11,10 +11,10 @@
 //   bench: 102k -> 66k context switches).
 // - fifo (root or RLIMIT_RTPRIO; else batch): SCHED_FIFO priority 1. The
 //   kernel pushes a woken real-time thread at once to a CPU running nothing
-//   real-time, where the fair class balances lazily: this VM kind reports no
-//   shared cache between its CPUs, so a woken fair thread queues behind the
-//   running one while the other CPU idles (~13 % idle at 15 robots under
-//   batch). Interleaved bench runs: 15 robots RTF 0.96 -> 1.11, 7 robots
+//   real-time, where the fair class balances lazily (this VM kind exposes no
+//   cache topology, so the kernel may not search the other CPU on a
+//   wake-up): a woken fair thread queues behind the running one while the
+//   other CPU idles (~13 % idle at 15 robots under batch). Interleaved bench runs: 15 robots RTF 0.96 -> 1.11, 7 robots
 //   1.87 -> 2.35. The price: while the swarm runs, every other process of
 //   the machine shares the kernel's 5 % reserve (a shell command takes
 //   seconds); for benchmarks and unattended runs.
