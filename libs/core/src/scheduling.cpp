@@ -1,15 +1,23 @@
 #include "visform/core/scheduling.hpp"
 
+#include <cxxabi.h>
+#include <dlfcn.h>
 #include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
+#include <ucontext.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 #include "visform/core/error.hpp"
 
@@ -19,16 +27,57 @@ namespace {
 
 std::atomic<int> g_demotions{0};
 
+// Where the first demoted threads were when the limit hit: thread id and
+// instruction pointer, for the note at the process's end (which library and
+// function spun: the question session 8 left open).
+constexpr int kRemembered = 4;
+std::array<std::atomic<long>, kRemembered> g_tids{};
+std::array<std::atomic<std::uintptr_t>, kRemembered> g_pcs{};
+
 // SIGXCPU from RLIMIT_RTTIME: the kernel sends it while charging the thread
 // that ran too long, and delivers it to that (running) thread, so demoting
 // "this thread" demotes the spinner. Only async-signal-safe calls here.
-void onRealtimeLimit(int /*sig*/) {
+void onRealtimeLimit(int /*sig*/, siginfo_t* /*info*/, void* context) {
   const int saved = errno;
   sched_param p{};
   p.sched_priority = 0;
   syscall(SYS_sched_setscheduler, 0, SCHED_BATCH, &p);
-  g_demotions.fetch_add(1, std::memory_order_relaxed);
+  const int k = g_demotions.fetch_add(1, std::memory_order_relaxed);
+  if (k < kRemembered) {
+    g_tids[static_cast<std::size_t>(k)].store(syscall(SYS_gettid), std::memory_order_relaxed);
+#if defined(__x86_64__)
+    const auto* uc = static_cast<const ucontext_t*>(context);
+    g_pcs[static_cast<std::size_t>(k)].store(
+        static_cast<std::uintptr_t>(uc->uc_mcontext.gregs[REG_RIP]), std::memory_order_relaxed);
+#else
+    (void)context;
+#endif
+  }
   errno = saved;
+}
+
+// "tid 1234 (name) at libfoo.so+0x1a2b (symbol)" for a remembered demotion.
+std::string describeDemotion(int k) {
+  const long tid = g_tids[static_cast<std::size_t>(k)].load(std::memory_order_relaxed);
+  const auto pc = g_pcs[static_cast<std::size_t>(k)].load(std::memory_order_relaxed);
+  std::string out = "tid " + std::to_string(tid);
+  std::ifstream comm("/proc/self/task/" + std::to_string(tid) + "/comm");
+  if (std::string name; comm && std::getline(comm, name)) out += " (" + name + ")";
+  if (pc == 0) return out;
+  Dl_info dl{};
+  if (dladdr(reinterpret_cast<void*>(pc), &dl) != 0 && dl.dli_fname != nullptr) {
+    char offset[32];
+    std::snprintf(offset, sizeof offset, "+0x%zx",
+                  static_cast<std::size_t>(pc - reinterpret_cast<std::uintptr_t>(dl.dli_fbase)));
+    out += std::string(" at ") + dl.dli_fname + offset;
+    if (dl.dli_sname != nullptr) {
+      int status = 0;
+      char* pretty = abi::__cxa_demangle(dl.dli_sname, nullptr, nullptr, &status);
+      out += std::string(" (") + (status == 0 && pretty ? pretty : dl.dli_sname) + ")";
+      std::free(pretty);
+    }
+  }
+  return out;
 }
 
 // SCHED_FIFO 1 behind the RLIMIT_RTTIME guard (scheduling.hpp); returns an
@@ -39,9 +88,9 @@ std::string tryFifo() {
   if (setrlimit(RLIMIT_RTTIME, &limit) != 0)
     return std::string("RLIMIT_RTTIME: ") + std::strerror(errno);
   struct sigaction sa {};
-  sa.sa_handler = onRealtimeLimit;
+  sa.sa_sigaction = onRealtimeLimit;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
+  sa.sa_flags = SA_RESTART | SA_SIGINFO;
   if (sigaction(SIGXCPU, &sa, nullptr) != 0) return std::string("SIGXCPU: ") + std::strerror(errno);
   sched_param p{};
   p.sched_priority = 1;
@@ -67,9 +116,11 @@ int realtimeDemotions() { return g_demotions.load(std::memory_order_relaxed); }
 std::string realtimeDemotionNote() {
   const int n = realtimeDemotions();
   if (n == 0) return {};
-  return std::to_string(n) + (n == 1 ? " thread" : " threads") +
-         " ran the real-time watchdog's CPU time without blocking and went on under "
-         "SCHED_BATCH (a spin? core/scheduling.hpp)";
+  std::string out = std::to_string(n) + (n == 1 ? " thread" : " threads") +
+                    " ran the real-time watchdog's CPU time without blocking and went on under "
+                    "SCHED_BATCH (a spin? core/scheduling.hpp):";
+  for (int k = 0; k < std::min(n, kRemembered); ++k) out += (k ? "; " : " ") + describeDemotion(k);
+  return out;
 }
 
 std::string useLockstepScheduling() {

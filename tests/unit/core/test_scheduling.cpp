@@ -112,6 +112,16 @@ TEST_F(Scheduling, AFifoThreadThatSpinsIsDemotedToBatch) {
   EXPECT_EQ(during, SCHED_FIFO);
   EXPECT_EQ(after, SCHED_BATCH) << "still real time after " << spun_s << " s of spinning";
   EXPECT_EQ(realtimeDemotions(), before + 1);
+  // The note says which thread and where it was: somewhere in this test's
+  // spin loop (this binary, libc's sched_getscheduler, libstdc++'s or the
+  // vDSO's clock).
+  const std::string note = realtimeDemotionNote();
+  EXPECT_NE(note.find("1 thread ran the real-time watchdog's CPU time"), std::string::npos) << note;
+  EXPECT_NE(note.find("tid "), std::string::npos) << note;
+  bool inTheLoop = false;
+  for (const char* where : {"test_core", "libc.so", "libstdc++.so", "vdso"})
+    inTheLoop = inTheLoop || note.find(where) != std::string::npos;
+  EXPECT_TRUE(inTheLoop) << note;
   EXPECT_GE(spun_s, 0.08);  // not before its 100 ms of CPU
   EXPECT_LT(spun_s, 2.0);
 }
