@@ -40,8 +40,6 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
           dds::topics::odom(options.robot), dds::qos::odom())),
       observations_(participant_.makeReader<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
-      cmd_(participant_.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
-          dds::topics::cmdVel(options.robot), dds::qos::cmdVel())),
       status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(
           dds::topics::status(options.robot), dds::qos::status())),
       next_status_(Clock::now()) {
@@ -137,6 +135,12 @@ int ControllerApp::run() {
   // (this VM's most expensive operation); the observations reader has a
   // receive thread of its own (receiveThreadPerReader), so frameFor may wait
   // there. This thread only writes the status.
+  // A follower first waits for its vision service; only then does cmd_vel
+  // exist, and so the world's start-up check covers that discovery too.
+  if (!core_.isLeader()) waitForVision();
+  if (shutdown_.requested()) return 0;
+  cmd_.emplace(participant_.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
+      dds::topics::cmdVel(opt_.robot), dds::qos::cmdVel()));
   odom_.onData([this] { pump_.kick(); });
   try {
     pump_.kick();  // samples that came before the callback was set
@@ -170,12 +174,15 @@ void ControllerApp::onOdometry() {
 }
 
 void ControllerApp::waitForVision() {
-  // Before the first answer: the vision service's writer, so that the first
-  // frame's observations are not missed (lockstep determinism). At most
-  // dds::qos::kFirstAnswerWait, in slices that see a shutdown: this runs in
-  // the odometry callback, and run() waits for that callback before it can
-  // end (a SIGTERM during this wait once left a controller alive 5 s later,
-  // SIGKILLed by the launcher).
+  // Before cmd_vel exists: the vision service's writer, so that the first
+  // frame's observations are not missed (lockstep determinism). The world's
+  // start-up check waits for every robot's cmd_vel writer, so this
+  // discovery is part of start-up: when it was done at the first answer
+  // instead, a slow match (1 run in ~15 at 15 robots) stalled the run's
+  // first tick by ~10 s (RTF 0.45 for an 8 s run). At most
+  // dds::qos::kFirstAnswerWait, in slices that see a shutdown (a SIGTERM
+  // during this wait once left a controller alive 5 s later, SIGKILLed by
+  // the launcher).
   const auto start = Clock::now();
   bool said = false;
   while (!observations_.waitForWriters(1, std::chrono::milliseconds(100))) {
@@ -198,11 +205,10 @@ void ControllerApp::waitForVision() {
 }
 
 void ControllerApp::answer(const visform::msg::Odometry& odom) {
-  if (last_stamp_ < 0 && !core_.isLeader()) waitForVision();
   const std::int64_t stamp_ns = dds::toNanoseconds(odom.stamp());
   // The world sends a tick's odometry again while it misses our command
   // (best effort, dds::qos::odom): answer with the same command.
-  if (stamp_ns == last_stamp_ && last_cmd_) cmd_.write(*last_cmd_);
+  if (stamp_ns == last_stamp_ && last_cmd_) cmd_->write(*last_cmd_);
   if (stamp_ns <= last_stamp_) return;  // repeated or out of order
   last_stamp_ = stamp_ns;
   const auto frame = frameFor(stamp_ns);
@@ -223,7 +229,7 @@ void ControllerApp::answer(const visform::msg::Odometry& odom) {
   msg.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");
   msg.twist().linear().x(c.v);
   msg.twist().angular().z(c.w);
-  cmd_.write(msg);
+  cmd_->write(msg);
   last_cmd_ = std::move(msg);
   if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader())
     trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';

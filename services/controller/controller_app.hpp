@@ -44,8 +44,8 @@ class ControllerApp {
  private:
   std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns);
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
-  void onOdometry();  // takes and answers every odometry sample that has come
-  void waitForVision();  // before the first answer (see there)
+  void onOdometry();     // takes and answers every odometry sample that has come
+  void waitForVision();  // before cmd_vel exists (see there)
   void answer(const visform::msg::Odometry& odom);
 
   const scenario::Scenario& sc_;
@@ -58,7 +58,9 @@ class ControllerApp {
   dds::Participant participant_;
   dds::Reader<visform::msg::OdometryPubSubType> odom_;
   dds::Reader<visform::msg::ObservationsPubSubType> observations_;
-  dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd_;
+  // Created by run() once a follower's vision service is matched: the
+  // world's start-up check waits for this writer (waitForVision says why).
+  std::optional<dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType>> cmd_;
   dds::Writer<visform::msg::ServiceStatusPubSubType> status_;
   std::vector<visform::msg::Observations> pending_;  // observations not yet used (realtime / early)
   std::int64_t used_frame_ns_ = -1;                  // stamp of the frame frameFor() returned

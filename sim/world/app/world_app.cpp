@@ -44,7 +44,9 @@ struct WorldApp::RobotIo {
   // last one's command is due), and the commands received, by frame stamp.
   std::deque<std::int64_t> pans_due;
   std::map<std::int64_t, double> pan_answers;
-  void answered(std::int64_t frame_ns) { frame_answered_ns = std::max(frame_answered_ns, frame_ns); }
+  void answered(std::int64_t frame_ns) {
+    frame_answered_ns = std::max(frame_answered_ns, frame_ns);
+  }
   bool frameDue(std::int64_t stamp_ns, std::int64_t probe_ns) const {
     return frame_sent_ns < 0 || frame_answered_ns >= frame_sent_ns ||
            stamp_ns - frame_sent_ns >= probe_ns;
@@ -124,8 +126,8 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
   std::vector<int> cameras;  // robots whose frames are drawn
   for (const auto& r : sc.robots) {
     const auto leaders = sc.graph.leadersOf(r.id);
-    auto io = std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle,
-                                        !leaders.empty());
+    auto io =
+        std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle, !leaders.empty());
     io->leaders = leaders;
     if (io->image) cameras.push_back(r.id);
     robots_.push_back(std::move(io));
@@ -347,13 +349,14 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
   // Every live robot must answer this tick: cmd_vel stamped now, and with
   // vision in the loop the pan command of the frame due now (the frame of
   // this tick, or camera.latency earlier), so pan is deterministic.
-  // The first tick waits longer: before its first answer a follower's
-  // controller waits (up to dds::qos::kFirstAnswerWait) for its vision
-  // service's writer, whose discovery the world's own start-up check cannot
-  // see; declaring it dead at t = 0 for that would make the run depend on
-  // discovery timing.
-  const double grace_s =
-      first_tick ? static_cast<double>(dds::qos::kFirstAnswerWait.count()) : 0.0;
+  // The first tick waits longer. A follower's controller creates its cmd_vel
+  // writer only once its vision service's writer has matched (up to
+  // dds::qos::kFirstAnswerWait), so waitForServices covers that discovery;
+  // but a match seen on our side is not yet one on the peer's, and the
+  // first answers come while the peers finish matching each other (under
+  // load in CI, seconds). Declaring a robot dead at t = 0 for that would
+  // make the run depend on discovery timing.
+  const double grace_s = first_tick ? static_cast<double>(dds::qos::kFirstAnswerWait.count()) : 0.0;
   const double timeout_s = opt_.command_timeout + grace_s;
   const auto timeout = std::chrono::milliseconds(std::llround(timeout_s * 1e3));
   // Odometry and cmd_vel are best effort (dds::qos::odom): while a robot's

@@ -5,6 +5,7 @@
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/OdometryPubSubTypes.h>
 
 #include <chrono>
@@ -44,8 +45,8 @@ struct PlayedWorld {
   }
   // Odometry and cmd_vel matched; best effort: the match is let settle both ways.
   bool matched() {
-    const bool ok = odom.waitForReaders(1, milliseconds(10000)) &&
-                    cmd.waitForWriters(1, milliseconds(10000));
+    const bool ok =
+        odom.waitForReaders(1, milliseconds(10000)) && cmd.waitForWriters(1, milliseconds(10000));
     std::this_thread::sleep_for(milliseconds(200));
     return ok;
   }
@@ -91,21 +92,42 @@ TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
   EXPECT_EQ(w.controller.stop(), 0);
 }
 
-// A follower's first answer waits (up to 10 s) for its vision service's
-// observations writer; a SIGTERM then must end it at once, not after the
-// wait (the launcher SIGKILLs what has not stopped within 5 s).
+// A follower's controller has no cmd_vel writer until its vision service's
+// observations writer has matched (up to dds::qos::kFirstAnswerWait), so the
+// world's start-up check, which waits for cmd_vel, covers that discovery;
+// a SIGTERM during the wait ends it at once, not after the wait (the
+// launcher SIGKILLs what has not stopped within 5 s).
 TEST(ControllerService, StopsAtOnceWhileWaitingForItsVisionService) {
   PlayedWorld w(2);
   ASSERT_TRUE(w.controller.started());
-  ASSERT_TRUE(w.matched());
-  visform::msg::Odometry m;
-  m.stamp(dds::toTime(0));
-  ASSERT_TRUE(w.odom.write(m));
-  // No vision service runs: no answer, the controller waits for it.
-  EXPECT_FALSE(w.cmd.waitForSample(milliseconds(700)).has_value());
+  ASSERT_TRUE(w.odom.waitForReaders(1, milliseconds(10000)));
+  // No vision service runs: no cmd_vel writer for the world to find.
+  EXPECT_FALSE(w.cmd.waitForWriters(1, milliseconds(1500)));
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(w.controller.stop(), 0);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, milliseconds(2000));
+}
+
+// Once its vision service's writer is there (played by the test), the
+// follower's cmd_vel writer appears and it answers odometry.
+TEST(ControllerService, AFollowersCmdVelAppearsOnceItsVisionIsThere) {
+  PlayedWorld w(2);
+  ASSERT_TRUE(w.controller.started());
+  ASSERT_TRUE(w.odom.waitForReaders(1, milliseconds(10000)));
+  EXPECT_FALSE(w.cmd.waitForWriters(1, milliseconds(500)));
+  dds::ParticipantOptions o = dds::namedOptions("vision", {dds::topics::robotPartition(2)});
+  o.domain = w.world.domain();
+  o.profileFile.clear();
+  dds::Participant vision(o);
+  auto observations = vision.makeWriter<visform::msg::ObservationsPubSubType>(
+      dds::topics::observations(2), dds::qos::observations());
+  ASSERT_TRUE(w.cmd.waitForWriters(1, milliseconds(10000)));
+  std::this_thread::sleep_for(milliseconds(200));  // best effort: let the match settle both ways
+  visform::msg::Odometry m;
+  m.stamp(dds::toTime(10'000'000));  // not a camera tick: no frame to wait for
+  ASSERT_TRUE(w.odom.write(m));
+  EXPECT_TRUE(w.cmd.waitForSample(milliseconds(3000)).has_value());
+  EXPECT_EQ(w.controller.stop(), 0);
 }
 
 }  // namespace

@@ -32,11 +32,12 @@ Qos cmdVel();              // best-effort, keep-last 1 (lockstep: answers resent
 Qos status();              // reliable, keep-last 1, liveliness lease 1 s
 Qos groundTruth();         // reliable, keep-last 100
 
-// Lockstep's first tick: a follower's controller waits up to this long for
-// its vision service's observations writer before its first answer (so the
-// first frame's observations are not missed), and the world, whose start-up
-// check cannot see that discovery, allows this much more than its command
-// timeout for the first tick's answers. One constant, two processes.
+// Start-up: a follower's controller waits up to this long for its vision
+// service's observations writer before it creates its cmd_vel writer (so
+// the first frame's observations are not missed, and the world's start-up
+// check, which waits for cmd_vel, covers that discovery); and the world
+// allows this much more than its command timeout for the first tick's
+// answers. One constant, two processes.
 inline constexpr std::chrono::seconds kFirstAnswerWait{10};
 
 }  // namespace qos
