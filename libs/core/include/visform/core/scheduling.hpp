@@ -29,7 +29,10 @@
 // handler moves that thread to SCHED_BATCH (it carries on, no longer able to
 // starve anyone), and `realtimeDemotions()` counts it. Lockstep threads block
 // on every tick, so only a spin ever reaches the limit. A thread still real
-// time 10 s past the limit (its signal blocked, say) gets the kernel's SIGKILL.
+// time 10 s past the limit gets the kernel's SIGKILL: a spinning thread that
+// blocks SIGXCPU (a library's worker thread, say) has the signal delivered
+// to another thread, which is demoted in its place, and the note then
+// points at that one.
 //
 // Realtime mode keeps the normal policy: there the robots' services must
 // preempt the drawing at once, and wall time is what is measured.
