@@ -130,17 +130,17 @@ int ControllerApp::run() {
             << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain()
             << std::endl;
   last_mode_ = core_.mode();
-  // Each odometry sample is answered on the reader's own receive thread: a
-  // thread of ours waking for it cost a context switch per control tick
-  // (this VM's most expensive operation); the observations reader has a
-  // receive thread of its own (receiveThreadPerReader), so frameFor may wait
-  // there. This thread only writes the status.
   // A follower first waits for its vision service; only then does cmd_vel
   // exist, and so the world's start-up check covers that discovery too.
   if (!core_.isLeader()) waitForVision();
   if (shutdown_.requested()) return 0;
   cmd_.emplace(participant_.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
       dds::topics::cmdVel(opt_.robot), dds::qos::cmdVel()));
+  // Each odometry sample is answered on the reader's own receive thread: a
+  // thread of ours waking for it cost a context switch per control tick
+  // (this VM's most expensive operation); the observations reader has a
+  // receive thread of its own (receiveThreadPerReader), so frameFor may wait
+  // there. This thread only writes the status.
   odom_.onData([this] { pump_.kick(); });
   try {
     pump_.kick();  // samples that came before the callback was set
