@@ -51,6 +51,7 @@ struct Renderer::Impl {
   std::array<Targets, 2> targets;
   bool multisample = false;
   int lastTarget = 0;
+  cv::Rect readRect;  // the last render's window (the whole image without one)
   std::map<markers::Family, std::unique_ptr<detail::MarkerTextures>> markerTex;
   CameraSpec lastCamera;
   bool hasLast = false;
@@ -219,6 +220,17 @@ struct Renderer::Impl {
     glClearColor(static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z()),
                  1.0F);
     glClearDepth(1.0);
+    // A window: the scissor keeps clear, draws and blit inside it. Window
+    // rows are image rows (the projection mirrors v, see below), so the
+    // image's rectangle is the window's as it is.
+    const cv::Rect full(0, 0, config.width, config.height);
+    const cv::Rect win = cam.window ? (*cam.window & full) : full;
+    readRect = win.empty() ? full : win;
+    const bool scissor = readRect != full;
+    if (scissor) {
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(readRect.x, readRect.y, readRect.width, readRect.height);
+    }
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (gradient) {
       glDisable(GL_CULL_FACE);
@@ -281,11 +293,12 @@ struct Renderer::Impl {
     // Read into `out` itself when it fits (it may wrap a message's buffer):
     // rows packed (alignment 1), so it must be continuous.
     const int type = mono ? CV_8UC1 : CV_8UC3;
-    if (out.rows != config.height || out.cols != config.width || out.type() != type ||
+    if (out.rows != readRect.height || out.cols != readRect.width || out.type() != type ||
         !out.isContinuous())
-      out = cv::Mat(config.height, config.width, type);
-    glReadPixels(0, 0, config.width, config.height, mono ? GL_RED : GL_RGB, GL_UNSIGNED_BYTE,
-                 out.data);
+      out = cv::Mat(readRect.height, readRect.width, type);
+    glReadPixels(readRect.x, readRect.y, readRect.width, readRect.height, mono ? GL_RED : GL_RGB,
+                 GL_UNSIGNED_BYTE, out.data);
+    if (scissor) glDisable(GL_SCISSOR_TEST);
     const GLenum err = glGetError();
     if (err != GL_NO_ERROR) {
       throw core::Error("renderer: OpenGL error 0x" + std::to_string(err) + " while rendering");
@@ -304,8 +317,9 @@ struct Renderer::Impl {
                         GL_DEPTH_BUFFER_BIT, GL_NEAREST);
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, tg.out.fbo);
-    cv::Mat d(config.height, config.width, CV_32FC1);
-    glReadPixels(0, 0, config.width, config.height, GL_DEPTH_COMPONENT, GL_FLOAT, d.data);
+    cv::Mat d(readRect.height, readRect.width, CV_32FC1);
+    glReadPixels(readRect.x, readRect.y, readRect.width, readRect.height, GL_DEPTH_COMPONENT,
+                 GL_FLOAT, d.data);
     const double n = lastCamera.nearClip;
     const double f = lastCamera.farClip;
     for (int y = 0; y < d.rows; ++y) {

@@ -218,6 +218,33 @@ TEST_F(RenderTest, RenderIntoFillsTheCallersBuffer) {
   EXPECT_EQ(cv::norm(strided, renderer->render(s, camera()), cv::NORM_INF), 0.0);
 }
 
+// A readout window is the whole frame's pixels at that place, exactly (rows
+// are image rows, not GL's bottom-up ones); clipped to the image; the depth
+// that follows is the window's.
+TEST_F(RenderTest, AWindowIsTheWholeFramesPixelsThere) {
+  Scene s;  // with the tiled floor
+  s.robots = {robotAt(1, 1.5, 0.2, 0.3), robotAt(2, 2.5, -0.5, -0.2)};
+  for (const PixelFormat format : {PixelFormat::Mono8, PixelFormat::Rgb8}) {
+    CameraSpec cam = camera(format);
+    const cv::Mat whole = renderer->render(s, cam);
+    const cv::Mat wholeDepth = renderer->lastDepth();
+    for (const cv::Rect w : {cv::Rect(40, 300, 200, 120), cv::Rect(500, 10, 300, 90)}) {
+      cam.window = w;
+      const cv::Mat part = renderer->render(s, cam);
+      const cv::Rect in = w & cv::Rect(0, 0, 640, 480);
+      ASSERT_EQ(part.size(), in.size());
+      EXPECT_EQ(cv::norm(part, whole(in), cv::NORM_INF), 0.0) << w;
+      EXPECT_GT(cv::norm(part, cv::NORM_L1), 0.0);
+      const cv::Mat depth = renderer->lastDepth();
+      ASSERT_EQ(depth.size(), in.size());
+      cv::Mat finite = depth == wholeDepth(in);
+      EXPECT_EQ(cv::countNonZero(finite), in.area()) << w;
+    }
+    cam.window = cv::Rect(700, 500, 20, 20);  // outside: the whole frame
+    EXPECT_EQ(cv::norm(renderer->render(s, cam), whole, cv::NORM_INF), 0.0);
+  }
+}
+
 TEST_F(RenderTest, FloorIsTexturedNotUniform) {
   const cv::Mat img = renderer->render(Scene{}, camera());
   cv::Scalar mean;

@@ -45,6 +45,11 @@ struct CameraSpec {
   double nearClip = 0.02;        // m
   double farClip = 100.0;        // m
   std::optional<int> hideRobot;  // the camera's own robot, not drawn
+  // Readout window (a camera's area of interest): only these pixels are
+  // drawn and read, and the image is the window's size. Fragments are most
+  // of a frame's cost, so a tracker that needs a part of the view asks for
+  // that part. Clipped to the image; unset or empty after clipping = whole.
+  std::optional<cv::Rect> window;
 };
 
 class Renderer {
@@ -72,8 +77,9 @@ class Renderer {
   void renderInto(const Scene& scene, const CameraSpec& camera, const Effects& effects,
                   core::Rng& rng, cv::Mat& out);
 
-  // Camera-frame depth z (m) of every pixel of the last render, CV_32FC1;
-  // +infinity where only background was drawn. Read on demand (costs a readback).
+  // Camera-frame depth z (m) of every pixel of the last render (of its
+  // window), CV_32FC1; +infinity where only background was drawn. Read on
+  // demand (costs a readback).
   cv::Mat lastDepth();
 
  private:
