@@ -74,6 +74,9 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
         tr.view.alpha = it->alpha;
         tr.view.theta = it->theta;
         tr.last_seen = t;
+        tr.last_beta = core::wrapAngle(it->alpha + it->theta);
+        tr.heading_seen = pose_.theta;
+        turned_ = 0.0;
         if (tr.dukf) {
           const auto est = tr.dukf->update(t, it->ell, it->alpha, it->theta, v, w);
           if (est.valid && std::isfinite(est.v_leader) && std::isfinite(est.w_leader))
@@ -119,6 +122,8 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
     fallback_.reset();
     fallback_leader_ = -1;
     mode_ = all_visible ? (leaders_.size() == 2 ? "2lf" : "lf") : "stopped";
+    if (!all_visible)
+      if (auto turn = turnToLook(t, v, primary)) return *turn;
     return primary;  // the law itself slows down safely while a leader is not seen
   }
   if (!fallback_ || fallback_leader_ != alternative) {
@@ -147,6 +152,29 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   control::Command c = fallback_->step(fs, dt_);
   c.status =
       "fallback to robot" + std::to_string(alternative) + (c.status == "ok" ? "" : ": " + c.status);
+  return c;
+}
+
+std::optional<control::Command> ControllerCore::turnToLook(double t, double v,
+                                                           const control::Command& law) {
+  // The leader seen last (the two-leader follower's either), if it left behind.
+  const Track* last = nullptr;
+  for (int id : leaders_) {
+    const Track& tr = tracks_.at(id);
+    if (tr.last_seen > -1e299 && (!last || tr.last_seen > last->last_seen)) last = &tr;
+  }
+  if (!last || t - last->last_seen < kTurnToLookAfter || std::abs(v) >= kTurnToLookBelow ||
+      turned_ >= 2.0 * M_PI)
+    return std::nullopt;
+  // Its bearing now, had it stood still: the own turn since moves it the other way.
+  const double beta =
+      core::wrapAngle(last->last_beta - core::wrapAngle(pose_.theta - last->heading_seen));
+  if (turned_ == 0.0 && std::abs(beta) <= kTurnToLookBeyond) return std::nullopt;
+  control::Command c = law;  // its v: the safe stop
+  c.w = std::copysign(std::min(kTurnToLookRate, robot_.limits.wmax), beta);
+  turned_ += std::abs(c.w) * dt_;
+  mode_ = "turning";
+  c.status = "turning toward the leader lost behind";
   return c;
 }
 

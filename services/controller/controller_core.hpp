@@ -42,7 +42,8 @@ class ControllerCore {
   // "leader", "lf", "2lf", "lf-fallback" (a two-leader follower that lost one
   // leader, Remark 5.1.5: lf on the other, at its designed place), "acquiring" (a two-leader
   // follower that has not yet seen one of its leaders: it slows down and looks, see
-  // kAcquireTimeout), "stopped" (a follower with no leader in view).
+  // kAcquireTimeout), "stopped" (a follower with no leader in view),
+  // "turning" (stopped, and turning in place toward a leader lost behind it).
   const std::string& mode() const { return mode_; }
   // Commands that had to be clamped or replaced (NaN) so far.
   int corrections() const { return corrections_; }
@@ -61,6 +62,8 @@ class ControllerCore {
   struct Track {
     control::LeaderView view;   // from the last frame (valid = seen in it)
     double last_seen = -1e300;  // [s]
+    double last_beta = 0.0;     // eq 5.4 bearing beta = alpha + theta when last seen [rad]
+    double heading_seen = 0.0;  // own dead-reckoned heading then [rad]
     std::unique_ptr<estimation::LeaderVelocityDukf> dukf;  // PSFB only
   };
   bool visible(int id, double t) const;
@@ -71,7 +74,11 @@ class ControllerCore {
   std::map<int, Track> tracks_;                 // leaders and the declared fallback
   std::map<int, formation::ShapePoint> shape_;  // the designed formation (fallback places)
   bool needs_leader_velocity_ = false;
-  core::Pose2 pose_;  // dead-reckoned from odometry (leader waypoints)
+  // A leader lost behind: turn in place toward its last bearing, at most
+  // a full turn per loss (kTurnToLook*).
+  std::optional<control::Command> turnToLook(double t, double v, const control::Command& law);
+  double turned_ = 0.0;  // [rad] turned in place since every leader was last seen
+  core::Pose2 pose_;     // dead-reckoned from odometry (leader waypoints)
   std::string mode_;
   int corrections_ = 0;
 };
@@ -86,5 +93,17 @@ inline constexpr double kLeaderLostAfter = 0.3;
 // other; following one leader at once would hold the follower abreast of the
 // unseen one and in its way.
 inline constexpr double kAcquireTimeout = 5.0;
+// A follower that lost every leader slows down to a stop (the law's safe
+// mode) while its vision service pans to look. A leader lost behind it
+// (|beta| > kTurnToLookBeyond: the pan cannot turn that far, or the leader
+// went out of view on that side) stays lost while the robot stands; so once
+// it has stood for kTurnToLookAfter and is slower than kTurnToLookBelow, it
+// turns in place toward the leader's last bearing (less its own turn since,
+// from odometry) at kTurnToLookRate (or wmax), for at most one full turn per
+// loss.
+inline constexpr double kTurnToLookAfter = 1.0;   // [s] since the last leader was seen
+inline constexpr double kTurnToLookBeyond = 1.5;  // [rad]
+inline constexpr double kTurnToLookBelow = 0.05;  // [m/s]
+inline constexpr double kTurnToLookRate = 2.0;    // [rad/s]
 
 }  // namespace visform::controller

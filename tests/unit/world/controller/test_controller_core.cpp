@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "controller_core.hpp"
 #include "visform/core/angles.hpp"
@@ -172,6 +173,62 @@ TEST(ControllerCore, FollowerWithoutLeaderStopsSafely) {
   }
   EXPECT_EQ(f.mode(), "stopped");
   EXPECT_NEAR(c.v, 0.0, 0.05);
+}
+
+// Robot 2 sees its leader once at beta = alpha + theta (eq 5.4), then never
+// again; the odometry reports what it commands (an ideal robot). Returns the
+// commands of 6 s.
+std::vector<control::Command> loseLeaderAt(controller::ControllerCore& f, double alpha,
+                                           double theta) {
+  std::vector<control::Command> out;
+  double v = 0.0, w = 0.0;
+  for (int n = 0; n < 600; ++n) {
+    std::optional<std::vector<controller::Seen>> frame;
+    if (n % 3 == 0) frame.emplace();
+    if (n == 0) frame->push_back({1, 1.2, alpha, theta});
+    const control::Command c = f.step(n * 0.01, v, w, frame);
+    v = c.v;
+    w = c.w;
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(ControllerCore, TurnsInPlaceTowardALeaderLostBehindItForOneFullTurn) {
+  const auto sc = scenario::parseScenario(kThree);
+  controller::ControllerCore f(sc, 2);
+  // Seen behind on its left (beta = 2.9 rad), then lost: the law stops it.
+  const auto c = loseLeaderAt(f, 2.5, 0.4);
+  const double rate = controller::kTurnToLookRate;
+  int first = -1, last = -1;
+  for (int n = 0; n < static_cast<int>(c.size()); ++n)
+    if (std::abs(c[n].w) == rate) {
+      if (first < 0) first = n;
+      last = n;
+    }
+  ASSERT_GE(first, 0) << "it never turned";
+  EXPECT_GE(first, static_cast<int>(std::lround(controller::kTurnToLookAfter / 0.01)));
+  EXPECT_LT(std::abs(c[first - 1].w), 0.05) << "stopped first";
+  EXPECT_GT(c[first].w, 0.0) << "counter-clockwise, toward it";
+  double turned = 0.0;
+  for (int n = first; n <= last; ++n) {
+    EXPECT_LT(std::abs(c[n].v), controller::kTurnToLookBelow) << n;  // in place
+    turned += c[n].w * 0.01;
+  }
+  // Toward where it was (2.9 rad away), then about that bearing: the net
+  // turn ends near 2.9 rad; turning in place ends after one full turn.
+  EXPECT_NEAR(turned, 2.9, 0.1);
+  EXPECT_NEAR((last - first + 1) * 0.01 * rate, 2.0 * M_PI, 0.05);
+  EXPECT_LT(std::abs(c.back().w), 0.05);
+  EXPECT_EQ(f.mode(), "stopped");
+}
+
+TEST(ControllerCore, DoesNotTurnForALeaderLostInFront) {
+  const auto sc = scenario::parseScenario(kThree);
+  controller::ControllerCore f(sc, 2);
+  const auto c = loseLeaderAt(f, 0.2, 0.1);
+  for (std::size_t n = 50; n < c.size(); ++n) EXPECT_LT(std::abs(c[n].w), 0.05) << n;
+  EXPECT_EQ(f.mode(), "stopped");
 }
 
 TEST(ControllerCore, PsfbWithDualUkfLeaderVelocitiesConverges) {
