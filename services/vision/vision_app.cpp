@@ -68,7 +68,7 @@ void VisionApp::pump() {
   // state of a frame's tick may come on the other receive thread, or after
   // the frame.
   for (const auto& m : pan_state_.takeAll()) {
-    pan_by_stamp_[dds::toNanoseconds(m.stamp())] = m.angle();
+    pan_by_stamp_[dds::toNanoseconds(m.stamp())] = PanState{m.angle(), m.window()};
     last_pan_ = m.angle();
   }
   // Lockstep answers every frame in order; realtime only the newest.
@@ -85,16 +85,19 @@ void VisionApp::pump() {
     const auto it = pan_by_stamp_.find(stamp_ns);
     if (it == pan_by_stamp_.end() && opt_.lockstep && Clock::now() < waiting_since_ + timeout)
       return;  // its pan state comes later
-    const double pan = it != pan_by_stamp_.end() ? it->second : last_pan_;
+    std::optional<PanState> state;
+    if (it != pan_by_stamp_.end()) state = it->second;
+    const double pan = state ? state->angle : last_pan_;
     pan_by_stamp_.erase(pan_by_stamp_.begin(), pan_by_stamp_.upper_bound(stamp_ns));
     last_stamp_ = stamp_ns;
-    handleFrame(frames_waiting_.front(), pan);
+    handleFrame(frames_waiting_.front(), pan, state);
     frames_waiting_.pop_front();
     waiting_since_ = Clock::now();
   }
 }
 
-void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan) {
+void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan,
+                            const std::optional<PanState>& state) {
   if (!have_info_)
     if (auto info = info_.takeLatest()) {
       const auto& k = info->k();
@@ -107,20 +110,34 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
   std::vector<vision::RobotObservation> seen;
   // A frame whose header does not match its bytes is answered as one with
   // nothing seen (lockstep goes on), and reported (the first, then every 100th).
-  if (const std::string why = frameProblem(frame.width(), frame.height(), frame.step(),
-                                           frame.encoding(), frame.data().size());
-      !why.empty()) {
+  std::optional<cv::Rect> window;
+  std::string why = frameProblem(frame.width(), frame.height(), frame.step(), frame.encoding(),
+                                 frame.data().size());
+  if (why.empty()) {
+    FrameWindow w;
+    if (state)
+      w = {state->window.x_offset(), state->window.y_offset(), state->window.width(),
+           state->window.height()};
+    const cv::Size full = core_.fullFrame();
+    why = windowProblem(frame.width(), frame.height(), state ? &w : nullptr,
+                        static_cast<std::uint32_t>(full.width),
+                        static_cast<std::uint32_t>(full.height));
+    if (why.empty() && state && !w.whole())
+      window = cv::Rect(static_cast<int>(w.x), static_cast<int>(w.y), static_cast<int>(w.width),
+                        static_cast<int>(w.height));
+  }
+  if (!why.empty()) {
     if (bad_frames_++ % 100 == 0)
-      std::cerr << "vision robot" << opt_.robot << ": frame of t="
-                << static_cast<double>(stamp_ns) * 1e-9 << " s rejected (" << why << "); "
-                << bad_frames_ << " so far\n";
+      std::cerr << "vision robot" << opt_.robot
+                << ": frame of t=" << static_cast<double>(stamp_ns) * 1e-9 << " s rejected (" << why
+                << "); " << bad_frames_ << " so far\n";
   } else {
     const int type = frame.encoding() == "rgb8" ? CV_8UC3 : CV_8UC1;
     // A view on the message's bytes, no copy.
     const cv::Mat image(static_cast<int>(frame.height()), static_cast<int>(frame.width()), type,
                         const_cast<std::uint8_t*>(frame.data().data()), frame.step());
     const auto t0 = Clock::now();
-    seen = core_.process(image, pan);
+    seen = core_.process(image, pan, window);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     processing_ms_ = frames_ == 0 ? ms : 0.95 * processing_ms_ + 0.05 * ms;
   }
@@ -132,6 +149,12 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
   cmd.stamp(frame.header().stamp());
   cmd.angle(pan);
   cmd.command(core_.panCommand(pan));
+  if (const auto next = core_.window(cmd.command())) {
+    cmd.window().x_offset(static_cast<std::uint32_t>(next->x));
+    cmd.window().y_offset(static_cast<std::uint32_t>(next->y));
+    cmd.window().width(static_cast<std::uint32_t>(next->width));
+    cmd.window().height(static_cast<std::uint32_t>(next->height));
+  }
   pan_cmd_.write(cmd);
 
   visform::msg::Observations out;
@@ -186,7 +209,7 @@ int VisionApp::run() {
   auto next_status = Clock::now();
   try {
     while (!shutdown_.requested()) {
-      pump_.kick();  // samples from before the callbacks were set; pan timeouts
+      pump_.kick();            // samples from before the callbacks were set; pan timeouts
       pump_.rethrowFailure();  // what handling a frame threw
       pump_.locked([&] {
         if (Clock::now() >= next_status) {
@@ -205,7 +228,8 @@ int VisionApp::run() {
   stopCallbacks();
   pump_.locked([&] { publishStatus(last_stamp_, "shutting down"); });
   std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames (" << core_.wholeFrames()
-            << " searched whole, the others around the leaders), " << processing_ms_ << " ms/frame"
+            << " searched whole, " << core_.windowFrames()
+            << " read out in a window around the leaders), " << processing_ms_ << " ms/frame"
             << std::endl;
   return 0;
 }

@@ -38,7 +38,14 @@ class VisionApp {
 
  private:
   void pump();  // takes what has come and answers every frame it can
-  void handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan);
+  // The world's camera state of a frame's tick.
+  struct PanState {
+    double angle = 0.0;
+    sensor_msgs::msg::dds_::RegionOfInterest_ window;  // all zeros: the whole frame
+  };
+  // state: unset when the frame's own did not come (its window is unknown).
+  void handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan,
+                   const std::optional<PanState>& state);
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
   void logFrame(double t, double pan, double pan_cmd,
                 const std::vector<vision::RobotObservation>& seen);
@@ -59,7 +66,7 @@ class VisionApp {
   std::deque<sensor_msgs::msg::dds_::Image_> frames_waiting_;  // for their tick's pan state
   std::chrono::steady_clock::time_point waiting_since_;        // of frames_waiting_.front()
   std::int64_t last_stamp_ = 0;
-  std::map<std::int64_t, double> pan_by_stamp_;  // world's pan state per tick
+  std::map<std::int64_t, PanState> pan_by_stamp_;  // world's pan state per tick
   double last_pan_ = 0.0;
   std::uint64_t frames_ = 0, heartbeat_ = 0, bad_frames_ = 0;
   double processing_ms_ = 0.0;  // running mean

@@ -35,9 +35,33 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan, R
   camera_.height = sc.camera.mount_height;
   camera_.tilt = 0.0;
   half_fov_ = core::deg2rad(sc.camera.hfov_deg) / 2.0;
+  full_ = cv::Size(sc.camera.width, sc.camera.height);
 }
 
-const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan) {
+cv::Rect VisionCore::regionAround(const cv::Rect& b, double turn) const {
+  // The pan's turn shifts the view by about f·turn px.
+  const double shift = camera_.K(0, 0) * turn;
+  const int mx = static_cast<int>(std::ceil(
+      std::max<double>(roi_config_.min_margin_px, roi_config_.margin_x * b.width) + shift));
+  const int my = static_cast<int>(
+      std::ceil(std::max<double>(roi_config_.min_margin_px, roi_config_.margin_y * b.height)));
+  return {b.x - mx, b.y - my, b.width + 2 * mx, b.height + 2 * my};
+}
+
+std::optional<cv::Rect> VisionCore::window(double pan_command) const {
+  if (!roi_config_.enabled || !leader_box_ || !last_pan_ ||
+      since_whole_ + 1 >= roi_config_.full_every)
+    return std::nullopt;
+  // The next frame's pan: toward the command (the joint's rate limit may
+  // leave it short of it); with camera latency the turn under way goes on.
+  const double turn = std::max(std::abs(pan_command - *last_pan_), last_turn_);
+  const cv::Rect w = regionAround(*leader_box_, turn) & cv::Rect(cv::Point(), full_);
+  if (w.empty()) return std::nullopt;
+  return w;
+}
+
+const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan,
+                                             const std::optional<cv::Rect>& window) {
   const auto seesEveryLeader = [this](const vision::Detections& d) {
     return std::all_of(leaders_.begin(), leaders_.end(), [&](int id) {
       return std::any_of(d.markers.begin(), d.markers.end(),
@@ -45,26 +69,31 @@ const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan) {
     });
   };
   const vision::Detections* det = nullptr;
-  if (roi_config_.enabled && leader_box_ && last_pan_ &&
-      since_whole_ + 1 < roi_config_.full_every) {
-    // The pan's turn since the last frame shifts the view by about f·Δpan px.
-    const double turn = camera_.K(0, 0) * std::abs(pan - *last_pan_);
-    const cv::Rect& b = *leader_box_;
-    const int mx = static_cast<int>(std::ceil(
-        std::max<double>(roi_config_.min_margin_px, roi_config_.margin_x * b.width) + turn));
-    const int my = static_cast<int>(
-        std::ceil(std::max<double>(roi_config_.min_margin_px, roi_config_.margin_y * b.height)));
-    det =
-        &detector_.detect(image, cv::Rect(b.x - mx, b.y - my, b.width + 2 * mx, b.height + 2 * my));
-    if (!seesEveryLeader(*det)) det = nullptr;  // lost one: the whole frame, now
-  }
-  if (det) {
+  const double turn = last_pan_ ? std::abs(pan - *last_pan_) : 0.0;
+  if (window) {
+    // All the camera read out is the window: search it all, and give the
+    // corners in the whole frame's pixels (the pose uses the whole frame's K).
+    windowed_ = detector_.detect(image);
+    const cv::Point2f shift(static_cast<float>(window->x), static_cast<float>(window->y));
+    for (vision::Detection& m : windowed_.markers)
+      for (cv::Point2f& c : m.corners) c += shift;
+    det = &windowed_;
     ++since_whole_;
-  } else {
+    ++window_frames_;
+  } else if (roi_config_.enabled && leader_box_ && last_pan_ &&
+             since_whole_ + 1 < roi_config_.full_every) {
+    det = &detector_.detect(image, regionAround(*leader_box_, turn));
+    if (seesEveryLeader(*det))
+      ++since_whole_;
+    else
+      det = nullptr;  // lost one: the whole frame, now
+  }
+  if (!det) {
     det = &detector_.detect(image);
     since_whole_ = 0;
     ++whole_frames_;
   }
+  last_turn_ = turn;
   last_pan_ = pan;
   leader_box_.reset();
   if (seesEveryLeader(*det) && !leaders_.empty()) {
@@ -80,8 +109,17 @@ const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan) {
   return *det;
 }
 
-std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, double pan) {
-  const vision::Detections& det = detect(image, pan);
+std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, double pan,
+                                                          const std::optional<cv::Rect>& window) {
+  if (window &&
+      (window->size() != image.size() || (*window & cv::Rect(cv::Point(), full_)) != *window))
+    throw core::InputError("vision: a " + std::to_string(image.cols) + "x" +
+                           std::to_string(image.rows) + " image is not the window " +
+                           std::to_string(window->width) + "x" + std::to_string(window->height) +
+                           " at (" + std::to_string(window->x) + ", " + std::to_string(window->y) +
+                           ") of the camera's " + std::to_string(full_.width) + "x" +
+                           std::to_string(full_.height) + " frame");
+  const vision::Detections& det = detect(image, pan, window);
   std::vector<vision::RobotObservation> seen = observer_.observe(det, camera_, pan);
   seen.erase(
       std::remove_if(seen.begin(), seen.end(), [&](const auto& o) { return o.robot == robot_; }),

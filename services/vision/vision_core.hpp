@@ -26,14 +26,18 @@ struct PanConfig {
   double edge_margin = 0.12;  // [rad] kept between the seen leader and the image edge
 };
 
-// Where the next frame is searched. Threshold and contours take about half
-// of a frame's detection time, and a follower's leaders fill a part of its
-// view, so after a frame that showed every leader the next is searched only
-// around them (vision::Detector::detect with a region): the leaders' box,
-// widened by a margin and by the pan's turn between the two frames. A
-// leader missing from the region gets the whole frame searched at once (the
-// same frame: no observation is lost), and so does every `full_every`-th
-// frame, which finds robots that came into view elsewhere.
+// Where the next frame is searched, and read out. A follower's leaders fill
+// a part of its view, so after a frame that showed every leader the next is
+// looked at only around them: the leaders' box, widened by a margin and by
+// the pan's turn between the two frames. VisionCore::window() asks the camera
+// to read out only that region (the world then draws only its pixels, most
+// of a frame's cost, and sends a frame a fraction of the size). A camera that
+// sends the whole frame all the same gets it searched in the region only
+// (threshold and contours are about half of detection), and a leader missing
+// from that region gets the whole frame searched at once. A leader missing
+// from a read-out window is lost for that frame, and the next is whole. Every
+// `full_every`-th frame is whole and searched whole: it finds robots that
+// came into view elsewhere.
 struct RoiConfig {
   bool enabled = true;
   int full_every = 8;      // frames
@@ -46,8 +50,12 @@ class VisionCore {
  public:
   VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan = {}, RoiConfig roi = {});
 
-  // Every other robot seen in `image` (mono8 or rgb8) taken with pan angle `pan`.
-  std::vector<vision::RobotObservation> process(const cv::Mat& image, double pan);
+  // Every other robot seen in `image` (mono8 or rgb8) taken with pan angle
+  // `pan`. `window`: where `image` lies in the camera's whole frame, when the
+  // camera read out only a window (an image of the window's size); unset:
+  // `image` is the whole frame.
+  std::vector<vision::RobotObservation> process(const cv::Mat& image, double pan,
+                                                const std::optional<cv::Rect>& window = {});
   // The pan angle to command after the last process() (§2.1 pan controller):
   // toward the bearing of the leader, or of the middle of both leaders.
   // While no leader is in view (from the start, or lost for hold_frames) it
@@ -55,9 +63,18 @@ class VisionCore {
   // field of view is still "kept looking for".
   double panCommand(double pan);
 
-  // Frames searched whole so far (the rest only in a region).
-  long wholeFrames() const { return whole_frames_; }
+  // The readout window to ask the camera for, for the frame after the last
+  // process() whose pan command is `pan_command`: around the leaders, in the
+  // whole frame's pixels (clipped to it); unset: the whole frame.
+  std::optional<cv::Rect> window(double pan_command) const;
 
+  // Frames searched whole so far (the rest only in a region or a window).
+  long wholeFrames() const { return whole_frames_; }
+  // Frames that came as a readout window.
+  long windowFrames() const { return window_frames_; }
+
+  // The camera's whole frame (the scenario's camera resolution).
+  cv::Size fullFrame() const { return full_; }
   void setIntrinsics(const Eigen::Matrix3d& K) { camera_.K = K; }
   const vision::CameraModel& camera() const { return camera_; }
   const std::vector<int>& leaders() const { return leaders_; }
@@ -65,7 +82,10 @@ class VisionCore {
  private:
   // The frame's detections: in the region around the last frame's leaders
   // when RoiConfig allows, else (or when one is missing there) the whole frame.
-  const vision::Detections& detect(const cv::Mat& image, double pan);
+  const vision::Detections& detect(const cv::Mat& image, double pan,
+                                   const std::optional<cv::Rect>& window);
+  // The leaders' box widened by the margins and by a turn of the pan [rad].
+  cv::Rect regionAround(const cv::Rect& box, double turn) const;
 
   int robot_;
   std::vector<int> leaders_;  // targets of the pan: leaders (and a declared fallback)
@@ -76,8 +96,12 @@ class VisionCore {
   RoiConfig roi_config_;
   std::optional<cv::Rect> leader_box_;  // every leader's markers in the last frame
   std::optional<double> last_pan_;      // the last frame's pan
+  double last_turn_ = 0.0;              // |pan| change from the frame before to the last [rad]
   int since_whole_ = 0;                 // frames since the last whole one
   long whole_frames_ = 0;
+  long window_frames_ = 0;
+  cv::Size full_;                         // the camera's whole frame
+  vision::Detections windowed_;           // a window's detections, in the whole frame's pixels
   std::optional<double> target_bearing_;  // theta_t of the pan target in the last frame
   double half_fov_ = 0.5;                 // [rad]
   int partial_frames_ = 0;                // frames with one of two leaders in view

@@ -1,5 +1,6 @@
 #include "camera_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -14,6 +15,27 @@
 #endif
 
 namespace visform::world {
+
+Window clipWindow(const Window& w, int width, int height) {
+  const auto clip = [](std::uint32_t lo, std::uint32_t len, int size) {
+    const std::uint64_t a = std::min<std::uint64_t>(lo, static_cast<std::uint64_t>(size));
+    const std::uint64_t b =
+        std::min<std::uint64_t>(std::uint64_t{lo} + len, static_cast<std::uint64_t>(size));
+    return std::pair<std::uint32_t, std::uint32_t>(static_cast<std::uint32_t>(a),
+                                                   static_cast<std::uint32_t>(b - a));
+  };
+  const auto [x, cols] = clip(w.x_offset(), w.width(), width);
+  const auto [y, rows] = clip(w.y_offset(), w.height(), height);
+  Window out;
+  if (cols == 0 || rows == 0 ||
+      (cols == static_cast<std::uint32_t>(width) && rows == static_cast<std::uint32_t>(height)))
+    return out;  // the whole image
+  out.x_offset(x);
+  out.y_offset(y);
+  out.width(cols);
+  out.height(rows);
+  return out;
+}
 
 #ifdef VISFORM_WORLD_HAS_RENDER
 struct CameraStage::Impl {
@@ -62,7 +84,8 @@ CameraStage::CameraStage(const scenario::Scenario& sc)
 
 const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
                                                           const std::vector<RobotTruth>& truth,
-                                                          std::int64_t stamp_ns) {
+                                                          std::int64_t stamp_ns,
+                                                          const Window& window) {
   auto& im = *impl_;
   core::Pose2 self;
   double pan = 0.0;
@@ -78,7 +101,15 @@ const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
   cam.worldFromCamera = render::cameraWorldPose(self, im.mounts.at(id), pan);
   cam.format = sc_.camera.rgb ? render::PixelFormat::Rgb8 : render::PixelFormat::Mono8;
   cam.hideRobot = id;
-  const int rows = sc_.camera.height, cols = sc_.camera.width, channels = sc_.camera.rgb ? 3 : 1;
+  const Window w = clipWindow(window, sc_.camera.width, sc_.camera.height);
+  int rows = sc_.camera.height, cols = sc_.camera.width;
+  if (w.width() > 0) {
+    cam.window = cv::Rect(static_cast<int>(w.x_offset()), static_cast<int>(w.y_offset()),
+                          static_cast<int>(w.width()), static_cast<int>(w.height()));
+    rows = static_cast<int>(w.height());
+    cols = static_cast<int>(w.width());
+  }
+  const int channels = sc_.camera.rgb ? 3 : 1;
   const std::size_t step = static_cast<std::size_t>(cols) * static_cast<std::size_t>(channels);
   sensor_msgs::msg::dds_::Image_& msg = im.frame;
   msg.data().resize(step * static_cast<std::size_t>(rows));
@@ -103,7 +134,7 @@ CameraStage::CameraStage(const scenario::Scenario& sc) : sc_(sc) {
 }
 
 const sensor_msgs::msg::dds_::Image_& CameraStage::render(int, const std::vector<RobotTruth>&,
-                                                          std::int64_t) {
+                                                          std::int64_t, const Window&) {
   throw core::Error("world: no renderer");
 }
 #endif

@@ -16,6 +16,13 @@
 
 namespace visform::world {
 
+// A camera's readout window (area of interest), as sensor_msgs/CameraInfo's
+// roi: all zeros = the whole image.
+using Window = sensor_msgs::msg::dds_::RegionOfInterest_;
+// `w` clipped to a width x height image; the whole image when `w` is all
+// zeros or misses the image.
+Window clipWindow(const Window& w, int width, int height);
+
 class CameraStage {
  public:
   // Throws core::Error when this build has no renderer (libs/render).
@@ -23,9 +30,10 @@ class CameraStage {
   ~CameraStage();
 
   // Robot `id`'s frame of the scene `truth` (all robots, dead ones included),
-  // in a message of this stage's own: valid until its next render().
+  // in a message of this stage's own: valid until its next render(). Only
+  // the window `window` (clipped) is drawn, and the frame is its size.
   const sensor_msgs::msg::dds_::Image_& render(int id, const std::vector<RobotTruth>& truth,
-                                               std::int64_t stamp_ns);
+                                               std::int64_t stamp_ns, const Window& window = {});
   // K = [fx 0 cx; 0 fy cy; 0 0 1] of §4.3.1 with fx = fy = (width / 2) / tan(hfov / 2).
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const;
 

@@ -64,8 +64,9 @@ void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
     lock.unlock();
     std::exception_ptr failed;
     try {
-      for (std::size_t k = static_cast<std::size_t>(worker); k < b.ids.size(); k += n)
-        publish_(b.ids[k], stage.render(b.ids[k], b.truth, b.stamp_ns));
+      for (std::size_t k = static_cast<std::size_t>(worker); k < b.shots.size(); k += n)
+        publish_(b.shots[k].id,
+                 stage.render(b.shots[k].id, b.truth, b.stamp_ns, b.shots[k].window));
     } catch (...) {
       failed = std::current_exception();
     }
@@ -78,17 +79,17 @@ void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
 }
 
 bool FramePipeline::submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth,
-                           std::vector<int> ids, bool wait) {
-  for (int id : ids)
-    if (std::find(cameras_.begin(), cameras_.end(), id) == cameras_.end())
-      throw std::invalid_argument("FramePipeline::submit: robot" + std::to_string(id) +
+                           std::vector<Shot> shots, bool wait) {
+  for (const Shot& s : shots)
+    if (std::find(cameras_.begin(), cameras_.end(), s.id) == cameras_.end())
+      throw std::invalid_argument("FramePipeline::submit: robot" + std::to_string(s.id) +
                                   " has no camera stage");
   std::unique_lock lock(mutex_);
   if (wait) cv_.wait(lock, [&] { return !batch_ || error_; });
   if (error_) std::rethrow_exception(error_);
   if (batch_) return false;
-  if (ids.empty()) return true;
-  batch_ = Batch{stamp_ns, std::move(truth), std::move(ids), ++seq_};
+  if (shots.empty()) return true;
+  batch_ = Batch{stamp_ns, std::move(truth), std::move(shots), ++seq_};
   pending_ = workers_;
   cv_.notify_all();
   return true;

@@ -40,12 +40,17 @@ class FramePipeline {
   FramePipeline(const FramePipeline&) = delete;
   FramePipeline& operator=(const FramePipeline&) = delete;
 
-  // Starts drawing the frames of cameras `ids` (a subset of the constructor's
+  // One camera's frame of a batch: its robot and readout window.
+  struct Shot {
+    int id = 0;
+    Window window;  // all zeros: the whole image
+  };
+  // Starts drawing the frames `shots` (cameras of the constructor's
   // `cameras`) of the scene `truth` at `stamp_ns`.
   // wait: block until the previous batch is done (lockstep: every frame);
   // otherwise return false, drawing nothing, while it is still busy (realtime:
   // the frame is dropped, as a camera whose reader is behind drops frames).
-  bool submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth, std::vector<int> ids,
+  bool submit(std::int64_t stamp_ns, std::vector<RobotTruth> truth, std::vector<Shot> shots,
               bool wait);
   void waitIdle();
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const { return stages_.front()->info(id); }
@@ -54,7 +59,7 @@ class FramePipeline {
   struct Batch {
     std::int64_t stamp_ns = 0;
     std::vector<RobotTruth> truth;
-    std::vector<int> ids;
+    std::vector<Shot> shots;
     std::uint64_t seq = 0;
   };
   void loop(const scenario::Scenario& sc, int worker);

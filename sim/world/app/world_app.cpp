@@ -43,7 +43,14 @@ struct WorldApp::RobotIo {
   // first; with camera.latency one period, the next frame is sent before the
   // last one's command is due), and the commands received, by frame stamp.
   std::deque<std::int64_t> pans_due;
-  std::map<std::int64_t, double> pan_answers;
+  std::map<std::int64_t, visform::msg::Pan> pan_answers;
+  // The readout window of its next frame: the one its vision asked for last
+  // (clipped; all zeros = whole). A frame nobody answered, and a dead
+  // robot's, is whole: a restarted vision service has no region yet.
+  Window window;
+  bool lastFrameUnanswered() const {
+    return frame_sent_ns >= 0 && frame_answered_ns < frame_sent_ns;
+  }
   void answered(std::int64_t frame_ns) {
     frame_answered_ns = std::max(frame_answered_ns, frame_ns);
   }
@@ -287,6 +294,8 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     pan.stamp(stamp);
     pan.angle(self.pan);
     pan.command(self.pan_command);
+    if (!(opt_.lockstep && world_.alive(io->id)) && io->lastFrameUnanswered()) io->window = {};
+    pan.window(io->window);  // of this tick's frame, if one is drawn
     io->pan.write(pan);
   }
   // Frames after every robot's odometry and pan state of this tick (the
@@ -304,18 +313,19 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     // still be on its way.
     constexpr std::int64_t kProbeNs = 1'000'000'000;
     std::vector<RobotIo*> due;
-    std::vector<int> draw;
+    std::vector<FramePipeline::Shot> draw;
     for (auto& io : robots_) {
       if (!io->image) continue;
       const bool live = opt_.lockstep && world_.alive(io->id);
       if (live || io->frameDue(stamp_ns, kProbeNs)) {
         due.push_back(io.get());
-        draw.push_back(io->id);
+        draw.push_back({io->id, io->window});
       }
     }
     if (frames_->submit(stamp_ns, truth, std::move(draw), opt_.lockstep)) {
       for (RobotIo* io : due) {
         io->frame_sent_ns = stamp_ns;
+        ++(io->window.width() > 0 ? frames_windowed_ : frames_whole_);
         if (opt_.lockstep && world_.alive(io->id)) io->pans_due.push_back(stamp_ns);
       }
     } else {
@@ -341,7 +351,7 @@ void WorldApp::takePanAnswers(RobotIo& io) {
   while (auto m = io.pan_cmd.take()) {
     const std::int64_t s = dds::toNanoseconds(m->stamp());
     io.answered(s);
-    if (!io.pans_due.empty() && s >= io.pans_due.front()) io.pan_answers[s] = m->command();
+    if (!io.pans_due.empty() && s >= io.pans_due.front()) io.pan_answers[s] = *m;
   }
 }
 
@@ -379,7 +389,8 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
       takePanAnswers(*io);
       if (!got_pan) {
         if (auto it = io->pan_answers.find(pan_frame); it != io->pan_answers.end()) {
-          world_.setPanCommand(io->id, it->second);
+          world_.setPanCommand(io->id, it->second.command());
+          io->window = clipWindow(it->second.window(), sc_.camera.width, sc_.camera.height);
           io->pan_answers.erase(io->pan_answers.begin(), std::next(it));
           io->pans_due.pop_front();
           got_pan = true;
@@ -400,6 +411,7 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
         world_.kill(io->id, why + " within " + fmt(timeout_s, 1) + " s");
         io->pans_due.clear();  // a revived robot starts afresh
         io->pan_answers.clear();
+        io->window = {};
         break;
       }
       if (!got_cmd && now >= next_resend) {
@@ -468,6 +480,7 @@ void WorldApp::gatherRealtime() {
     if (auto m = io->pan_cmd.takeLatest()) {
       io->answered(dds::toNanoseconds(m->stamp()));
       world_.setPanCommand(io->id, m->command());
+      io->window = clipWindow(m->window(), sc_.camera.width, sc_.camera.height);
     }
     if (auto m = io->cmd.takeLatest()) {
       applyCommand(*io, *m);
@@ -524,6 +537,9 @@ void WorldApp::finish(bool interrupted) {
     log("world: odometry sent again " +
         (odom_resends_ == 1 ? std::string("once") : std::to_string(odom_resends_) + " times") +
         " (a robot's cmd_vel was late or lost)");
+  if (frames_whole_ + frames_windowed_ > 0)
+    log("world: " + std::to_string(frames_whole_ + frames_windowed_) + " frames drawn, " +
+        std::to_string(frames_windowed_) + " of them in the window their vision asked for");
   if (frames_dropped_ > 0)
     log("world: " + std::to_string(frames_dropped_) +
         " camera ticks dropped: the renderer was still drawing the previous one");
@@ -535,7 +551,11 @@ void WorldApp::finish(bool interrupted) {
   j["measure"] = opt_.oracle ? "oracle" : "vision";
   j["mode"] = opt_.lockstep ? "lockstep" : "realtime";
   j["world_events"] = events_.size();
-  if (frames_) j["camera_ticks_dropped"] = frames_dropped_;  // realtime: renderer behind
+  if (frames_) {
+    j["camera_ticks_dropped"] = frames_dropped_;  // realtime: renderer behind
+    j["frames_whole"] = frames_whole_;
+    j["frames_windowed"] = frames_windowed_;
+  }
   if (interrupted) j["interrupted_at_s"] = world_.time();
   std::ofstream(fs::path(opt_.out_dir) / "summary.json") << j.dump(2) << '\n';
   log(metrics::formatTable(summary));

@@ -37,7 +37,8 @@ struct WorldOptions {
   double command_timeout = 2.0;   // lockstep: wall seconds before a silent robot is dead
   double startup_timeout = 30.0;  // wall seconds to wait for every robot's services
   double progress_period = 1.0;   // wall seconds between progress lines / status writes
-  std::string scheduling = "normal";  // the world's policy (core::useLockstepScheduling), for run.json
+  std::string scheduling =
+      "normal";  // the world's policy (core::useLockstepScheduling), for run.json
 };
 
 class WorldApp {
@@ -90,8 +91,10 @@ class WorldApp {
   metrics::TrajectoryLog trajectory_;
   std::vector<Event> events_;
   std::chrono::steady_clock::time_point wall_start_;
-  std::int64_t frames_dropped_ = 0;  // realtime camera ticks skipped: renderer still busy
-  std::int64_t odom_resends_ = 0;    // lockstep: odometry sent again, a command missing
+  std::int64_t frames_dropped_ = 0;   // realtime camera ticks skipped: renderer still busy
+  std::int64_t frames_whole_ = 0;     // frames drawn whole
+  std::int64_t frames_windowed_ = 0;  // frames drawn in their vision's readout window
+  std::int64_t odom_resends_ = 0;     // lockstep: odometry sent again, a command missing
   // Vision mode only. Last member: its thread publishes through robots_ and
   // traces into timing_, so it stops before they go.
   std::unique_ptr<FramePipeline> frames_;

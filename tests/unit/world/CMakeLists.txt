@@ -9,6 +9,7 @@ if(TARGET visform_vision_core)
 endif()
 # The world process against robots played by the test (DDS, one process).
 if(TARGET visform-world)
-  visform_test(test_world_service SOURCES test_world_service.cpp DEPS visform::dds LABELS system)
+  # opencv_core through visform::markers (its include path is public there).
+  visform_test(test_world_service SOURCES test_world_service.cpp DEPS visform::dds visform::markers LABELS system)
   add_dependencies(test_world_service visform-world)
 endif()

@@ -22,3 +22,27 @@ TEST(FrameCheck, RejectsWhatWouldBeReadOutOfBounds) {
   // step * height overflowing 32 bits must not wrap to a small number.
   EXPECT_NE(frameProblem(16384, 16384, 4294967295u, "mono8", 1000), "");
 }
+
+using visform::vision_service::FrameWindow;
+using visform::vision_service::windowProblem;
+
+TEST(FrameCheck, AWindowedFrameIsPlacedByItsTicksWindow) {
+  const FrameWindow whole{};
+  const FrameWindow w{100, 50, 200, 120};
+  EXPECT_EQ(windowProblem(640, 480, &whole, 640, 480), "");
+  EXPECT_EQ(windowProblem(320, 240, &whole, 640, 480), "");  // another resolution: its CameraInfo
+  EXPECT_EQ(windowProblem(200, 120, &w, 640, 480), "");
+  EXPECT_EQ(windowProblem(640, 480, nullptr, 640, 480), "");  // no pan state: whole is whole
+}
+
+TEST(FrameCheck, AWindowedFrameThatCannotBePlacedIsRejected) {
+  const FrameWindow w{100, 50, 200, 120};
+  EXPECT_NE(windowProblem(201, 120, &w, 640, 480).find("its window is 200x120"), std::string::npos);
+  EXPECT_NE(windowProblem(200, 120, nullptr, 640, 480).find("its window is unknown"),
+            std::string::npos);
+  const FrameWindow outside{500, 400, 200, 120};
+  EXPECT_NE(windowProblem(200, 120, &outside, 640, 480).find("outside the camera's 640x480"),
+            std::string::npos);
+  const FrameWindow huge{4294967295u, 0, 200, 120};  // x + width must not wrap
+  EXPECT_NE(windowProblem(200, 120, &huge, 640, 480), "");
+}

@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
 
 #include "face_scene.hpp"
-#include "visform/scenario/scenario.hpp"
 #include "two_robots.hpp"
+#include "visform/core/error.hpp"
+#include "visform/scenario/scenario.hpp"
 #include "vision_core.hpp"
 
 using namespace visform;
@@ -93,4 +96,91 @@ TEST(VisionRoi, NoLeaderInViewMeansWholeFrames) {
   const cv::Mat empty = vision::testing::background(rng);
   for (int k = 0; k < 5; ++k) EXPECT_FALSE(seesLeader(core.process(empty, 0.0)));
   EXPECT_EQ(core.wholeFrames(), 5);
+}
+
+// The readout window (VisionCore::window): what the camera is asked to send
+// next. A window around the leader, read out alone, gives the observation
+// the whole frame gives.
+TEST(VisionWindow, AWindowAroundTheLeaderSeesWhatTheWholeFrameSees) {
+  const auto sc = scenario::parseScenario(kTwoRobots);
+  vision_service::VisionCore core(sc, 2);
+  EXPECT_FALSE(core.window(0.0)) << "nothing seen yet: the whole frame";
+  const cv::Mat img = leaderAt(core, 0.1);
+  const auto whole = core.process(img, 0.0);
+  ASSERT_TRUE(seesLeader(whole));
+  const auto w = core.window(0.0);
+  ASSERT_TRUE(w);
+  EXPECT_LT(w->area(), img.total() / 4) << *w;
+  EXPECT_EQ(*w & cv::Rect(0, 0, img.cols, img.rows), *w);
+  const cv::Mat part = img(*w).clone();  // what a camera reading out the window sends
+  const auto seen = core.process(part, 0.0, *w);
+  ASSERT_TRUE(seesLeader(seen));
+  EXPECT_EQ(core.windowFrames(), 1);
+  EXPECT_EQ(core.wholeFrames(), 1);
+  // Corners in the whole frame's pixels: the same pose.
+  EXPECT_NEAR(seen[0].vars.ell, whole[0].vars.ell, 1e-9);
+  EXPECT_NEAR(seen[0].vars.alpha, whole[0].vars.alpha, 1e-9);
+  EXPECT_NEAR(seen[0].vars.theta, whole[0].vars.theta, 1e-9);
+}
+
+TEST(VisionWindow, EveryEighthFrameIsAskedForWhole) {
+  const auto sc = scenario::parseScenario(kTwoRobots);
+  vision_service::VisionCore core(sc, 2);
+  const cv::Mat img = leaderAt(core, 0.0);
+  std::optional<cv::Rect> w;
+  std::vector<int> whole_at;
+  for (int k = 0; k < 20; ++k) {
+    if (!w) whole_at.push_back(k);
+    EXPECT_TRUE(seesLeader(w ? core.process(img(*w).clone(), 0.0, *w) : core.process(img, 0.0)))
+        << k;
+    w = core.window(0.0);
+  }
+  EXPECT_EQ(whole_at, (std::vector<int>{0, 8, 16}));
+  EXPECT_EQ(core.wholeFrames(), 3);
+  EXPECT_EQ(core.windowFrames(), 17);
+}
+
+TEST(VisionWindow, ALeaderOutsideTheWindowIsLostForThatFrameOnly) {
+  const auto sc = scenario::parseScenario(kTwoRobots);
+  vision_service::VisionCore core(sc, 2);
+  ASSERT_TRUE(seesLeader(core.process(leaderAt(core, 0.0), 0.0)));
+  const auto w = core.window(0.0);
+  ASSERT_TRUE(w);
+  // 0.5 m to the side: ~200 px away, outside the window.
+  const cv::Mat moved = leaderAt(core, -0.5);
+  EXPECT_FALSE(seesLeader(core.process(moved(*w).clone(), 0.0, *w)));
+  EXPECT_FALSE(core.window(0.0)) << "the next frame is whole";
+  EXPECT_TRUE(seesLeader(core.process(moved, 0.0)));
+  EXPECT_TRUE(core.window(0.0));
+}
+
+TEST(VisionWindow, ThePansTurnWidensTheWindow) {
+  const auto sc = scenario::parseScenario(kTwoRobots);
+  vision_service::VisionCore core(sc, 2);
+  ASSERT_TRUE(seesLeader(core.process(leaderAt(core, 0.0), 0.0)));
+  const auto still = core.window(0.0);
+  const auto turning = core.window(0.1);  // f·0.1 rad ≈ 55 px more each side
+  ASSERT_TRUE(still && turning);
+  const double f = core.camera().K(0, 0);
+  EXPECT_NEAR(turning->width - still->width, 2 * f * 0.1, 3.0);
+  EXPECT_EQ(turning->height, still->height);
+}
+
+TEST(VisionWindow, OffAsksForWholeFrames) {
+  const auto sc = scenario::parseScenario(kTwoRobots);
+  vision_service::RoiConfig off;
+  off.enabled = false;
+  vision_service::VisionCore core(sc, 2, {}, off);
+  ASSERT_TRUE(seesLeader(core.process(leaderAt(core, 0.0), 0.0)));
+  EXPECT_FALSE(core.window(0.0));
+}
+
+TEST(VisionWindow, AnImageThatIsNotItsWindowIsAnInputError) {
+  const auto sc = scenario::parseScenario(kTwoRobots);
+  vision_service::VisionCore core(sc, 2);
+  const cv::Mat img = leaderAt(core, 0.0);
+  EXPECT_THROW(core.process(img(cv::Rect(0, 0, 100, 80)).clone(), 0.0, cv::Rect(0, 0, 90, 80)),
+               core::InputError);
+  EXPECT_THROW(core.process(img(cv::Rect(0, 0, 100, 80)).clone(), 0.0, cv::Rect(600, 0, 100, 80)),
+               core::InputError);  // not inside the 640x480 frame
 }

@@ -47,17 +47,26 @@ TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
   ASSERT_TRUE(obs.waitForWriters(1, milliseconds(10000)));
   ASSERT_TRUE(pan_cmd.waitForWriters(1, milliseconds(10000)));
 
-  auto frame = [&](std::int64_t stamp_ns, std::size_t bytes) {
+  // window_w x window_h at (10, 20) on the tick's pan state (0: whole);
+  // the frame is w x h.
+  auto frame = [&](std::int64_t stamp_ns, std::size_t bytes, std::uint32_t w = 640,
+                   std::uint32_t h = 480, std::uint32_t window_w = 0, std::uint32_t window_h = 0) {
     visform::msg::Pan p;
     p.stamp(dds::toTime(stamp_ns));
     p.angle(0.0);
     p.command(0.0);
+    if (window_w > 0) {
+      p.window().x_offset(10);
+      p.window().y_offset(20);
+      p.window().width(window_w);
+      p.window().height(window_h);
+    }
     EXPECT_TRUE(pan.write(p));
     sensor_msgs::msg::dds_::Image_ m;
     m.header().stamp(dds::toTime(stamp_ns));
-    m.width(640);
-    m.height(480);
-    m.step(640);
+    m.width(w);
+    m.height(h);
+    m.step(w);
     m.encoding("mono8");
     m.data(std::vector<std::uint8_t>(bytes, 128));
     EXPECT_TRUE(image.write(m));
@@ -75,6 +84,18 @@ TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
   const auto good = frame(30'000'000, 640 * 480);
   ASSERT_TRUE(good.has_value()) << "the service stopped answering";
   EXPECT_EQ(dds::toNanoseconds(good->stamp()), 30'000'000);
+  ASSERT_TRUE(pan_cmd.waitForSample(milliseconds(5000)).has_value());
+  // A whole-sized frame whose tick's pan state says it is a 200x100 window:
+  // it cannot be placed, so nothing is seen (read as that window, VisionCore
+  // would throw and the service end); and a true 200x100 window after it.
+  const auto misplaced = frame(60'000'000, 640 * 480, 640, 480, 200, 100);
+  ASSERT_TRUE(misplaced.has_value()) << "no answer to a frame that is not its window";
+  EXPECT_EQ(dds::toNanoseconds(misplaced->stamp()), 60'000'000);
+  EXPECT_TRUE(misplaced->robots().empty());
+  ASSERT_TRUE(pan_cmd.waitForSample(milliseconds(5000)).has_value());
+  const auto windowed = frame(90'000'000, 200 * 100, 200, 100, 200, 100);
+  ASSERT_TRUE(windowed.has_value()) << "the service stopped answering";
+  EXPECT_EQ(dds::toNanoseconds(windowed->stamp()), 90'000'000);
   EXPECT_EQ(vision.stop(), 0);
 }
 
