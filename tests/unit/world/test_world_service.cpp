@@ -36,7 +36,11 @@ using std::chrono::milliseconds;
 namespace fs = std::filesystem;
 
 // 230-232: above every other test's domains (Fast DDS refuses more than ~232).
-int testDomain() { return 230 + static_cast<int>(::getpid() % 3); }
+// One fixed domain per test: ctest runs them at once, and on a shared domain
+// one test's played robots answer the other's world (their partitions and
+// topics are the same).
+constexpr int kFirstTickDomain = 230;
+constexpr int kWindowDomain = 231;
 
 std::string readFile(const fs::path& p) {
   std::ifstream in(p);
@@ -53,7 +57,7 @@ TEST(WorldService, FirstTickWaitsLongerThanTheCommandTimeout) {
   char tmpl[] = "/tmp/visform-world-service-XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const fs::path out = tmpl;
-  const int domain = testDomain();
+  const int domain = kFirstTickDomain;
   test::ServiceProcess world(
       "visform-world",
       {std::string(VISFORM_SOURCE_DIR) + "/tests/integration/world/three.yaml", "--out",
@@ -127,7 +131,7 @@ TEST(WorldService, DrawsTheReadoutWindowItsVisionAsksFor) {
   char tmpl[] = "/tmp/visform-world-window-XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
   const fs::path out = tmpl;
-  const int domain = testDomain();
+  const int domain = kWindowDomain;
   // three.yaml's robots with no initial speed: at rest from the start.
   std::string yaml = readFile(fs::path(VISFORM_SOURCE_DIR) / "tests/integration/world/three.yaml");
   for (std::size_t at; (at = yaml.find("speed: 0.3, ")) != std::string::npos;) yaml.erase(at, 12);
