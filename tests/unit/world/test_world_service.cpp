@@ -53,6 +53,32 @@ struct PlayedRobot {
   dds::Reader<visform::msg::ObservationsPubSubType> observations;
 };
 
+// The participant that plays three.yaml's robots 1-3, on `domain`.
+dds::ParticipantOptions playedRobotsOptions(int domain) {
+  dds::ParticipantOptions o =
+      dds::namedOptions("robots", {dds::topics::robotPartition(1), dds::topics::robotPartition(2),
+                                   dds::topics::robotPartition(3)});
+  o.domain = domain;
+  o.profileFile.clear();
+  return o;
+}
+
+// Robots 1-3's odometry, cmd_vel and observations endpoints on `p`.
+std::map<int, PlayedRobot> playRobots(dds::Participant& p) {
+  std::map<int, PlayedRobot> robots;
+  for (int k = 1; k <= 3; ++k) {
+    const std::vector<std::string> part{dds::topics::robotPartition(k)};
+    robots.emplace(
+        k, PlayedRobot{p.makeReader<visform::msg::OdometryPubSubType>(dds::topics::odom(k),
+                                                                      dds::qos::odom(), part),
+                       p.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
+                           dds::topics::cmdVel(k), dds::qos::cmdVel(), part),
+                       p.makeReader<visform::msg::ObservationsPubSubType>(
+                           dds::topics::observations(k), dds::qos::observations(), part)});
+  }
+  return robots;
+}
+
 TEST(WorldService, FirstTickWaitsLongerThanTheCommandTimeout) {
   char tmpl[] = "/tmp/visform-world-service-XXXXXX";
   ASSERT_NE(::mkdtemp(tmpl), nullptr);
@@ -65,23 +91,8 @@ TEST(WorldService, FirstTickWaitsLongerThanTheCommandTimeout) {
       domain);
   ASSERT_TRUE(world.started());
 
-  dds::ParticipantOptions o =
-      dds::namedOptions("robots", {dds::topics::robotPartition(1), dds::topics::robotPartition(2),
-                                   dds::topics::robotPartition(3)});
-  o.domain = domain;
-  o.profileFile.clear();
-  dds::Participant p(o);
-  std::map<int, PlayedRobot> robots;
-  for (int k = 1; k <= 3; ++k) {
-    const std::vector<std::string> part{dds::topics::robotPartition(k)};
-    robots.emplace(
-        k, PlayedRobot{p.makeReader<visform::msg::OdometryPubSubType>(dds::topics::odom(k),
-                                                                      dds::qos::odom(), part),
-                       p.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
-                           dds::topics::cmdVel(k), dds::qos::cmdVel(), part),
-                       p.makeReader<visform::msg::ObservationsPubSubType>(
-                           dds::topics::observations(k), dds::qos::observations(), part)});
-  }
+  dds::Participant p(playedRobotsOptions(domain));
+  std::map<int, PlayedRobot> robots = playRobots(p);
   // Robot 2 answers its first tick 1.5 s late: three command timeouts, well
   // inside the first tick's dds::qos::kFirstAnswerWait more.
   const auto late = milliseconds(1500);
@@ -143,12 +154,7 @@ TEST(WorldService, DrawsTheReadoutWindowItsVisionAsksFor) {
                              domain);
   ASSERT_TRUE(world.started());
 
-  dds::ParticipantOptions o =
-      dds::namedOptions("robots", {dds::topics::robotPartition(1), dds::topics::robotPartition(2),
-                                   dds::topics::robotPartition(3)});
-  o.domain = domain;
-  o.profileFile.clear();
-  dds::Participant p(o);
+  dds::Participant p(playedRobotsOptions(domain));
   struct Camera {
     dds::Reader<sensor_msgs::msg::dds_::Image_PubSubType> image;
     dds::Reader<visform::msg::PanPubSubType> pan;
@@ -157,18 +163,10 @@ TEST(WorldService, DrawsTheReadoutWindowItsVisionAsksFor) {
     std::map<std::int64_t, sensor_msgs::msg::dds_::Image_> frames;  // not answered yet
     int answered = 0;
   };
-  std::map<int, PlayedRobot> robots;
+  std::map<int, PlayedRobot> robots = playRobots(p);
   std::map<int, Camera> cameras;
-  for (int k = 1; k <= 3; ++k) {
+  for (int k = 2; k <= 3; ++k) {  // the formation leader has no camera
     const std::vector<std::string> part{dds::topics::robotPartition(k)};
-    robots.emplace(
-        k, PlayedRobot{p.makeReader<visform::msg::OdometryPubSubType>(dds::topics::odom(k),
-                                                                      dds::qos::odom(), part),
-                       p.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
-                           dds::topics::cmdVel(k), dds::qos::cmdVel(), part),
-                       p.makeReader<visform::msg::ObservationsPubSubType>(
-                           dds::topics::observations(k), dds::qos::observations(), part)});
-    if (k == 1) continue;  // the formation leader has no camera
     cameras.emplace(k, Camera{p.makeReader<sensor_msgs::msg::dds_::Image_PubSubType>(
                                   dds::topics::image(k), dds::qos::image(true), part),
                               p.makeReader<visform::msg::PanPubSubType>(dds::topics::pan(k),
