@@ -28,8 +28,9 @@ int main(int argc, char** argv) {
                  "write every observation (and frames with none) to this CSV file");
   bool whole = false;
   cli.add_flag("--whole-frames", whole,
-               "search every frame whole (default: around the last frame's leaders, the whole "
-               "frame every 8th frame and whenever a leader is missing there)");
+               "ask for and search every frame whole (default: ask the camera for a readout "
+               "window around the last frame's leaders, search whole frames around them; the "
+               "whole frame every 8th frame and after a leader went missing)");
   CLI11_PARSE(cli, argc, argv);
   // One thread: a swarm runs a vision process per robot on few cores, and
   // OpenCV's worker pools would only hand frames between threads.

@@ -80,10 +80,18 @@ void VisionApp::pump() {
   const auto timeout = std::chrono::milliseconds(std::llround(opt_.pan_timeout * 1e3));
   while (!frames_waiting_.empty() && !shutdown_.requested()) {
     // A frame uses the world's pan state of its own tick (lockstep: once it
-    // has come, or after pan_timeout the newest; realtime: the newest).
-    const std::int64_t stamp_ns = dds::toNanoseconds(frames_waiting_.front().header().stamp());
+    // has come, or after pan_timeout the newest; realtime: the newest, but a
+    // readout window waits for its own, which says where the window lies:
+    // the world sends it before the frame, yet on another writer, and 1 %
+    // of realtime frames came first).
+    const auto& front = frames_waiting_.front();
+    const std::int64_t stamp_ns = dds::toNanoseconds(front.header().stamp());
     const auto it = pan_by_stamp_.find(stamp_ns);
-    if (it == pan_by_stamp_.end() && opt_.lockstep && Clock::now() < waiting_since_ + timeout)
+    const cv::Size full = core_.fullFrame();
+    const bool window = static_cast<int>(front.width()) < full.width ||
+                        static_cast<int>(front.height()) < full.height;
+    if (it == pan_by_stamp_.end() && (opt_.lockstep || window) &&
+        Clock::now() < waiting_since_ + timeout)
       return;  // its pan state comes later
     std::optional<PanState> state;
     if (it != pan_by_stamp_.end()) state = it->second;

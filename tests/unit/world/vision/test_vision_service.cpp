@@ -99,5 +99,75 @@ TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
   EXPECT_EQ(vision.stop(), 0);
 }
 
+// Realtime: a readout window whose pan state (it says where the window lies)
+// comes after the frame waits for it, instead of being rejected as a frame
+// that cannot be placed; the answer carries that state's pan angle.
+TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
+  test::ServiceProcess vision(
+      "visform-vision",
+      {"--robot", "2", std::string(VISFORM_SOURCE_DIR) + "/tests/integration/world/three.yaml",
+       "--mode", "realtime"},
+      testDomain());
+  ASSERT_TRUE(vision.started());
+  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
+  o.domain = testDomain();
+  o.profileFile.clear();
+  dds::Participant world(o);
+  auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
+                                                                          dds::qos::image(false));
+  auto pan = world.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(2), dds::qos::pan());
+  auto pan_cmd =
+      world.makeReader<visform::msg::PanPubSubType>(dds::topics::panCommand(2), dds::qos::pan());
+  ASSERT_TRUE(image.waitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(pan.waitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(pan_cmd.waitForWriters(1, milliseconds(10000)));
+  // A sample written before the service's reader matched our writer is
+  // lost (images, best effort) or comes with the next heartbeat (pan,
+  // seconds later): whole frames and their states until an answer shows
+  // both paths (its angle is the states' 0.3).
+  bool ready = false;
+  for (int k = 0; k < 100 && !ready; ++k) {
+    visform::msg::Pan s;
+    s.stamp(dds::toTime(0));
+    s.angle(0.3);
+    ASSERT_TRUE(pan.write(s));
+    sensor_msgs::msg::dds_::Image_ whole;
+    whole.width(640);
+    whole.height(480);
+    whole.step(640);
+    whole.encoding("mono8");
+    whole.data(std::vector<std::uint8_t>(640 * 480, 128));
+    ASSERT_TRUE(image.write(whole));
+    const auto a = pan_cmd.waitForSample(milliseconds(100));
+    ready = a && a->angle() == 0.3;
+  }
+  ASSERT_TRUE(ready) << "the service never answered with the pan state";
+  std::this_thread::sleep_for(milliseconds(200));
+  pan_cmd.takeAll();  // answers to the other warm-up frames
+  sensor_msgs::msg::dds_::Image_ m;
+  m.header().stamp(dds::toTime(30'000'000));
+  m.width(200);
+  m.height(100);
+  m.step(200);
+  m.encoding("mono8");
+  m.data(std::vector<std::uint8_t>(200 * 100, 128));
+  ASSERT_TRUE(image.write(m));
+  std::this_thread::sleep_for(milliseconds(100));  // the frame is there first
+  visform::msg::Pan p;
+  p.stamp(dds::toTime(30'000'000));
+  p.angle(0.7);
+  p.command(0.7);
+  p.window().x_offset(10);
+  p.window().y_offset(20);
+  p.window().width(200);
+  p.window().height(100);
+  ASSERT_TRUE(pan.write(p));
+  const auto answer = pan_cmd.waitForSample(milliseconds(5000));
+  ASSERT_TRUE(answer.has_value()) << "no answer";
+  EXPECT_EQ(dds::toNanoseconds(answer->stamp()), 30'000'000);
+  EXPECT_DOUBLE_EQ(answer->angle(), 0.7) << "answered without its pan state";
+  EXPECT_EQ(vision.stop(), 0);
+}
+
 }  // namespace
 }  // namespace visform
