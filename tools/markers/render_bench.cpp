@@ -1,5 +1,8 @@
 // visform-render-bench: cost of one synthetic camera frame (libs/render) for
-// scenes of 1, 3, 7 and 15 robots, mono8 and rgb8. Prints a table.
+// scenes of 1, 3, 7 and 15 robots, mono8 and rgb8, whole and in a readout
+// window (CameraSpec::window: the centred quarter of the image, about what a
+// follower's vision asks for around its leaders). Prints a table with the
+// window's cost as a ratio of the whole frame's, measured in the same run.
 //
 // Wall time depends on what else the machine runs; "cpu ms" (process CPU
 // time, llvmpipe's worker threads included, divided by frames) does not.
@@ -65,7 +68,8 @@ int main(int argc, char** argv) {
     render::Renderer renderer(config);
     std::printf("renderer: %s, %dx%d, MSAA %d, %d frames per row\n", renderer.glRenderer().c_str(),
                 width, height, samples, frames);
-    std::printf("%-7s %-6s %10s %10s %10s\n", "robots", "format", "median ms", "p99 ms", "cpu ms");
+    std::printf("%-7s %-6s %-9s %10s %10s %10s %8s\n", "robots", "format", "image", "median ms",
+                "p99 ms", "cpu ms", "cpu/whole");
     render::CameraSpec cam;
     cam.intrinsics = render::Intrinsics::fromFov(width, height, core::deg2rad(hfovDeg));
     cam.worldFromCamera = render::cameraWorldPose(core::Pose2{}, render::CameraMount{}, 0.0);
@@ -73,22 +77,30 @@ int main(int argc, char** argv) {
       const render::Scene scene = makeScene(n);
       for (render::PixelFormat fmt : {render::PixelFormat::Mono8, render::PixelFormat::Rgb8}) {
         cam.format = fmt;
-        for (int i = 0; i < 10; ++i)
-          renderer.render(scene, cam);  // warm-up: textures, shader variants
-        std::vector<double> ms;
-        const double cpu0 = cpuMs();
-        for (int i = 0; i < frames; ++i) {
-          const auto t0 = std::chrono::steady_clock::now();
-          const cv::Mat img = renderer.render(scene, cam);
-          const auto t1 = std::chrono::steady_clock::now();
-          ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        double whole_cpu = 0.0;
+        for (const bool windowed : {false, true}) {
+          cam.window.reset();
+          if (windowed) cam.window = cv::Rect(width / 4, height / 4, width / 2, height / 2);
+          for (int i = 0; i < 10; ++i)
+            renderer.render(scene, cam);  // warm-up: textures, shader variants
+          std::vector<double> ms;
+          const double cpu0 = cpuMs();
+          for (int i = 0; i < frames; ++i) {
+            const auto t0 = std::chrono::steady_clock::now();
+            const cv::Mat img = renderer.render(scene, cam);
+            const auto t1 = std::chrono::steady_clock::now();
+            ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+          }
+          const double cpu = (cpuMs() - cpu0) / frames;
+          if (!windowed) whole_cpu = cpu;
+          std::sort(ms.begin(), ms.end());
+          const double median = ms[ms.size() / 2];
+          const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+          std::printf("%-7d %-6s %-9s %10.2f %10.2f %10.2f %8.2f\n", n,
+                      fmt == render::PixelFormat::Mono8 ? "mono8" : "rgb8",
+                      windowed ? "window/4" : "whole", median, p99, cpu,
+                      whole_cpu > 0 ? cpu / whole_cpu : 0.0);
         }
-        const double cpu = (cpuMs() - cpu0) / frames;
-        std::sort(ms.begin(), ms.end());
-        const double median = ms[ms.size() / 2];
-        const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
-        std::printf("%-7d %-6s %10.2f %10.2f %10.2f\n", n,
-                    fmt == render::PixelFormat::Mono8 ? "mono8" : "rgb8", median, p99, cpu);
       }
     }
   } catch (const visform::core::Error& e) {
