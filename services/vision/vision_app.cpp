@@ -70,6 +70,7 @@ void VisionApp::pump() {
   for (const auto& m : pan_state_.takeAll()) {
     pan_by_stamp_[dds::toNanoseconds(m.stamp())] = PanState{m.angle(), m.window()};
     last_pan_ = m.angle();
+    pan_states_ = true;
   }
   // Lockstep answers every frame in order; realtime only the newest.
   while (auto f = image_.take()) {
@@ -88,8 +89,10 @@ void VisionApp::pump() {
     const std::int64_t stamp_ns = dds::toNanoseconds(front.header().stamp());
     const auto it = pan_by_stamp_.find(stamp_ns);
     const cv::Size full = core_.fullFrame();
-    const bool window = static_cast<int>(front.width()) < full.width ||
-                        static_cast<int>(front.height()) < full.height;
+    // (A camera that sends no pan state at all, e.g. a fixed one of another
+    // resolution, sends no windows either: its frames are whole.)
+    const bool window = pan_states_ && (static_cast<int>(front.width()) < full.width ||
+                                        static_cast<int>(front.height()) < full.height);
     if (it == pan_by_stamp_.end() && (opt_.lockstep || window) &&
         Clock::now() < waiting_since_ + timeout)
       return;  // its pan state comes later
@@ -122,12 +125,12 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
   std::string why = frameProblem(frame.width(), frame.height(), frame.step(), frame.encoding(),
                                  frame.data().size());
   if (why.empty()) {
-    FrameWindow w;
+    FrameWindow w;  // whole, unless its tick's pan state says otherwise
     if (state)
       w = {state->window.x_offset(), state->window.y_offset(), state->window.width(),
            state->window.height()};
     const cv::Size full = core_.fullFrame();
-    why = windowProblem(frame.width(), frame.height(), state ? &w : nullptr,
+    why = windowProblem(frame.width(), frame.height(), state || !pan_states_ ? &w : nullptr,
                         static_cast<std::uint32_t>(full.width),
                         static_cast<std::uint32_t>(full.height));
     if (why.empty() && state && !w.whole())

@@ -68,6 +68,7 @@ class VisionApp {
   std::int64_t last_stamp_ = 0;
   std::map<std::int64_t, PanState> pan_by_stamp_;  // world's pan state per tick
   double last_pan_ = 0.0;
+  bool pan_states_ = false;  // any pan state came (only then can a frame be a window)
   std::uint64_t frames_ = 0, heartbeat_ = 0, bad_frames_ = 0;
   double processing_ms_ = 0.0;  // running mean
   std::size_t last_seen_ = 0;

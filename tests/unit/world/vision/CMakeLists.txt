@@ -4,6 +4,7 @@ visform_test(test_vision_core SOURCES test_pan_sweep.cpp test_frame_check.cpp te
 target_include_directories(test_vision_core PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/vision)
 # The vision process against a world played by the test (DDS, one process).
 if(TARGET visform-vision)
-  visform_test(test_vision_service SOURCES test_vision_service.cpp DEPS visform::dds LABELS system)
+  visform_test(test_vision_service SOURCES test_vision_service.cpp DEPS visform::dds visform::vision LABELS system)
+  target_include_directories(test_vision_service PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/vision)
   add_dependencies(test_vision_service visform-vision)
 endif()

@@ -3,17 +3,20 @@
 // (observations and pan command for its tick, so a lockstep world goes on),
 // and the service keeps answering good frames after it.
 #include <gtest/gtest.h>
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
 #include <unistd.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <thread>
 
 #include "../service_process.hpp"
+#include "face_scene.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
 #include "visform/dds/topics.hpp"
@@ -166,6 +169,67 @@ TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
   ASSERT_TRUE(answer.has_value()) << "no answer";
   EXPECT_EQ(dds::toNanoseconds(answer->stamp()), 30'000'000);
   EXPECT_DOUBLE_EQ(answer->angle(), 0.7) << "answered without its pan state";
+  EXPECT_EQ(vision.stop(), 0);
+}
+
+// A camera that sends no pan state at all (a fixed one, of another
+// resolution than the scenario's 640x480) sends no readout windows either:
+// its 320x240 frames are whole frames, read with its CameraInfo's K, and its
+// leader is seen in them.
+TEST(VisionService, AFixedCameraOfAnotherResolutionIsReadWhole) {
+  test::ServiceProcess vision("visform-vision", 2, "tests/integration/world/three.yaml",
+                              testDomain());
+  ASSERT_TRUE(vision.started());
+  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
+  o.domain = testDomain();
+  o.profileFile.clear();
+  dds::Participant world(o);
+  auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
+                                                                          dds::qos::image(true));
+  auto info = world.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
+      dds::topics::cameraInfo(2), dds::qos::cameraInfo());
+  auto obs = world.makeReader<visform::msg::ObservationsPubSubType>(dds::topics::observations(2),
+                                                                    dds::qos::observations());
+  ASSERT_TRUE(image.waitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(info.waitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(obs.waitForWriters(1, milliseconds(10000)));
+  const double f = 160.0 / std::tan(30.0 * M_PI / 180.0);  // 60 deg over 320 px
+  Eigen::Matrix3d K;
+  K << f, 0, 159.5, 0, f, 119.5, 0, 0, 1;
+  sensor_msgs::msg::dds_::CameraInfo_ ci;
+  ci.width(320);
+  ci.height(240);
+  ci.k({K(0, 0), 0, K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1});
+  ASSERT_TRUE(info.write(ci));
+  core::Rng rng(3);
+  cv::Mat img = vision::testing::background(rng, cv::Size(320, 240));
+  vision::RigidPose pose;
+  pose.t = Eigen::Vector3d(0.0, 0.0, 1.0);
+  vision::testing::drawFace(img, K, pose, 1, 4);
+  sensor_msgs::msg::dds_::Image_ m;
+  m.width(320);
+  m.height(240);
+  m.step(320);
+  m.encoding("mono8");
+  m.data(std::vector<std::uint8_t>(img.data, img.data + img.total()));
+  // The CameraInfo may reach the service after the first frames (a reliable
+  // sample written before its reader matched comes with a later heartbeat):
+  // frames until one is read with it. Each waits pan_timeout for a pan state.
+  // Its face 1 m ahead: its axle 1.27 m (the octagon's apothem 0.22 m and
+  // its centre 0.05 m behind the axle), if K is the CameraInfo's.
+  double ell = 0.0;
+  int answers = 0;
+  for (int k = 1; k <= 20 && std::abs(ell - 1.27) > 0.05; ++k) {
+    m.header().stamp(dds::toTime(k * 30'000'000LL));
+    ASSERT_TRUE(image.write(m));
+    const auto answer = obs.waitForSample(milliseconds(3000));
+    if (!answer) continue;
+    ++answers;
+    for (const auto& r : answer->robots())
+      if (r.robot_id() == 1U) ell = r.ell();
+  }
+  EXPECT_GT(answers, 0) << "no answer";
+  EXPECT_NEAR(ell, 1.27, 0.05) << "its leader was not seen, or not with the CameraInfo's K";
   EXPECT_EQ(vision.stop(), 0);
 }
 
