@@ -4,7 +4,6 @@
 // sends a tick's odometry again while its command is missing).
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/OdometryPubSubTypes.h>
 
@@ -26,20 +25,21 @@ using std::chrono::milliseconds;
 using Twist = geometry_msgs::msg::dds_::TwistStamped_;
 
 // 160-169: free of the integration tests (60-155) and test_dds (170-229).
-int testDomain() { return 160 + static_cast<int>(::getpid() % 10); }
+// One fixed domain per test: ctest runs them at once, and on a shared domain
+// one test's controller answers the other's world.
 
 // Robot k's controller process and the world played by this test.
 struct PlayedWorld {
-  explicit PlayedWorld(int robot)
-      : controller("visform-controller", robot, "tests/integration/world/three.yaml", testDomain()),
-        world(options(robot)),
+  PlayedWorld(int robot, int domain)
+      : controller("visform-controller", robot, "tests/integration/world/three.yaml", domain),
+        world(options(robot, domain)),
         odom(world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(robot),
                                                                 dds::qos::odom())),
         cmd(world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
             dds::topics::cmdVel(robot), dds::qos::cmdVel())) {}
-  static dds::ParticipantOptions options(int robot) {
+  static dds::ParticipantOptions options(int robot, int domain) {
     dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(robot)});
-    o.domain = testDomain();
+    o.domain = domain;
     o.profileFile.clear();
     return o;
   }
@@ -57,7 +57,7 @@ struct PlayedWorld {
 };
 
 TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
-  PlayedWorld w(1);
+  PlayedWorld w(1, 160);
   ASSERT_TRUE(w.controller.started());
   ASSERT_TRUE(w.matched());
 
@@ -98,7 +98,7 @@ TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
 // a SIGTERM during the wait ends it at once, not after the wait (the
 // launcher SIGKILLs what has not stopped within 5 s).
 TEST(ControllerService, StopsAtOnceWhileWaitingForItsVisionService) {
-  PlayedWorld w(2);
+  PlayedWorld w(2, 161);
   ASSERT_TRUE(w.controller.started());
   ASSERT_TRUE(w.odom.waitForReaders(1, milliseconds(10000)));
   // No vision service runs: no cmd_vel writer for the world to find.
@@ -111,7 +111,7 @@ TEST(ControllerService, StopsAtOnceWhileWaitingForItsVisionService) {
 // Once its vision service's writer is there (played by the test), the
 // follower's cmd_vel writer appears and it answers odometry.
 TEST(ControllerService, AFollowersCmdVelAppearsOnceItsVisionIsThere) {
-  PlayedWorld w(2);
+  PlayedWorld w(2, 162);
   ASSERT_TRUE(w.controller.started());
   ASSERT_TRUE(w.odom.waitForReaders(1, milliseconds(10000)));
   EXPECT_FALSE(w.cmd.waitForWriters(1, milliseconds(500)));

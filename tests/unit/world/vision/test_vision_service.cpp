@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
-#include <unistd.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
 
@@ -28,14 +27,18 @@ using std::chrono::milliseconds;
 
 // 156-159: free of the integration tests (60-155), test_controller_service
 // (160-169) and test_dds (170-229); Fast DDS's ports allow domains up to 232.
-int testDomain() { return 156 + static_cast<int>(::getpid() % 4); }
+// One fixed domain per test: ctest runs them at once, and on a shared domain
+// one test's vision service answers the other's frames.
+constexpr int kWrongSizedDomain = 156;
+constexpr int kRealtimeWindowDomain = 157;
+constexpr int kFixedCameraDomain = 158;
 
 TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
   test::ServiceProcess vision("visform-vision", 2, "tests/integration/world/three.yaml",
-                              testDomain());
+                              kWrongSizedDomain);
   ASSERT_TRUE(vision.started());
   dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
-  o.domain = testDomain();
+  o.domain = kWrongSizedDomain;
   o.profileFile.clear();
   dds::Participant world(o);
   auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
@@ -110,10 +113,10 @@ TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
       "visform-vision",
       {"--robot", "2", std::string(VISFORM_SOURCE_DIR) + "/tests/integration/world/three.yaml",
        "--mode", "realtime"},
-      testDomain());
+      kRealtimeWindowDomain);
   ASSERT_TRUE(vision.started());
   dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
-  o.domain = testDomain();
+  o.domain = kRealtimeWindowDomain;
   o.profileFile.clear();
   dds::Participant world(o);
   auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
@@ -178,10 +181,10 @@ TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
 // leader is seen in them.
 TEST(VisionService, AFixedCameraOfAnotherResolutionIsReadWhole) {
   test::ServiceProcess vision("visform-vision", 2, "tests/integration/world/three.yaml",
-                              testDomain());
+                              kFixedCameraDomain);
   ASSERT_TRUE(vision.started());
   dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
-  o.domain = testDomain();
+  o.domain = kFixedCameraDomain;
   o.profileFile.clear();
   dds::Participant world(o);
   auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
