@@ -68,7 +68,9 @@ void VisionApp::pump() {
   // state of a frame's tick may come on the other receive thread, or after
   // the frame.
   for (const auto& m : pan_state_.takeAll()) {
-    pan_by_stamp_[dds::toNanoseconds(m.stamp())] = PanState{m.angle(), m.window()};
+    const auto& w = m.window();
+    pan_by_stamp_[dds::toNanoseconds(m.stamp())] =
+        PanState{m.angle(), {w.x_offset(), w.y_offset(), w.width(), w.height()}};
     last_pan_ = m.angle();
     pan_states_ = true;
   }
@@ -125,15 +127,12 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
   std::string why = frameProblem(frame.width(), frame.height(), frame.step(), frame.encoding(),
                                  frame.data().size());
   if (why.empty()) {
-    FrameWindow w;  // whole, unless its tick's pan state says otherwise
-    if (state)
-      w = {state->window.x_offset(), state->window.y_offset(), state->window.width(),
-           state->window.height()};
+    const FrameWindow w = state ? state->window : FrameWindow{};  // whole without one
     const cv::Size full = core_.fullFrame();
     why = windowProblem(frame.width(), frame.height(), state || !pan_states_ ? &w : nullptr,
                         static_cast<std::uint32_t>(full.width),
                         static_cast<std::uint32_t>(full.height));
-    if (why.empty() && state && !w.whole())
+    if (why.empty() && !w.whole())
       window = cv::Rect(static_cast<int>(w.x), static_cast<int>(w.y), static_cast<int>(w.width),
                         static_cast<int>(w.height));
   }

@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 
+#include "frame_check.hpp"
 #include "visform/dds/dds.hpp"
 #include "vision_core.hpp"
 
@@ -41,7 +42,7 @@ class VisionApp {
   // The world's camera state of a frame's tick.
   struct PanState {
     double angle = 0.0;
-    sensor_msgs::msg::dds_::RegionOfInterest_ window;  // all zeros: the whole frame
+    FrameWindow window;  // whole: all zeros
   };
   // state: unset when the frame's own did not come (its window is unknown).
   void handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan,

@@ -33,14 +33,19 @@ constexpr int kWrongSizedDomain = 156;
 constexpr int kRealtimeWindowDomain = 157;
 constexpr int kFixedCameraDomain = 158;
 
+// The participant that plays the world for robot 2's vision service.
+dds::ParticipantOptions playedWorldOptions(int domain) {
+  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
+  o.domain = domain;
+  o.profileFile.clear();
+  return o;
+}
+
 TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
   test::ServiceProcess vision("visform-vision", 2, "tests/integration/world/three.yaml",
                               kWrongSizedDomain);
   ASSERT_TRUE(vision.started());
-  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
-  o.domain = kWrongSizedDomain;
-  o.profileFile.clear();
-  dds::Participant world(o);
+  dds::Participant world(playedWorldOptions(kWrongSizedDomain));
   auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
                                                                           dds::qos::image(true));
   auto pan = world.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(2), dds::qos::pan());
@@ -115,10 +120,7 @@ TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
        "--mode", "realtime"},
       kRealtimeWindowDomain);
   ASSERT_TRUE(vision.started());
-  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
-  o.domain = kRealtimeWindowDomain;
-  o.profileFile.clear();
-  dds::Participant world(o);
+  dds::Participant world(playedWorldOptions(kRealtimeWindowDomain));
   auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
                                                                           dds::qos::image(false));
   auto pan = world.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(2), dds::qos::pan());
@@ -183,10 +185,7 @@ TEST(VisionService, AFixedCameraOfAnotherResolutionIsReadWhole) {
   test::ServiceProcess vision("visform-vision", 2, "tests/integration/world/three.yaml",
                               kFixedCameraDomain);
   ASSERT_TRUE(vision.started());
-  dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
-  o.domain = kFixedCameraDomain;
-  o.profileFile.clear();
-  dds::Participant world(o);
+  dds::Participant world(playedWorldOptions(kFixedCameraDomain));
   auto image = world.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(dds::topics::image(2),
                                                                           dds::qos::image(true));
   auto info = world.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
