@@ -13,6 +13,12 @@ set(VISFORM_IDL_FILES
   geometry_msgs/msg/Vector3.idl
   geometry_msgs/msg/Twist.idl
   geometry_msgs/msg/TwistStamped.idl
+  geometry_msgs/msg/Point.idl
+  geometry_msgs/msg/Quaternion.idl
+  geometry_msgs/msg/Pose.idl
+  geometry_msgs/msg/PoseWithCovariance.idl
+  geometry_msgs/msg/TwistWithCovariance.idl
+  nav_msgs/msg/Odometry.idl
   sensor_msgs/msg/RegionOfInterest.idl
   sensor_msgs/msg/Image.idl
   sensor_msgs/msg/CameraInfo.idl
@@ -20,8 +26,7 @@ set(VISFORM_IDL_FILES
   visform/msg/Observations.idl
   visform/msg/GroundTruth.idl
   visform/msg/ServiceStatus.idl
-  visform/msg/Pan.idl
-  visform/msg/Odometry.idl)
+  visform/msg/Pan.idl)
 
 set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(all_idl "")

@@ -36,7 +36,7 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
       ticks_per_frame_(scenario::ticksPerFrame(sc)),
       latency_ns_(options.lockstep ? scenario::latencyTicks(sc) * dt_ns_ : 0),
       participant_(controllerParticipant(options.robot)),
-      odom_(participant_.makeReader<visform::msg::OdometryPubSubType>(
+      odom_(participant_.makeReader<nav_msgs::msg::dds_::Odometry_PubSubType>(
           dds::topics::odom(options.robot), dds::qos::odom())),
       observations_(participant_.makeReader<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
@@ -204,8 +204,9 @@ void ControllerApp::waitForVision() {
               << std::chrono::duration<double>(Clock::now() - start).count() << " s\n";
 }
 
-void ControllerApp::answer(const visform::msg::Odometry& odom) {
-  const std::int64_t stamp_ns = dds::toNanoseconds(odom.stamp());
+void ControllerApp::answer(const dds::OdometryMsg& odom) {
+  const dds::OdometryReading reading = dds::readOdometry(odom);
+  const std::int64_t stamp_ns = reading.stamp_ns;
   // The world sends a tick's odometry again while it misses our command
   // (best effort, dds::qos::odom): answer with the same command.
   if (stamp_ns == last_stamp_ && last_cmd_) cmd_->write(*last_cmd_);
@@ -214,7 +215,7 @@ void ControllerApp::answer(const visform::msg::Odometry& odom) {
   const auto frame = frameFor(stamp_ns);
   const int corrections_before = core_.corrections();
   const control::Command c =
-      core_.step(static_cast<double>(stamp_ns) * 1e-9, odom.v(), odom.omega(), frame);
+      core_.step(static_cast<double>(stamp_ns) * 1e-9, reading.v, reading.omega, frame);
   if (core_.corrections() != corrections_before)
     std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: " << c.status
               << '\n';
@@ -225,7 +226,7 @@ void ControllerApp::answer(const visform::msg::Odometry& odom) {
   }
   last_status_ = c.status;
   geometry_msgs::msg::dds_::TwistStamped_ msg;
-  msg.header().stamp(odom.stamp());
+  msg.header().stamp(odom.header().stamp());
   msg.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");
   msg.twist().linear().x(c.v);
   msg.twist().angular().z(c.w);

@@ -4,8 +4,8 @@
 // computed on the odometry reader's receive thread (dds::Reader::onData).
 
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
-#include <visform/msg/OdometryPubSubTypes.h>
 #include <visform/msg/ServiceStatusPubSubTypes.h>
 
 #include <chrono>
@@ -46,7 +46,7 @@ class ControllerApp {
   void publishStatus(std::int64_t stamp_ns, const std::string& message);
   void onOdometry();     // takes and answers every odometry sample that has come
   void waitForVision();  // before cmd_vel exists (see there)
-  void answer(const visform::msg::Odometry& odom);
+  void answer(const dds::OdometryMsg& odom);
 
   const scenario::Scenario& sc_;
   ControllerOptions opt_;
@@ -56,7 +56,7 @@ class ControllerApp {
   int ticks_per_frame_;
   std::int64_t latency_ns_;  // lockstep: a frame's observations are used this much later
   dds::Participant participant_;
-  dds::Reader<visform::msg::OdometryPubSubType> odom_;
+  dds::Reader<nav_msgs::msg::dds_::Odometry_PubSubType> odom_;
   dds::Reader<visform::msg::ObservationsPubSubType> observations_;
   // Created by run() once a follower's vision service is matched: the
   // world's start-up check waits for this writer (waitForVision says why).

@@ -13,6 +13,8 @@
 
 #include "scenario_setup.hpp"
 #include "visform/core/error.hpp"
+#include "visform/dds/odometry.hpp"
+#include "visform/model/dead_reckoning.hpp"
 #include "visform/metrics/summary.hpp"
 #include "visform/world/oracle.hpp"
 
@@ -24,14 +26,16 @@ using Clock = std::chrono::steady_clock;
 struct WorldApp::RobotIo {
   int id = 0;
   std::vector<int> leaders;  // formation leaders of this robot (oracle observations)
-  dds::Writer<visform::msg::OdometryPubSubType> odom;
+  dds::Writer<nav_msgs::msg::dds_::Odometry_PubSubType> odom;
   dds::Writer<visform::msg::PanPubSubType> pan;
   dds::Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd;
   dds::Reader<visform::msg::PanPubSubType> pan_cmd;
   std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;   // oracle
   std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;      // vision
   std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
-  visform::msg::Odometry last_odom;  // this tick's, sent again while its command is missing
+  dds::OdometryMsg last_odom;  // this tick's, sent again while its command is missing
+  model::DeadReckoning dead_reckoning;  // the pose in last_odom
+  Odometry last_rates;                  // the rates it is advanced with to the next tick
   Clock::time_point last_command = Clock::now();
   std::int64_t commands = 0;
   std::int64_t last_pan_answer_ns = -1;  // newest pan command seen while dead (revival)
@@ -63,7 +67,7 @@ struct WorldApp::RobotIo {
   // formation leader follows its trajectory blind: no frames, no vision service).
   RobotIo(dds::Participant& p, int robot, bool lockstep, bool oracle, bool camera)
       : id(robot),
-        odom(p.makeWriter<visform::msg::OdometryPubSubType>(
+        odom(p.makeWriter<nav_msgs::msg::dds_::Odometry_PubSubType>(
             dds::topics::odom(robot), dds::qos::odom(), {dds::topics::robotPartition(robot)})),
         pan(p.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(robot), dds::qos::pan(),
                                                       {dds::topics::robotPartition(robot)})),
@@ -278,12 +282,10 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
   // Dead robots keep their sensors: a restarted service finds its topics live.
   for (auto& io : robots_) {
     const Odometry o = world_.odometry(io->id);
-    visform::msg::Odometry odom;
-    odom.stamp(stamp);
-    odom.v(o.v);
-    odom.omega(o.w);
-    io->odom.write(odom);
-    io->last_odom = odom;
+    if (stamp_ns > 0) io->dead_reckoning.advance(io->last_rates.v, io->last_rates.w, dt_ns_ * 1e-9);
+    io->last_rates = o;
+    io->last_odom = dds::makeOdometry(io->id, {stamp_ns, o.v, o.w}, io->dead_reckoning.pose());
+    io->odom.write(io->last_odom);
     if (!camera_tick) continue;
     if (io->observations) publishObservations(*io, stamp_ns, truth);
     if (!io->image) continue;

@@ -4,12 +4,12 @@
 // lockstep or in realtime.
 
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <rosgraph_msgs/msg/ClockPubSubTypes.h>
 #include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
 #include <visform/msg/GroundTruthPubSubTypes.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
-#include <visform/msg/OdometryPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
 
 #include <chrono>

@@ -5,10 +5,10 @@
 // first lockstep tick allows command_timeout + dds::qos::kFirstAnswerWait (10 s, world_app.cpp).
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
 #include <unistd.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
-#include <visform/msg/OdometryPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
 
 #include <algorithm>
@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "service_process.hpp"
+#include "visform/dds/odometry.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
 #include "visform/dds/topics.hpp"
@@ -48,7 +49,7 @@ std::string readFile(const fs::path& p) {
 }
 
 struct PlayedRobot {
-  dds::Reader<visform::msg::OdometryPubSubType> odom;
+  dds::Reader<nav_msgs::msg::dds_::Odometry_PubSubType> odom;
   dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd;
   dds::Reader<visform::msg::ObservationsPubSubType> observations;
 };
@@ -69,7 +70,7 @@ std::map<int, PlayedRobot> playRobots(dds::Participant& p) {
   for (int k = 1; k <= 3; ++k) {
     const std::vector<std::string> part{dds::topics::robotPartition(k)};
     robots.emplace(
-        k, PlayedRobot{p.makeReader<visform::msg::OdometryPubSubType>(dds::topics::odom(k),
+        k, PlayedRobot{p.makeReader<nav_msgs::msg::dds_::Odometry_PubSubType>(dds::topics::odom(k),
                                                                       dds::qos::odom(), part),
                        p.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
                            dds::topics::cmdVel(k), dds::qos::cmdVel(), part),
@@ -103,7 +104,7 @@ TEST(WorldService, FirstTickWaitsLongerThanTheCommandTimeout) {
   while (exit_code < 0 && std::chrono::steady_clock::now() < deadline) {
     for (auto& [k, r] : robots) {
       r.observations.takeAll();
-      while (auto m = r.odom.take()) held[k] = dds::toNanoseconds(m->stamp());
+      while (auto m = r.odom.take()) held[k] = dds::readOdometry(*m).stamp_ns;
       auto it = held.find(k);
       if (it == held.end()) continue;
       if (k == 2 && it->second == 0) {
@@ -186,7 +187,7 @@ TEST(WorldService, DrawsTheReadoutWindowItsVisionAsksFor) {
   while (exit_code < 0 && std::chrono::steady_clock::now() < deadline) {
     for (auto& [k, r] : robots) {
       r.observations.takeAll();
-      while (auto m = r.odom.take()) held[k] = dds::toNanoseconds(m->stamp());
+      while (auto m = r.odom.take()) held[k] = dds::readOdometry(*m).stamp_ns;
       if (auto it = held.find(k); it != held.end()) {
         geometry_msgs::msg::dds_::TwistStamped_ c;  // stand still
         c.header().stamp(dds::toTime(it->second));

@@ -4,8 +4,8 @@
 // sends a tick's odometry again while its command is missing).
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
-#include <visform/msg/OdometryPubSubTypes.h>
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "../service_process.hpp"
+#include "visform/dds/odometry.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
 #include "visform/dds/topics.hpp"
@@ -33,7 +34,7 @@ struct PlayedWorld {
   PlayedWorld(int robot, int domain)
       : controller("visform-controller", robot, "tests/integration/world/three.yaml", domain),
         world(options(robot, domain)),
-        odom(world.makeWriter<visform::msg::OdometryPubSubType>(dds::topics::odom(robot),
+        odom(world.makeWriter<nav_msgs::msg::dds_::Odometry_PubSubType>(dds::topics::odom(robot),
                                                                 dds::qos::odom())),
         cmd(world.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
             dds::topics::cmdVel(robot), dds::qos::cmdVel())) {}
@@ -52,7 +53,7 @@ struct PlayedWorld {
   }
   test::ServiceProcess controller;
   dds::Participant world;
-  dds::Writer<visform::msg::OdometryPubSubType> odom;
+  dds::Writer<nav_msgs::msg::dds_::Odometry_PubSubType> odom;
   dds::Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd;
 };
 
@@ -62,11 +63,7 @@ TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
   ASSERT_TRUE(w.matched());
 
   auto tick = [&](std::int64_t stamp_ns) {
-    visform::msg::Odometry m;
-    m.stamp(dds::toTime(stamp_ns));
-    m.v(0.0);
-    m.omega(0.0);
-    EXPECT_TRUE(w.odom.write(m));
+    EXPECT_TRUE(w.odom.write(dds::makeOdometry(2, {stamp_ns, 0.0, 0.0}, {})));
     return w.cmd.waitForSample(milliseconds(3000));
   };
   const std::optional<Twist> first = tick(0);
@@ -85,9 +82,7 @@ TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
   ASSERT_TRUE(next.has_value());
   EXPECT_EQ(dds::toNanoseconds(next->header().stamp()), 10'000'000);
   // An older tick is not answered.
-  visform::msg::Odometry old;
-  old.stamp(dds::toTime(0));
-  ASSERT_TRUE(w.odom.write(old));
+  ASSERT_TRUE(w.odom.write(dds::makeOdometry(2, {0, 0.0, 0.0}, {})));
   EXPECT_FALSE(w.cmd.waitForSample(milliseconds(300)).has_value());
   EXPECT_EQ(w.controller.stop(), 0);
 }
@@ -123,9 +118,8 @@ TEST(ControllerService, AFollowersCmdVelAppearsOnceItsVisionIsThere) {
       dds::topics::observations(2), dds::qos::observations());
   ASSERT_TRUE(w.cmd.waitForWriters(1, milliseconds(10000)));
   std::this_thread::sleep_for(milliseconds(200));  // best effort: let the match settle both ways
-  visform::msg::Odometry m;
-  m.stamp(dds::toTime(10'000'000));  // not a camera tick: no frame to wait for
-  ASSERT_TRUE(w.odom.write(m));
+  // Not a camera tick: no frame to wait for.
+  ASSERT_TRUE(w.odom.write(dds::makeOdometry(2, {10'000'000, 0.0, 0.0}, {})));
   EXPECT_TRUE(w.cmd.waitForSample(milliseconds(3000)).has_value());
   EXPECT_EQ(w.controller.stop(), 0);
 }

@@ -3,6 +3,7 @@
 
 #include "visform/dds/domain.hpp"
 #include "visform/dds/error.hpp"
+#include "visform/dds/odometry.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/pump.hpp"
 #include "visform/dds/qos.hpp"
