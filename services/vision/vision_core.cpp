@@ -4,9 +4,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "marker_setup.hpp"
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
+#include "visform/scenario/markers.hpp"
 
 namespace visform::vision_service {
 
@@ -24,9 +24,9 @@ Eigen::Matrix3d intrinsicsOf(const scenario::CameraConfig& c) {
 }  // namespace
 
 VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan, RoiConfig roi)
-    : robot_(robot), observer_(world::markerGeometry(sc)), pan_(pan), roi_config_(roi) {
+    : robot_(robot), observer_(scenario::markerGeometry(sc)), pan_(pan), roi_config_(roi) {
   const auto& r = sc.robot(robot);
-  if (world::markerFamily(sc) != markers::Family::Visform)
+  if (scenario::markerFamily(sc) != markers::Family::Visform)
     throw core::InputError(sc.path +
                            ": markers.family: the vision service reads only the visform family");
   leaders_ = sc.graph.leadersOf(robot);

@@ -129,9 +129,7 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
         r.cmd = r.follower->step(smp, h_ctrl);
       }
       if (r.cmd.status != r.status) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "t=%.3f robot %d: ", t, id);
-        run.events.push_back(buf + r.cmd.status);
+        run.events.push_back({t, "status", {id}, r.cmd.status});
         r.status = r.cmd.status;
       }
     }

@@ -6,6 +6,7 @@
 
 #include <functional>
 
+#include "visform/metrics/run_files.hpp"
 #include "visform/metrics/run_log.hpp"
 #include "visform/scenario/scenario.hpp"
 
@@ -14,7 +15,7 @@ namespace visform::sim {
 struct IdealRun {
   metrics::TrajectoryLog trajectory;  // one row per control period
   metrics::ErrorLog errors;
-  std::vector<std::string> events;    // law status changes ("t=1.23 robot 3: leader lost")
+  std::vector<metrics::RunEvent> events;  // law status changes (kind "status": "leader lost", ...)
 };
 
 struct IdealOptions {

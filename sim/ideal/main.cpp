@@ -3,21 +3,21 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "ideal_sim.hpp"
 #include "visform/core/error.hpp"
-#include "visform/metrics/run_folder.hpp"
+#include "visform/metrics/run_files.hpp"
 #include "visform/metrics/summary.hpp"
 
 using namespace visform;
 
 int main(int argc, char** argv) {
   CLI::App app{"visform-sim: simulate a formation with ideal (exact or noisy) relative sensing.\n"
-               "Writes trajectory.csv, errors.csv, summary.json and PNG plots to a run folder."};
+               "Writes trajectory.csv, errors.csv, run.json, status.json, events.json, summary.json\n"
+               "and PNG plots to a run folder (docs/run-folder.md)."};
   std::string scenario_path, out;
   bool no_plots = false, quiet = false;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
@@ -33,7 +33,17 @@ int main(int argc, char** argv) {
 
   try {
     const auto sc = scenario::loadScenario(scenario_path);
-    const std::string dir = metrics::makeRunFolder(out, sc.name);
+    metrics::RunInfo info;
+    info.tool = "visform-sim";
+    info.scenario = sc.name;
+    info.scenario_file = sc.path;
+    info.seed = sc.seed;
+    info.mode = "ideal";
+    info.measure = sc.measurement.noise ? "ideal+noise" : "ideal";
+    info.dt = sc.time.dt;
+    info.duration = sc.time.duration;
+    const metrics::RunFolder folder(out, info);
+    const std::string& dir = folder.dir();
     std::filesystem::copy_file(scenario_path, dir + "/scenario.yaml",
                                std::filesystem::copy_options::overwrite_existing);
 
@@ -55,16 +65,21 @@ int main(int argc, char** argv) {
 
     metrics::writeTrajectoryCsv(dir + "/trajectory.csv", run.trajectory);
     metrics::writeErrorsCsv(dir + "/errors.csv", run.trajectory, run.errors);
-    {
-      std::ofstream ev(dir + "/events.log");
-      for (const auto& e : run.events) ev << e << '\n';
-    }
+    folder.writeEvents(run.events);
     const auto summary = metrics::summarize(sc, run.trajectory, run.errors);
-    auto j = metrics::toJson(summary);
-    j["measurement"] = sc.measurement.noise ? "ideal+noise" : "ideal";
-    j["wall_time_s"] = wall;
-    j["real_time_factor"] = wall > 0 ? nlohmann::json(sc.time.duration / wall) : nlohmann::json(nullptr);
-    std::ofstream(dir + "/summary.json") << j.dump(2) << '\n';
+    metrics::RunOutcome outcome;
+    outcome.events = run.events.size();
+    outcome.wall_time_s = wall;
+    folder.writeSummary(summary, outcome);
+    metrics::RunStatus status;
+    status.state = metrics::RunState::Done;
+    status.t = summary.duration_s;
+    status.duration = sc.time.duration;
+    status.tick = static_cast<std::int64_t>(run.trajectory.t.size()) - 1;
+    status.rtf = wall > 0 ? summary.duration_s / wall : 0.0;
+    status.alive = run.trajectory.ids;
+    status.events = run.events.size();
+    folder.writeStatus(status);
     if (!no_plots) metrics::plotRunFolder(dir);
 
     if (!quiet) {

@@ -8,36 +8,11 @@
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 #include "visform/dds/time.hpp"
-
-#ifdef VISFORM_WORLD_HAS_RENDER
-#include "marker_setup.hpp"
 #include "visform/render/renderer.hpp"
-#endif
+#include "visform/scenario/markers.hpp"
 
 namespace visform::world {
 
-Window clipWindow(const Window& w, int width, int height) {
-  const auto clip = [](std::uint32_t lo, std::uint32_t len, int size) {
-    const std::uint64_t a = std::min<std::uint64_t>(lo, static_cast<std::uint64_t>(size));
-    const std::uint64_t b =
-        std::min<std::uint64_t>(std::uint64_t{lo} + len, static_cast<std::uint64_t>(size));
-    return std::pair<std::uint32_t, std::uint32_t>(static_cast<std::uint32_t>(a),
-                                                   static_cast<std::uint32_t>(b - a));
-  };
-  const auto [x, cols] = clip(w.x_offset(), w.width(), width);
-  const auto [y, rows] = clip(w.y_offset(), w.height(), height);
-  Window out;
-  if (cols == 0 || rows == 0 ||
-      (cols == static_cast<std::uint32_t>(width) && rows == static_cast<std::uint32_t>(height)))
-    return out;  // the whole image
-  out.x_offset(x);
-  out.y_offset(y);
-  out.width(cols);
-  out.height(rows);
-  return out;
-}
-
-#ifdef VISFORM_WORLD_HAS_RENDER
 struct CameraStage::Impl {
   render::Renderer renderer;
   render::Scene scene;
@@ -56,8 +31,8 @@ struct CameraStage::Impl {
         intrinsics(render::Intrinsics::fromFov(sc.camera.width, sc.camera.height,
                                                core::deg2rad(sc.camera.hfov_deg))) {
     const core::Rng base = core::Rng(sc.seed).fork(0xCA3E7A);
-    const markers::OctagonGeometry geometry = markerGeometry(sc);
-    const markers::Family family = markerFamily(sc);
+    const markers::OctagonGeometry geometry = scenario::markerGeometry(sc);
+    const markers::Family family = scenario::markerFamily(sc);
     for (const auto& r : sc.robots) {
       render::SceneRobot sr;
       sr.id = r.id;
@@ -103,11 +78,11 @@ const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
   cam.hideRobot = id;
   const Window w = clipWindow(window, sc_.camera.width, sc_.camera.height);
   int rows = sc_.camera.height, cols = sc_.camera.width;
-  if (w.width() > 0) {
-    cam.window = cv::Rect(static_cast<int>(w.x_offset()), static_cast<int>(w.y_offset()),
-                          static_cast<int>(w.width()), static_cast<int>(w.height()));
-    rows = static_cast<int>(w.height());
-    cols = static_cast<int>(w.width());
+  if (!w.whole()) {
+    cam.window = cv::Rect(static_cast<int>(w.x), static_cast<int>(w.y), static_cast<int>(w.width),
+                          static_cast<int>(w.height));
+    rows = static_cast<int>(w.height);
+    cols = static_cast<int>(w.width);
   }
   const int channels = sc_.camera.rgb ? 3 : 1;
   const std::size_t step = static_cast<std::size_t>(cols) * static_cast<std::size_t>(channels);
@@ -126,18 +101,6 @@ const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
   msg.step(static_cast<std::uint32_t>(step));
   return msg;
 }
-#else
-struct CameraStage::Impl {};
-
-CameraStage::CameraStage(const scenario::Scenario& sc) : sc_(sc) {
-  throw core::Error("world: this build has no renderer (libs/render); use --measure oracle");
-}
-
-const sensor_msgs::msg::dds_::Image_& CameraStage::render(int, const std::vector<RobotTruth>&,
-                                                          std::int64_t, const Window&) {
-  throw core::Error("world: no renderer");
-}
-#endif
 
 CameraStage::~CameraStage() = default;
 

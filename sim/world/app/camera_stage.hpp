@@ -12,20 +12,14 @@
 #include <vector>
 
 #include "visform/scenario/scenario.hpp"
+#include "visform/world/window.hpp"
 #include "visform/world/world.hpp"
 
 namespace visform::world {
 
-// A camera's readout window (area of interest), as sensor_msgs/CameraInfo's
-// roi: all zeros = the whole image.
-using Window = sensor_msgs::msg::dds_::RegionOfInterest_;
-// `w` clipped to a width x height image; the whole image when `w` is all
-// zeros or misses the image.
-Window clipWindow(const Window& w, int width, int height);
-
 class CameraStage {
  public:
-  // Throws core::Error when this build has no renderer (libs/render).
+  // Throws what render::Renderer throws (no EGL display, say).
   explicit CameraStage(const scenario::Scenario& sc);
   ~CameraStage();
 

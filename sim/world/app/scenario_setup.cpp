@@ -30,4 +30,16 @@ WorldSetup setupFromScenario(const scenario::Scenario& sc) {
   return s;
 }
 
+ProtocolConfig protocolFromScenario(const scenario::Scenario& sc, bool lockstep) {
+  ProtocolConfig p;
+  p.lockstep = lockstep;
+  p.dt_ns = std::llround(sc.time.dt * 1e9);
+  p.ticks_per_frame = scenario::ticksPerFrame(sc);
+  p.latency_ns = lockstep ? scenario::latencyTicks(sc) * p.dt_ns : 0;
+  p.image_width = sc.camera.width;
+  p.image_height = sc.camera.height;
+  p.command_timeout_s = sc.world.command_timeout;
+  return p;
+}
+
 }  // namespace visform::world

@@ -1,13 +1,15 @@
 #include "world_app.hpp"
 
+#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
+#include <sensor_msgs/msg/ImagePubSubTypes.h>
+#include <visform/msg/ObservationsPubSubTypes.h>
+#include <visform/msg/PanPubSubTypes.h>
+
 #include <algorithm>
 #include <cmath>
-#include <deque>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <map>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -20,7 +22,6 @@
 
 namespace visform::world {
 
-namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 struct WorldApp::RobotIo {
@@ -36,32 +37,6 @@ struct WorldApp::RobotIo {
   dds::OdometryMsg last_odom;  // this tick's, sent again while its command is missing
   model::DeadReckoning dead_reckoning;  // the pose in last_odom
   Odometry last_rates;                  // the rates it is advanced with to the next tick
-  Clock::time_point last_command = Clock::now();
-  std::int64_t commands = 0;
-  std::int64_t last_pan_answer_ns = -1;  // newest pan command seen while dead (revival)
-  // Frames in flight: the newest frame sent and the newest one its vision
-  // answered (a pan command carries the frame's stamp).
-  std::int64_t frame_sent_ns = -1;
-  std::int64_t frame_answered_ns = -1;
-  // Lockstep: frames whose pan command the world still waits for (oldest
-  // first; with camera.latency one period, the next frame is sent before the
-  // last one's command is due), and the commands received, by frame stamp.
-  std::deque<std::int64_t> pans_due;
-  std::map<std::int64_t, visform::msg::Pan> pan_answers;
-  // The readout window of its next frame: the one its vision asked for last
-  // (clipped; all zeros = whole). A frame nobody answered, and a dead
-  // robot's, is whole: a restarted vision service has no region yet.
-  Window window;
-  bool lastFrameUnanswered() const {
-    return frame_sent_ns >= 0 && frame_answered_ns < frame_sent_ns;
-  }
-  void answered(std::int64_t frame_ns) {
-    frame_answered_ns = std::max(frame_answered_ns, frame_ns);
-  }
-  bool frameDue(std::int64_t stamp_ns, std::int64_t probe_ns) const {
-    return frame_sent_ns < 0 || frame_answered_ns >= frame_sent_ns ||
-           stamp_ns - frame_sent_ns >= probe_ns;
-  }
 
   // camera: with vision in the loop, the robot has leaders to look at (a
   // formation leader follows its trajectory blind: no frames, no vision service).
@@ -86,6 +61,17 @@ struct WorldApp::RobotIo {
       info.emplace(p.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
           dds::topics::cameraInfo(robot), dds::qos::cameraInfo(), part));
     }
+  }
+  // What of this robot's services has not matched yet ("controller", "vision").
+  std::vector<std::string> missing() const {
+    std::vector<std::string> out;
+    if (odom.matchedReaders() < 1 || cmd.matchedWriters() < 1 ||
+        (observations && observations->matchedReaders() < 1))
+      out.emplace_back("controller");
+    if (image && (image->matchedReaders() < 1 || pan.matchedReaders() < 1 ||
+                  pan_cmd.matchedWriters() < 1))
+      out.emplace_back("vision");
+    return out;
   }
 };
 
@@ -113,6 +99,68 @@ std::string fmt(double x, int digits) {
   return s.str();
 }
 
+std::string seconds(std::int64_t ns) { return fmt(static_cast<double>(ns) * 1e-9, 3); }
+
+ProtocolConfig protocol(const scenario::Scenario& sc, const WorldOptions& opt) {
+  ProtocolConfig p = protocolFromScenario(sc, opt.lockstep);
+  p.command_timeout_s = opt.command_timeout;
+  // The first tick waits longer. A follower's controller creates its cmd_vel
+  // writer only once its vision service's writer has matched (up to
+  // dds::qos::kFirstAnswerWait), so waitForServices covers that discovery;
+  // but a match seen on our side is not yet one on the peer's, and the
+  // first answers come while the peers finish matching each other (under
+  // load in CI, seconds). Declaring a robot dead at t = 0 for that would
+  // make the run depend on discovery timing.
+  p.first_tick_grace_s = static_cast<double>(dds::qos::kFirstAnswerWait.count());
+  return p;
+}
+
+// The robots whose frames are drawn: with vision in the loop, those with leaders.
+std::vector<int> cameras(const scenario::Scenario& sc, bool oracle) {
+  std::vector<int> out;
+  if (oracle) return out;
+  for (const auto& r : sc.robots)
+    if (!sc.graph.leadersOf(r.id).empty()) out.push_back(r.id);
+  return out;
+}
+
+metrics::RunInfo runInfo(const scenario::Scenario& sc, const WorldOptions& opt) {
+  const ProtocolConfig p = protocolFromScenario(sc, opt.lockstep);
+  metrics::RunInfo i;
+  i.tool = "visform-world";
+  i.scenario = sc.name;
+  i.scenario_file = sc.path;
+  i.seed = sc.seed;
+  i.mode = opt.lockstep ? "lockstep" : "realtime";
+  i.measure = opt.oracle ? "oracle" : "vision";
+  i.dt = sc.time.dt;
+  i.duration = sc.time.duration;
+  i.camera_period = sc.time.dt * p.ticks_per_frame;
+  i.camera_latency = static_cast<double>(p.latency_ns) * 1e-9;
+  i.physics_rate = sc.world.physics_rate;
+  i.scheduling = opt.scheduling;
+  if (opt.oracle)
+    i.note =
+        "ORACLE MEASUREMENTS: observations computed by the world from true poses, no vision in the "
+        "loop";
+  return i;
+}
+
+visform::msg::Pan toMessage(const Window& w) {
+  visform::msg::Pan m;
+  m.window().x_offset(w.x);
+  m.window().y_offset(w.y);
+  m.window().width(w.width);
+  m.window().height(w.height);
+  return m;
+}
+
+PanCommand fromMessage(const visform::msg::Pan& m) {
+  const auto& w = m.window();
+  return {dds::toNanoseconds(m.stamp()), m.command(),
+          Window{w.x_offset(), w.y_offset(), w.width(), w.height()}};
+}
+
 }  // namespace
 
 WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
@@ -120,63 +168,40 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
     : sc_(sc),
       opt_(std::move(options)),
       shutdown_(shutdown),
-      world_(setupFromScenario(sc)),
-      ticks_per_frame_(scenario::ticksPerFrame(sc)),
-      dt_ns_(std::llround(sc.time.dt * 1e9)),
-      latency_ns_(opt_.lockstep ? scenario::latencyTicks(sc) * dt_ns_ : 0),
+      folder_(opt_.out_dir, runInfo(sc, opt_)),
+      core_(setupFromScenario(sc), protocol(sc, opt_), cameras(sc, opt_.oracle)),
       participant_(worldParticipantOptions(sc)),
       clock_(participant_.makeWriter<rosgraph_msgs::msg::dds_::Clock_PubSubType>(
           std::string(dds::topics::kClock), dds::qos::clock())),
       ground_truth_(participant_.makeWriter<visform::msg::GroundTruthPubSubType>(
           std::string(dds::topics::kGroundTruth), dds::qos::groundTruth(),
           {std::string(dds::topics::kWorldPartition)})) {
-  fs::create_directories(opt_.out_dir);
-  log_file_.open(fs::path(opt_.out_dir) / "world.log");
-  if (!log_file_)
-    throw core::Error("cannot write " + (fs::path(opt_.out_dir) / "world.log").string());
-  std::vector<int> cameras;  // robots whose frames are drawn
+  log_file_.open(folder_.file("world.log"));
+  if (!log_file_) throw core::Error("cannot write " + folder_.file("world.log"));
   for (const auto& r : sc.robots) {
-    const auto leaders = sc.graph.leadersOf(r.id);
-    auto io =
-        std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle, !leaders.empty());
-    io->leaders = leaders;
-    if (io->image) cameras.push_back(r.id);
+    auto io = std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle,
+                                        core_.hasCamera(r.id));
+    io->leaders = sc.graph.leadersOf(r.id);
     robots_.push_back(std::move(io));
   }
-  if (!cameras.empty())
+  if (const auto ids = cameras(sc, opt_.oracle); !ids.empty())
     frames_ = std::make_unique<FramePipeline>(
-        sc, cameras,
+        sc, ids,
         [this](int id, const sensor_msgs::msg::dds_::Image_& frame) {
           for (auto& io : robots_)
             if (io->id == id) io->image->write(frame);
           trace(id, "frame", dds::toNanoseconds(frame.header().stamp()));
         },
         2, opt_.lockstep ? 0 : 19);
-  csv_ = std::make_unique<GroundTruthCsv>((fs::path(opt_.out_dir) / "ground_truth.csv").string(),
-                                          world_.ids());
-  trajectory_.ids = world_.ids();
-
-  nlohmann::json run{{"scenario", sc.name},
-                     {"scenario_file", sc.path},
-                     {"seed", sc.seed},
-                     {"mode", opt_.lockstep ? "lockstep" : "realtime"},
-                     {"measure", opt_.oracle ? "oracle" : "vision"},
-                     {"dt", sc.time.dt},
-                     {"camera_period", sc.time.dt * ticks_per_frame_},
-                     {"camera_latency", static_cast<double>(latency_ns_) * 1e-9},
-                     {"physics_rate", sc.world.physics_rate},
-                     {"duration", sc.time.duration},
-                     {"scheduling", opt_.scheduling}};
-  if (opt_.oracle)
-    run["note"] =
-        "ORACLE MEASUREMENTS: observations computed by the world from true poses, no vision in the "
-        "loop";
-  std::ofstream(fs::path(opt_.out_dir) / "run.json") << run.dump(2) << '\n';
+  csv_ = std::make_unique<GroundTruthCsv>(folder_.file("ground_truth.csv"), core_.world().ids());
+  trajectory_.ids = core_.world().ids();
+  const double latency_s = static_cast<double>(core_.config().latency_ns) * 1e-9;
   log("world: scenario " + sc.name + ", " + std::to_string(sc.robots.size()) + " robots, " +
       (opt_.lockstep ? "lockstep" : "realtime") + ", measure " +
-      (opt_.oracle ? "ORACLE" : "vision") + ", domain " + std::to_string(participant_.domain()));
-  if (latency_ns_ > 0)
-    log("world: camera.latency " + fmt(static_cast<double>(latency_ns_) * 1e-9, 3) +
+      (opt_.oracle ? "ORACLE" : "vision") + ", domain " + std::to_string(participant_.domain()) +
+      ", run folder " + folder_.dir());
+  if (latency_s > 0)
+    log("world: camera.latency " + fmt(latency_s, 3) +
         " s: each frame is used that much after it was taken");
   else if (sc.camera.latency > 0)
     log("world: camera.latency ignored in realtime (the latency there is real)");
@@ -190,32 +215,36 @@ void WorldApp::log(const std::string& line) {
   log_file_.flush();
 }
 
-void WorldApp::waitForServices() {
+std::vector<std::string> WorldApp::waitForServices() {
   // A robot is ready when its controller reads odometry and writes cmd_vel
-  // (and, with vision, its vision service reads the camera).
+  // (and, with vision, its vision service reads the camera and writes pan
+  // commands). One deadline for all robots together.
   const auto deadline =
       Clock::now() + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
-  for (auto& io : robots_) {
-    auto left = [&] {
-      return std::chrono::duration_cast<std::chrono::milliseconds>(
-          std::max(Clock::duration::zero(), deadline - Clock::now()));
-    };
-    bool ok = io->odom.waitForReaders(1, left()) && io->cmd.waitForWriters(1, left());
-    if (ok && io->observations) ok = io->observations->waitForReaders(1, left());
-    if (ok && io->image)
-      ok = io->image->waitForReaders(1, left()) && io->pan.waitForReaders(1, left());
-    if (ok && io->image) ok = io->pan_cmd.waitForWriters(1, left());
-    if (!ok) {
-      log("world: robot" + std::to_string(io->id) + " services not up after " +
-          fmt(opt_.startup_timeout, 1) + " s");
-      continue;
+  auto next_note = Clock::now() + std::chrono::seconds(5);
+  std::vector<std::string> missing;
+  for (;;) {
+    missing.clear();
+    for (const auto& io : robots_) {
+      const auto m = io->missing();
+      if (m.empty()) continue;
+      std::string what = "robot" + std::to_string(io->id) + " (";
+      for (std::size_t k = 0; k < m.size(); ++k) what += (k ? ", " : "") + m[k];
+      missing.push_back(what + ")");
     }
-    io->last_command = Clock::now();
-    if (shutdown_.requested()) return;
+    const auto now = Clock::now();
+    if (missing.empty() || now >= deadline || shutdown_.requested()) break;
+    if (now >= next_note) {
+      log("world: still waiting for " + std::to_string(missing.size()) + " robots' services");
+      next_note = now + std::chrono::seconds(5);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  if (!missing.empty()) return missing;
   // Matched on our side does not mean the peer matched us: give discovery a beat.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  for (auto& io : robots_) io->last_command = Clock::now();
+  core_.start(Clock::now());
+  return {};
 }
 
 void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns,
@@ -233,7 +262,7 @@ void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns,
     const RobotTruth& l = find(leader);
     if (!l.alive) continue;  // a dead leader's process is gone: treat as not seen
     const OracleObservation o =
-        oracleObservation(leader, l.pose, self.pose, world_.cameraOffset(io.id), self.pan);
+        oracleObservation(leader, l.pose, self.pose, core_.world().cameraOffset(io.id), self.pan);
     visform::msg::RobotObservation r;
     r.robot_id(static_cast<std::uint32_t>(leader));
     r.ell(o.ell);
@@ -252,13 +281,13 @@ void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns,
 }
 
 void WorldApp::recordTruth(std::int64_t stamp_ns) {
-  const auto truth = world_.truth();
+  const auto truth = core_.world().truth();
   const double t = static_cast<double>(stamp_ns) * 1e-9;
   csv_->write(t, truth);
   std::vector<metrics::RobotSample> row;
   visform::msg::GroundTruth gt;
   gt.stamp(dds::toTime(stamp_ns));
-  gt.tick(static_cast<std::uint64_t>(world_.tick()));
+  gt.tick(static_cast<std::uint64_t>(core_.world().tick()));
   for (const auto& r : truth) {
     row.push_back({r.pose.x, r.pose.y, r.pose.theta, r.v, r.w, r.alive});
     visform::msg::RobotState s;
@@ -277,12 +306,17 @@ void WorldApp::recordTruth(std::int64_t stamp_ns) {
 }
 
 void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
+  World& world = core_.world();
   const auto stamp = dds::toTime(stamp_ns);
-  const auto truth = world_.truth();
+  const auto truth = world.truth();
+  const std::vector<CameraShot> shots =
+      camera_tick ? core_.cameraTick(stamp_ns) : std::vector<CameraShot>{};
   // Dead robots keep their sensors: a restarted service finds its topics live.
   for (auto& io : robots_) {
-    const Odometry o = world_.odometry(io->id);
-    if (stamp_ns > 0) io->dead_reckoning.advance(io->last_rates.v, io->last_rates.w, dt_ns_ * 1e-9);
+    const Odometry o = world.odometry(io->id);
+    if (stamp_ns > 0)
+      io->dead_reckoning.advance(io->last_rates.v, io->last_rates.w,
+                                 static_cast<double>(core_.config().dt_ns) * 1e-9);
     io->last_rates = o;
     io->last_odom = dds::makeOdometry(io->id, {stamp_ns, o.v, o.w}, io->dead_reckoning.pose());
     io->odom.write(io->last_odom);
@@ -290,49 +324,26 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     if (io->observations) publishObservations(*io, stamp_ns, truth);
     if (!io->image) continue;
     // Pan state only with a frame: the vision service needs it for the frame's
-    // tick, and every message wakes the reading process.
-    const RobotTruth self = world_.truth(io->id);
-    visform::msg::Pan pan;
+    // tick (and the window it lies in), and every message wakes the reading process.
+    const auto shot = std::find_if(shots.begin(), shots.end(),
+                                   [&](const CameraShot& s) { return s.id == io->id; });
+    const RobotTruth self = world.truth(io->id);
+    visform::msg::Pan pan = toMessage(shot->window);
     pan.stamp(stamp);
     pan.angle(self.pan);
     pan.command(self.pan_command);
-    if (!(opt_.lockstep && world_.alive(io->id)) && io->lastFrameUnanswered()) io->window = {};
-    pan.window(io->window);  // of this tick's frame, if one is drawn
     io->pan.write(pan);
   }
   // Frames after every robot's odometry and pan state of this tick (the
   // vision service pairs a frame with its tick's pan).
   if (camera_tick && frames_) {
-    // A camera sends a new frame only once its vision answered the last one,
-    // or a second after it (a probe a restarted vision service answers). A
-    // killed reader's shared-memory port keeps every frame pushed to it until
-    // discovery drops it (the participant lease, 10 s): unbounded, 28 such
-    // frames filled the world's 8 MB segment and starved the live robots'
-    // cameras. (Three vision services killed at once in seven.yaml: no gap in
-    // the others' frames, lockstep or realtime.) In lockstep a live
-    // robot's vision answers every frame (or the robot is declared dead), so
-    // its frames are always due: with camera.latency the last answer may
-    // still be on its way.
-    constexpr std::int64_t kProbeNs = 1'000'000'000;
-    std::vector<RobotIo*> due;
     std::vector<FramePipeline::Shot> draw;
-    for (auto& io : robots_) {
-      if (!io->image) continue;
-      const bool live = opt_.lockstep && world_.alive(io->id);
-      if (live || io->frameDue(stamp_ns, kProbeNs)) {
-        due.push_back(io.get());
-        draw.push_back({io->id, io->window});
-      }
-    }
-    if (frames_->submit(stamp_ns, truth, std::move(draw), opt_.lockstep)) {
-      for (RobotIo* io : due) {
-        io->frame_sent_ns = stamp_ns;
-        ++(io->window.width() > 0 ? frames_windowed_ : frames_whole_);
-        if (opt_.lockstep && world_.alive(io->id)) io->pans_due.push_back(stamp_ns);
-      }
-    } else {
-      ++frames_dropped_;
-    }
+    for (const CameraShot& s : shots)
+      if (s.draw) draw.push_back({s.id, s.window});
+    if (frames_->submit(stamp_ns, truth, std::move(draw), opt_.lockstep))
+      core_.framesSent(stamp_ns, shots);
+    else
+      core_.framesDropped();
   }
   if (camera_tick) ++frame_seq_;
   rosgraph_msgs::msg::dds_::Clock_ clock;
@@ -340,95 +351,48 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
   clock_.write(clock);
 }
 
-void WorldApp::applyCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistStamped_& cmd) {
+bool WorldApp::takeCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistStamped_& cmd) {
   const double v = cmd.twist().linear().x(), w = cmd.twist().angular().z();
-  if (!std::isfinite(v) || !std::isfinite(w))
+  const bool applied =
+      core_.onCommand(io.id, {dds::toNanoseconds(cmd.header().stamp()), v, w}, Clock::now());
+  if (applied && (!std::isfinite(v) || !std::isfinite(w)))
     log("world: robot" + std::to_string(io.id) + " sent a non-finite cmd_vel; braking");
-  world_.setCommand(io.id, v, w);
-  io.last_command = Clock::now();
-  ++io.commands;
+  return applied;
 }
 
-void WorldApp::takePanAnswers(RobotIo& io) {
-  while (auto m = io.pan_cmd.take()) {
-    const std::int64_t s = dds::toNanoseconds(m->stamp());
-    io.answered(s);
-    if (!io.pans_due.empty() && s >= io.pans_due.front()) io.pan_answers[s] = *m;
-  }
+void WorldApp::takePanCommands(RobotIo& io) {
+  while (auto m = io.pan_cmd.take()) core_.onPanCommand(io.id, fromMessage(*m));
 }
 
 void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
   // Every live robot must answer this tick: cmd_vel stamped now, and with
   // vision in the loop the pan command of the frame due now (the frame of
-  // this tick, or camera.latency earlier), so pan is deterministic.
-  // The first tick waits longer. A follower's controller creates its cmd_vel
-  // writer only once its vision service's writer has matched (up to
-  // dds::qos::kFirstAnswerWait), so waitForServices covers that discovery;
-  // but a match seen on our side is not yet one on the peer's, and the
-  // first answers come while the peers finish matching each other (under
-  // load in CI, seconds). Declaring a robot dead at t = 0 for that would
-  // make the run depend on discovery timing.
-  const double grace_s = first_tick ? static_cast<double>(dds::qos::kFirstAnswerWait.count()) : 0.0;
-  const double timeout_s = opt_.command_timeout + grace_s;
-  const auto timeout = std::chrono::milliseconds(std::llround(timeout_s * 1e3));
-  // Odometry and cmd_vel are best effort (dds::qos::odom): while a robot's
-  // command is missing, its odometry is sent again every kResend; its
+  // this tick, or camera.latency earlier), so pan is deterministic. Odometry
+  // and cmd_vel are best effort (dds::qos::odom): while a robot's command
+  // is missing its odometry is sent again (the core says when); its
   // controller answers a repeated tick with the same command, so a lost
   // sample costs time, never a different result.
-  constexpr auto kResend = std::chrono::milliseconds(50);
   for (auto& io : robots_) {
-    if (!world_.alive(io->id)) {
-      reviveIfBack(*io, stamp_ns);
+    const auto asked = Clock::now();
+    core_.expect(io->id, stamp_ns, asked, first_tick);
+    if (!core_.waiting(io->id)) {  // dead: its answers may revive it
+      takePanCommands(*io);
+      while (auto m = io->cmd.take()) takeCommand(*io, *m);
       continue;
     }
-    const auto asked = Clock::now();
-    const auto deadline = asked + timeout;
-    auto next_resend = asked + kResend;
-    const bool need_pan = !io->pans_due.empty() && io->pans_due.front() + latency_ns_ <= stamp_ns;
-    const std::int64_t pan_frame = need_pan ? io->pans_due.front() : -1;
-    bool got_cmd = false, got_pan = !need_pan;
-    while (!(got_cmd && got_pan) && !shutdown_.requested()) {
-      takePanAnswers(*io);
-      if (!got_pan) {
-        if (auto it = io->pan_answers.find(pan_frame); it != io->pan_answers.end()) {
-          world_.setPanCommand(io->id, it->second.command());
-          io->window = clipWindow(it->second.window(), sc_.camera.width, sc_.camera.height);
-          io->pan_answers.erase(io->pan_answers.begin(), std::next(it));
-          io->pans_due.pop_front();
-          got_pan = true;
-        }
-      }
-      while (auto m = io->cmd.take())
-        if (dds::toNanoseconds(m->header().stamp()) == stamp_ns) {
-          applyCommand(*io, *m);
-          got_cmd = true;
-        }
-      if (got_cmd && got_pan) break;
+    while (!shutdown_.requested()) {
+      takePanCommands(*io);
+      while (auto m = io->cmd.take()) takeCommand(*io, *m);
+      if (core_.answered(io->id)) break;
       const auto now = Clock::now();
-      if (now >= deadline) {
-        const std::string why =
-            got_cmd ? "no pan command for the frame of t=" +
-                          fmt(static_cast<double>(pan_frame) * 1e-9, 3) + " s"
-                    : "no cmd_vel for t=" + fmt(static_cast<double>(stamp_ns) * 1e-9, 3) + " s";
-        world_.kill(io->id, why + " within " + fmt(timeout_s, 1) + " s");
-        io->pans_due.clear();  // a revived robot starts afresh
-        io->pan_answers.clear();
-        io->window = {};
-        break;
-      }
-      if (!got_cmd && now >= next_resend) {
-        io->odom.write(io->last_odom);
-        ++odom_resends_;
-        next_resend = now + kResend;
-      }
+      const WorldCore::Poll step = core_.poll(io->id, now);
+      if (step == WorldCore::Poll::Dead) break;
+      if (step == WorldCore::Poll::ResendOdometry) io->odom.write(io->last_odom);
       // Whichever arrives first wakes us; the other reader is polled right after.
-      if (!got_cmd) {
-        const auto wait = std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(5));
-        if (auto m = io->cmd.waitForSample(wait);
-            m && dds::toNanoseconds(m->header().stamp()) == stamp_ns) {
-          applyCommand(*io, *m);
-          got_cmd = true;
-        }
+      if (!core_.hasCommand(io->id)) {
+        const auto wait =
+            std::min<Clock::duration>(core_.deadline(io->id) - now, std::chrono::milliseconds(5));
+        if (auto m = io->cmd.waitForSample(wait)) takeCommand(*io, *m);
       } else {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
@@ -436,60 +400,22 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
     // A stall of a second or more is worth a line: it costs the run's
     // real-time factor and would otherwise leave no trace.
     if (const double waited = std::chrono::duration<double>(Clock::now() - asked).count();
-        got_cmd && got_pan && waited >= 1.0)
-      log("world: robot" + std::to_string(io->id) + " answered t=" +
-          fmt(static_cast<double>(stamp_ns) * 1e-9, 3) + " s after " + fmt(waited, 1) + " s");
-  }
-}
-
-void WorldApp::reviveIfBack(RobotIo& io, std::int64_t stamp_ns) {
-  // Lockstep: a dead robot is not waited for; it is alive again once all of
-  // its services answer recent ticks: a cmd_vel (its controller came back)
-  // and, with vision, a pan command (its vision service is back too; reviving
-  // on the controller alone would stall every camera tick for the timeout
-  // again while the vision service stays dead).
-  constexpr std::int64_t kReviveTicks = 10;
-  const std::int64_t window = std::max<std::int64_t>(kReviveTicks, 2 * ticks_per_frame_) * dt_ns_;
-  auto recent = [&](std::int64_t s) { return s + window >= stamp_ns && s <= stamp_ns; };
-  while (auto m = io.pan_cmd.take()) {
-    io.answered(dds::toNanoseconds(m->stamp()));
-    if (recent(dds::toNanoseconds(m->stamp())))
-      io.last_pan_answer_ns = dds::toNanoseconds(m->stamp());
-  }
-  const bool vision_back =
-      !io.image || (io.last_pan_answer_ns >= 0 && recent(io.last_pan_answer_ns));
-  while (auto m = io.cmd.take()) {
-    const std::int64_t s = dds::toNanoseconds(m->header().stamp());
-    if (recent(s) && vision_back) {
-      world_.revive(io.id, "cmd_vel for t=" + fmt(static_cast<double>(s) * 1e-9, 3) + " s" +
-                               (io.image ? " and its vision answers again" : ""));
-      applyCommand(io, *m);
-      break;
-    }
+        core_.answered(io->id) && waited >= 1.0)
+      log("world: robot" + std::to_string(io->id) + " answered t=" + seconds(stamp_ns) +
+          " s after " + fmt(waited, 1) + " s");
   }
 }
 
 void WorldApp::gatherRealtime() {
-  const auto timeout = std::chrono::milliseconds(std::llround(opt_.command_timeout * 1e3));
   for (auto& io : robots_) {
-    if (!world_.alive(io->id)) {
-      if (auto m = io->cmd.takeLatest()) {
-        world_.revive(io->id, "cmd_vel again (realtime)");
-        applyCommand(*io, *m);
-      }
-      continue;
-    }
-    if (auto m = io->pan_cmd.takeLatest()) {
-      io->answered(dds::toNanoseconds(m->stamp()));
-      world_.setPanCommand(io->id, m->command());
-      io->window = clipWindow(m->window(), sc_.camera.width, sc_.camera.height);
-    }
-    if (auto m = io->cmd.takeLatest()) {
-      applyCommand(*io, *m);
+    const bool alive = core_.world().alive(io->id);
+    // A dead robot's pan commands wait in its reader: the newest is taken
+    // once a command revived it.
+    if (alive)
+      if (auto m = io->pan_cmd.takeLatest()) core_.onPanCommand(io->id, fromMessage(*m));
+    if (auto m = io->cmd.takeLatest(); m && takeCommand(*io, *m) && alive)
       trace(io->id, "apply", dds::toNanoseconds(m->header().stamp()));
-    }
-    if (Clock::now() - io->last_command > timeout)
-      world_.kill(io->id, "no cmd_vel for " + fmt(opt_.command_timeout, 1) + " s (realtime)");
+    core_.poll(io->id, Clock::now());
   }
 }
 
@@ -503,99 +429,103 @@ void WorldApp::trace(int robot, const char* event, std::int64_t stamp_ns) {
 }
 
 void WorldApp::drainEvents() {
-  for (auto& e : world_.takeEvents()) {
+  for (auto& e : core_.world().takeEvents()) {
     log("event " + describe(e));
-    events_.push_back(std::move(e));
+    events_.push_back({e.t, e.kind, e.robots, e.detail});
   }
 }
 
-void WorldApp::writeStatus(const std::string& state, double rtf) {
-  nlohmann::json alive = nlohmann::json::array(), dead = nlohmann::json::array();
-  for (int id : world_.ids()) (world_.alive(id) ? alive : dead).push_back(id);
-  nlohmann::json s{{"state", state},
-                   {"t", world_.time()},
-                   {"duration", sc_.time.duration},
-                   {"tick", world_.tick()},
-                   {"rtf", rtf},
-                   {"alive", alive},
-                   {"dead", dead},
-                   {"events", events_.size()}};
-  const fs::path dir(opt_.out_dir);
-  {
-    std::ofstream f(dir / "status.json.tmp");
-    f << s.dump() << '\n';
-  }
-  fs::rename(dir / "status.json.tmp", dir / "status.json");  // readers never see half a file
+void WorldApp::writeStatus(metrics::RunState state, double rtf, const std::string& error) {
+  metrics::RunStatus s;
+  s.state = state;
+  s.t = core_.world().time();
+  s.duration = sc_.time.duration;
+  s.tick = core_.world().tick();
+  s.rtf = rtf;
+  for (int id : core_.world().ids()) (core_.world().alive(id) ? s.alive : s.dead).push_back(id);
+  s.events = events_.size();
+  if (!error.empty()) s.error = error;
+  folder_.writeStatus(s);
 }
 
-void WorldApp::finish(bool interrupted) {
+void WorldApp::finish(bool interrupted, double wall_s) {
   if (frames_) frames_->waitIdle();
   csv_->flush();
   {
     std::lock_guard lock(timing_mutex_);
     if (timing_.is_open()) timing_.flush();
   }
-  if (odom_resends_ > 0)
+  const ProtocolCounts& n = core_.counts();
+  if (n.odom_resends > 0)
     log("world: odometry sent again " +
-        (odom_resends_ == 1 ? std::string("once") : std::to_string(odom_resends_) + " times") +
+        (n.odom_resends == 1 ? std::string("once") : std::to_string(n.odom_resends) + " times") +
         " (a robot's cmd_vel was late or lost)");
-  if (frames_whole_ + frames_windowed_ > 0)
-    log("world: " + std::to_string(frames_whole_ + frames_windowed_) + " frames drawn, " +
-        std::to_string(frames_windowed_) + " of them in the window their vision asked for");
-  if (frames_dropped_ > 0)
-    log("world: " + std::to_string(frames_dropped_) +
+  if (n.frames_whole + n.frames_windowed > 0)
+    log("world: " + std::to_string(n.frames_whole + n.frames_windowed) + " frames drawn, " +
+        std::to_string(n.frames_windowed) + " of them in the window their vision asked for");
+  if (n.frames_dropped > 0)
+    log("world: " + std::to_string(n.frames_dropped) +
         " camera ticks dropped: the renderer was still drawing the previous one");
-  writeEventsJson((fs::path(opt_.out_dir) / "events.json").string(), events_);
+  folder_.writeEvents(events_);
   const auto errors = metrics::computeErrors(sc_, trajectory_);
-  metrics::writeErrorsCsv((fs::path(opt_.out_dir) / "errors.csv").string(), trajectory_, errors);
+  metrics::writeErrorsCsv(folder_.file("errors.csv"), trajectory_, errors);
   const auto summary = metrics::summarize(sc_, trajectory_, errors);
-  nlohmann::json j = metrics::toJson(summary);
-  j["measure"] = opt_.oracle ? "oracle" : "vision";
-  j["mode"] = opt_.lockstep ? "lockstep" : "realtime";
-  j["world_events"] = events_.size();
-  if (frames_) {
-    j["camera_ticks_dropped"] = frames_dropped_;  // realtime: renderer behind
-    j["frames_whole"] = frames_whole_;
-    j["frames_windowed"] = frames_windowed_;
-  }
-  if (interrupted) j["interrupted_at_s"] = world_.time();
-  std::ofstream(fs::path(opt_.out_dir) / "summary.json") << j.dump(2) << '\n';
+  metrics::RunOutcome outcome;
+  outcome.events = events_.size();
+  outcome.wall_time_s = wall_s;
+  if (interrupted) outcome.interrupted_at_s = core_.world().time();
+  if (frames_) outcome.frames = {n.frames_whole, n.frames_windowed, n.frames_dropped};
+  folder_.writeSummary(summary, outcome);
   log(metrics::formatTable(summary));
 }
 
 int WorldApp::run() {
-  log("world: waiting for the robots' services ...");
-  waitForServices();
+  log("world: waiting for the robots' services (at most " + fmt(opt_.startup_timeout, 1) +
+      " s) ...");
+  if (const auto missing = waitForServices(); !missing.empty() && !shutdown_.requested()) {
+    std::string who;
+    for (const auto& m : missing) who += (who.empty() ? "" : ", ") + m;
+    const std::string error = "services not up within " + fmt(opt_.startup_timeout, 1) +
+                              " s: " + who +
+                              " (start them first: visform-controller / visform-vision --robot K, "
+                              "or deploy/swarm up)";
+    log_file_ << "world: " << error << '\n';
+    log_file_.flush();
+    writeStatus(metrics::RunState::Failed, 0.0, error);
+    std::cerr << "visform-world: " << error << '\n';
+    return kExitServicesNotUp;
+  }
   for (auto& io : robots_)
     if (io->info) io->info->write(frames_->info(io->id));
+  const std::int64_t dt_ns = core_.config().dt_ns;
   const std::int64_t last_tick = std::llround(sc_.time.duration / sc_.time.dt);
   if (!opt_.lockstep) {
-    timing_.open((fs::path(opt_.out_dir) / "timing.csv").string());
+    timing_.open(folder_.file("timing.csv"));
     timing_ << "robot,event,stamp_ns,mono_ns\n";
   }
+  World& world = core_.world();
   wall_start_ = Clock::now();
   auto next_progress = wall_start_;
   bool interrupted = false;
   for (std::int64_t n = 0;; ++n) {
-    const std::int64_t stamp_ns = n * dt_ns_;
+    const std::int64_t stamp_ns = n * dt_ns;
     recordTruth(stamp_ns);
     if (n >= last_tick) break;
     if (shutdown_.requested()) {
       interrupted = true;
       break;
     }
-    const bool camera_tick = n % ticks_per_frame_ == 0;
-    publishTick(stamp_ns, camera_tick);
+    publishTick(stamp_ns, core_.isCameraTick(n));
     if (opt_.lockstep) {
       gatherLockstep(stamp_ns, n == 0);
-      world_.advance();
+      world.advance();
     } else {
       // Realtime: each physics step at its own wall time, the newest commands
       // taken just before it (a command acts within 1/physics_rate of arriving).
-      const std::int64_t sub_ns = dt_ns_ / world_.substeps();
-      world_.advance([&](int s) {
+      const std::int64_t sub_ns = dt_ns / world.substeps();
+      world.advance([&](int s) {
         std::this_thread::sleep_until(wall_start_ +
-                                      std::chrono::nanoseconds(n * dt_ns_ + (s + 1) * sub_ns));
+                                      std::chrono::nanoseconds(n * dt_ns + (s + 1) * sub_ns));
         gatherRealtime();
       });
     }
@@ -603,19 +533,19 @@ int WorldApp::run() {
     const auto now = Clock::now();
     if (now >= next_progress) {
       const double wall = std::chrono::duration<double>(now - wall_start_).count();
-      const double rtf = wall > 0 ? world_.time() / wall : 0.0;
-      log("world: t=" + fmt(world_.time(), 2) + " s / " + fmt(sc_.time.duration, 1) +
+      const double rtf = wall > 0 ? world.time() / wall : 0.0;
+      log("world: t=" + fmt(world.time(), 2) + " s / " + fmt(sc_.time.duration, 1) +
           " s, real-time factor " + fmt(rtf, 2));
-      writeStatus("running", rtf);
+      writeStatus(metrics::RunState::Running, rtf);
       next_progress = now + std::chrono::milliseconds(std::llround(opt_.progress_period * 1e3));
     }
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start_).count();
-  const double rtf = wall > 0 ? world_.time() / wall : 0.0;
+  const double rtf = wall > 0 ? world.time() / wall : 0.0;
   log("world: " + std::string(interrupted ? "interrupted" : "done") + " at t=" +
-      fmt(world_.time(), 2) + " s, wall " + fmt(wall, 2) + " s, real-time factor " + fmt(rtf, 2));
-  finish(interrupted);
-  writeStatus(interrupted ? "interrupted" : "done", rtf);
+      fmt(world.time(), 2) + " s, wall " + fmt(wall, 2) + " s, real-time factor " + fmt(rtf, 2));
+  finish(interrupted, wall);
+  writeStatus(interrupted ? metrics::RunState::Interrupted : metrics::RunState::Done, rtf);
   return 0;
 }
 

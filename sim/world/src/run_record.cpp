@@ -1,7 +1,6 @@
 #include "visform/world/run_record.hpp"
 
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "visform/core/error.hpp"
@@ -31,15 +30,6 @@ void GroundTruthCsv::write(double t, const std::vector<RobotTruth>& robots) {
   }
   out_ << '\n';
   if (!out_) throw core::Error("write failed: " + path_);
-}
-
-void writeEventsJson(const std::string& path, const std::vector<Event>& events) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& e : events)
-    list.push_back({{"t", e.t}, {"kind", e.kind}, {"robots", e.robots}, {"detail", e.detail}});
-  std::ofstream out(path);
-  if (!out) throw core::Error("cannot write " + path);
-  out << nlohmann::json{{"events", list}}.dump(2) << '\n';
 }
 
 std::string describe(const Event& e) {

@@ -1,6 +1,8 @@
-# Pure parts of the distributed system: sim/world's physics and world, and the
-# controller service's core (closed through the pure world, no DDS).
-visform_test(test_world SOURCES test_physics.cpp test_world.cpp DEPS visform::world)
+# Pure parts of the distributed system: sim/world's physics, world and tick
+# protocol (WorldCore), and the controller service's core (closed through the
+# pure world, no DDS).
+visform_test(test_world SOURCES test_physics.cpp test_world.cpp test_world_core.cpp
+             DEPS visform::world)
 if(TARGET visform_controller_core)
   add_subdirectory(controller)
 endif()
@@ -8,8 +10,7 @@ if(TARGET visform_vision_core)
   add_subdirectory(vision)
 endif()
 # The world process against robots played by the test (DDS, one process).
-if(TARGET visform-world)
-  # opencv_core through visform::markers (its include path is public there).
-  visform_test(test_world_service SOURCES test_world_service.cpp DEPS visform::dds visform::markers LABELS system)
-  add_dependencies(test_world_service visform-world)
-endif()
+# opencv_core through visform::markers (its include path is public there).
+visform_test(test_world_service SOURCES test_world_service.cpp DEPS visform::dds visform::markers
+             LABELS system)
+add_dependencies(test_world_service visform-world)

@@ -1,6 +1,8 @@
 #pragma once
-// What the world writes into the run folder: ground_truth.csv (one row per
-// control tick: t, then per robot x, y, theta, v, w, alive) and events.json.
+// The world's own record of a run: ground_truth.csv (one row per control
+// tick: t, then per robot x, y, theta, v, w, alive) and the line world.log
+// gives an event. The JSON files of the run folder are libs/metrics'
+// (run_files.hpp).
 
 #include <fstream>
 #include <string>
@@ -23,8 +25,6 @@ class GroundTruthCsv {
   std::string path_;
 };
 
-// events.json: {"events": [{"t", "kind", "robots", "detail"}, ...]}.
-void writeEventsJson(const std::string& path, const std::vector<Event>& events);
 // One human-readable line, as world.log has it.
 std::string describe(const Event& e);
 

@@ -1,10 +1,10 @@
-#include "marker_setup.hpp"
+#include "visform/scenario/markers.hpp"
 
 #include "visform/core/error.hpp"
 
-namespace visform::world {
+namespace visform::scenario {
 
-markers::OctagonGeometry markerGeometry(const scenario::Scenario& sc) {
+markers::OctagonGeometry markerGeometry(const Scenario& sc) {
   // scenario::MarkerConfig's defaults are libs/markers' defaults, so a scenario
   // without a markers section gets the geometry sized for the default camera.
   markers::OctagonGeometry g;
@@ -20,7 +20,7 @@ markers::OctagonGeometry markerGeometry(const scenario::Scenario& sc) {
   return g;
 }
 
-markers::Family markerFamily(const scenario::Scenario& sc) {
+markers::Family markerFamily(const Scenario& sc) {
   const std::string& f = sc.markers.family;
   if (f == "apriltag") return markers::Family::AprilTag36h11;
   if (f == "aruco") return markers::Family::Aruco4x4_50;
@@ -28,4 +28,4 @@ markers::Family markerFamily(const scenario::Scenario& sc) {
   return markers::parseFamily(f);
 }
 
-}  // namespace visform::world
+}  // namespace visform::scenario

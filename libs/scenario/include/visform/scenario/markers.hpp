@@ -1,17 +1,18 @@
 #pragma once
 // The scenario's marker section as libs/markers types. The world draws with
-// these and the vision service measures with the same ones.
+// these and the vision service measures with the same ones (target
+// visform::scenario_markers: the scenario library itself needs no OpenCV).
 
 #include "visform/markers/family.hpp"
 #include "visform/markers/octagon_geometry.hpp"
 #include "visform/scenario/scenario.hpp"
 
-namespace visform::world {
+namespace visform::scenario {
 
 // A scenario that leaves the marker sizes at their defaults gets
 // markers::OctagonGeometry's defaults. Throws core::InputError naming the
 // scenario when the octagon is impossible.
-markers::OctagonGeometry markerGeometry(const scenario::Scenario& sc);
-markers::Family markerFamily(const scenario::Scenario& sc);
+markers::OctagonGeometry markerGeometry(const Scenario& sc);
+markers::Family markerFamily(const Scenario& sc);
 
-}  // namespace visform::world
+}  // namespace visform::scenario

@@ -1,0 +1,63 @@
+// The scenario's marker section as libs/markers types (visform::scenario_markers).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "visform/core/error.hpp"
+#include "visform/scenario/markers.hpp"
+
+using namespace visform;
+
+namespace {
+
+std::string withMarkers(const std::string& markers) {
+  return "name: m\n"
+         "time: {dt: 0.01, duration: 1}\n" +
+         markers +
+         "robots:\n"
+         "  - {id: 1, pose: [0, 0, 0], trajectory: {type: line, v: 1.0}}\n"
+         "  - {id: 2, pose: [-2, 0, 0], follow: {leader: 1, ell: 2.0, alpha_deg: 0}}\n";
+}
+
+}  // namespace
+
+TEST(ScenarioMarkers, TheMarkerSectionBecomesTheOctagon) {
+  const auto sc = scenario::parseScenario(
+      withMarkers("markers: {face_width: 0.12, face_height: 0.15, radius: 0.2, mount_height: 0.1, "
+                  "family: aruco}\n"),
+      "m.yaml");
+  const markers::OctagonGeometry g = scenario::markerGeometry(sc);
+  EXPECT_DOUBLE_EQ(g.faceWidth, 0.12);
+  EXPECT_DOUBLE_EQ(g.faceHeight, 0.15);
+  EXPECT_DOUBLE_EQ(g.apothem, 0.2);
+  EXPECT_DOUBLE_EQ(g.faceBottom, 0.1);
+  EXPECT_EQ(scenario::markerFamily(sc), markers::Family::Aruco4x4_50);
+}
+
+TEST(ScenarioMarkers, WithoutAMarkerSectionTheOctagonIsLibsMarkersDefault) {
+  const auto sc = scenario::parseScenario(withMarkers(""), "m.yaml");
+  const markers::OctagonGeometry g = scenario::markerGeometry(sc);
+  const markers::OctagonGeometry d;
+  EXPECT_DOUBLE_EQ(g.faceWidth, d.faceWidth);
+  EXPECT_DOUBLE_EQ(g.faceHeight, d.faceHeight);
+  EXPECT_DOUBLE_EQ(g.apothem, d.apothem);
+  EXPECT_DOUBLE_EQ(g.faceBottom, d.faceBottom);
+  EXPECT_EQ(scenario::markerFamily(sc), markers::Family::Visform);
+  EXPECT_EQ(scenario::markerFamily(scenario::parseScenario(
+                withMarkers("markers: {family: apriltag}\n"), "m.yaml")),
+            markers::Family::AprilTag36h11);
+}
+
+TEST(ScenarioMarkers, AnImpossibleOctagonNamesTheScenarioFile) {
+  // A face wider than an octagon side of radius 0.1 m (0.083 m).
+  const auto sc = scenario::parseScenario(withMarkers("markers: {face_width: 0.2, radius: 0.1}\n"),
+                                          "wide.yaml");
+  try {
+    scenario::markerGeometry(sc);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("wide.yaml: markers: ", 0), 0U) << what;
+    EXPECT_NE(what.find("faceWidth"), std::string::npos) << what;
+  }
+}

@@ -1,0 +1,374 @@
+// The world's tick protocol (WorldCore) on its own: no DDS, no processes,
+// wall times made up by the test.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "visform/core/error.hpp"
+#include "visform/world/world_core.hpp"
+
+using namespace visform;
+using namespace visform::world;
+using std::chrono::milliseconds;
+
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;  // ns
+const WorldCore::WallTime kT0 = WorldCore::WallTime{} + std::chrono::hours(1);
+
+// Robot 1 leads (no camera), 2 and 3 follow with cameras; 10 ms ticks, a
+// frame every 3 ticks, 640 x 480 images.
+WorldSetup threeRobots() {
+  WorldSetup s;
+  s.robots = {{1, {0, 0, 0}, 0.0, {}, 0.0},
+              {2, {-1, 0.5, 0}, 0.0, {}, 0.1},
+              {3, {-1, -0.5, 0}, 0.0, {}, 0.1}};
+  return s;
+}
+
+ProtocolConfig lockstep() {
+  ProtocolConfig c;
+  c.lockstep = true;
+  c.command_timeout_s = 2.0;
+  return c;
+}
+
+ProtocolConfig realtime() {
+  ProtocolConfig c = lockstep();
+  c.lockstep = false;
+  return c;
+}
+
+// A WorldCore (neither copied nor moved: it owns the physics) started at kT0.
+struct Started {
+  explicit Started(const ProtocolConfig& c) : core(threeRobots(), c, {2, 3}) { core.start(kT0); }
+  WorldCore core;
+};
+
+const CameraShot& shotOf(const std::vector<CameraShot>& shots, int id) {
+  for (const auto& s : shots)
+    if (s.id == id) return s;
+  throw std::runtime_error("no shot of robot " + std::to_string(id));
+}
+
+// Every robot answers tick stamp_ns with a zero command (no pan command due).
+void answerAll(WorldCore& core, std::int64_t stamp_ns) {
+  for (int id : core.world().ids()) {
+    core.expect(id, stamp_ns, kT0, false);
+    core.onCommand(id, {stamp_ns, 0.0, 0.0}, kT0);
+  }
+}
+
+std::vector<Event> eventsOf(WorldCore& core, const std::string& kind) {
+  std::vector<Event> out;
+  for (auto& e : core.world().takeEvents())
+    if (e.kind == kind) out.push_back(e);
+  return out;
+}
+
+}  // namespace
+
+TEST(WorldCore, ARobotThatMissesItsCommandForTheTimeoutIsDeclaredDead) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  core.expect(1, 0, kT0, false);
+  EXPECT_TRUE(core.waiting(1));
+  EXPECT_NE(core.poll(1, kT0 + milliseconds(1999)), WorldCore::Poll::Dead);
+  EXPECT_TRUE(core.world().alive(1));
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(2000)), WorldCore::Poll::Dead);
+  EXPECT_FALSE(core.world().alive(1));
+  EXPECT_FALSE(core.waiting(1));
+  const auto dead = eventsOf(core, "dead");
+  ASSERT_EQ(dead.size(), 1U);
+  EXPECT_EQ(dead[0].robots, std::vector<int>{1});
+  EXPECT_EQ(dead[0].detail, "no cmd_vel for t=0.000 s within 2.0 s");
+}
+
+TEST(WorldCore, OnlyTheCommandStampedWithTheExpectedTickAnswersIt) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  core.expect(1, 20 * kMs, kT0, false);
+  EXPECT_FALSE(core.onCommand(1, {10 * kMs, 1.0, 0.0}, kT0));  // a tick too old
+  EXPECT_FALSE(core.answered(1));
+  EXPECT_TRUE(core.onCommand(1, {20 * kMs, 1.0, 0.0}, kT0));
+  EXPECT_TRUE(core.answered(1));
+  EXPECT_EQ(core.poll(1, kT0 + std::chrono::seconds(5)), WorldCore::Poll::Wait);  // answered: never dead
+  core.world().advance();
+  EXPECT_GT(core.world().truth(1).v, 0.0) << "the command was applied";
+}
+
+TEST(WorldCore, OdometryIsSentAgainWhileTheCommandIsMissing) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  core.expect(1, 0, kT0, false);
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(49)), WorldCore::Poll::Wait);
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(50)), WorldCore::Poll::ResendOdometry);
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(60)), WorldCore::Poll::Wait);
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(110)), WorldCore::Poll::ResendOdometry);
+  EXPECT_EQ(core.counts().odom_resends, 2);
+  core.onCommand(1, {0, 0.0, 0.0}, kT0 + milliseconds(120));
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(200)), WorldCore::Poll::Wait);
+  EXPECT_EQ(core.counts().odom_resends, 2);
+}
+
+TEST(WorldCore, OnACameraTickTheFramesPanCommandIsWaitedFor) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  const auto shots = core.cameraTick(0);
+  ASSERT_EQ(shots.size(), 2U);  // the leader has no camera
+  EXPECT_TRUE(shotOf(shots, 2).draw && shotOf(shots, 3).draw);
+  core.framesSent(0, shots);
+  core.expect(2, 0, kT0, false);
+  core.onCommand(2, {0, 0.0, 0.0}, kT0);
+  EXPECT_TRUE(core.hasCommand(2));
+  EXPECT_FALSE(core.answered(2)) << "the pan command of frame 0 is due too";
+  core.onPanCommand(2, {0, 0.3, {}});
+  EXPECT_TRUE(core.answered(2));
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.3);
+  // Robot 3 answers only its cmd_vel: declared dead for the missing pan command.
+  core.expect(3, 0, kT0, false);
+  core.onCommand(3, {0, 0.0, 0.0}, kT0);
+  EXPECT_EQ(core.poll(3, kT0 + milliseconds(2000)), WorldCore::Poll::Dead);
+  const auto dead = eventsOf(core, "dead");
+  ASSERT_EQ(dead.size(), 1U);
+  EXPECT_EQ(dead[0].detail, "no pan command for the frame of t=0.000 s within 2.0 s");
+}
+
+TEST(WorldCore, WithLatencyAFramesPanCommandIsAppliedLatencyLater) {
+  ProtocolConfig c = lockstep();
+  c.latency_ns = 30 * kMs;
+  Started started(c);
+  WorldCore& core = started.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(2, 0, kT0, false);
+  core.onCommand(2, {0, 0.0, 0.0}, kT0);
+  EXPECT_TRUE(core.answered(2)) << "frame 0's command is due only at t = 30 ms";
+  core.world().advance();
+  // Its answer comes early; it is kept, not applied.
+  core.expect(2, 10 * kMs, kT0, false);
+  core.onPanCommand(2, {0, 0.5, {}});
+  core.onCommand(2, {10 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_TRUE(core.answered(2));
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.0);
+  core.world().advance();
+  core.expect(2, 20 * kMs, kT0, false);
+  core.onCommand(2, {20 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.0);
+  core.world().advance();
+  // t = 30 ms: a new frame goes out while frame 0's command falls due.
+  core.framesSent(30 * kMs, core.cameraTick(30 * kMs));
+  core.expect(2, 30 * kMs, kT0, false);
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.5);
+  core.onCommand(2, {30 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_TRUE(core.answered(2));
+  // Frame 30's answer is due at 60 ms, not before.
+  core.expect(2, 40 * kMs, kT0, false);
+  core.onPanCommand(2, {30 * kMs, -0.5, {}});
+  core.onCommand(2, {40 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.5);
+}
+
+TEST(WorldCore, TheWindowAskedForIsClippedAndUsedForTheNextFrameOnly) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  auto shots = core.cameraTick(0);
+  EXPECT_TRUE(shotOf(shots, 2).window.whole());
+  core.framesSent(0, shots);
+  for (int id : {1, 2, 3}) {
+    core.expect(id, 0, kT0, false);
+    core.onCommand(id, {0, 0.0, 0.0}, kT0);
+  }
+  // Robot 2 asks for a window that runs off the image's corner.
+  core.onPanCommand(2, {0, 0.0, {600, 400, 100, 200}});
+  core.onPanCommand(3, {0, 0.0, {}});
+  ASSERT_TRUE(core.answered(2) && core.answered(3));
+  shots = core.cameraTick(30 * kMs);
+  EXPECT_EQ(shotOf(shots, 2).window, (Window{600, 400, 40, 80}));
+  EXPECT_TRUE(shotOf(shots, 3).window.whole());
+  core.framesSent(30 * kMs, shots);
+  EXPECT_EQ(core.counts().frames_whole, 3);
+  EXPECT_EQ(core.counts().frames_windowed, 1);
+  // Its answer to that frame asks for the whole image: the next one is whole.
+  core.expect(2, 30 * kMs, kT0, false);
+  core.onCommand(2, {30 * kMs, 0.0, 0.0}, kT0);
+  core.onPanCommand(2, {30 * kMs, 0.0, {}});
+  EXPECT_TRUE(shotOf(core.cameraTick(60 * kMs), 2).window.whole());
+}
+
+TEST(WorldCore, AWindowThatMissesOrCoversTheImageIsTheWholeImage) {
+  EXPECT_TRUE(clipWindow({700, 10, 50, 50}, 640, 480).whole());
+  EXPECT_TRUE(clipWindow({0, 0, 640, 480}, 640, 480).whole());
+  EXPECT_TRUE(clipWindow({0, 0, 5000, 5000}, 640, 480).whole());
+  EXPECT_TRUE(clipWindow({10, 10, 0, 50}, 640, 480).whole());
+  EXPECT_EQ(clipWindow({10, 20, 30, 40}, 640, 480), (Window{10, 20, 30, 40}));
+  // An offset near the 32-bit limit does not wrap around.
+  EXPECT_TRUE(clipWindow({4'294'967'000U, 0, 1000, 10}, 640, 480).whole());
+}
+
+TEST(WorldCore, ADeadRobotsFramesAreWholeAndSentOnlyAsProbes) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  auto shots = core.cameraTick(0);
+  core.framesSent(0, shots);
+  core.expect(2, 0, kT0, false);
+  core.onCommand(2, {0, 0.0, 0.0}, kT0);
+  core.onPanCommand(2, {0, 0.0, {100, 100, 200, 100}});
+  core.framesSent(30 * kMs, core.cameraTick(30 * kMs));  // drawn in the window
+  EXPECT_EQ(core.counts().frames_windowed, 1);
+  // Frame 30 is never answered: robot 2 is declared dead.
+  core.expect(2, 30 * kMs, kT0, false);
+  core.onCommand(2, {30 * kMs, 0.0, 0.0}, kT0);
+  ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  shots = core.cameraTick(60 * kMs);
+  EXPECT_TRUE(shotOf(shots, 2).window.whole());
+  EXPECT_FALSE(shotOf(shots, 2).draw) << "its last frame is unanswered: no new one yet";
+  EXPECT_TRUE(shotOf(shots, 3).draw);
+  // One probe time after the last frame, a whole one goes out.
+  EXPECT_FALSE(shotOf(core.cameraTick(1020 * kMs), 2).draw);
+  shots = core.cameraTick(1030 * kMs);
+  EXPECT_TRUE(shotOf(shots, 2).draw);
+  EXPECT_TRUE(shotOf(shots, 2).window.whole());
+}
+
+TEST(WorldCore, ALiveLockstepCameraDrawsEveryFrame) {
+  ProtocolConfig c = lockstep();
+  c.latency_ns = 30 * kMs;  // frame 0 is still unanswered when frame 30 is due
+  Started started(c);
+  WorldCore& core = started.core;
+  core.framesSent(0, core.cameraTick(0));
+  const auto shots = core.cameraTick(30 * kMs);
+  EXPECT_TRUE(shotOf(shots, 2).draw && shotOf(shots, 3).draw);
+}
+
+TEST(WorldCore, InRealtimeAFrameIsDueWhenTheLastIsAnsweredOrAfterTheProbeTime) {
+  Started started(realtime());
+  WorldCore& core = started.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.onPanCommand(2, {0, 0.2, {10, 10, 100, 100}});
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.2) << "realtime applies it at once";
+  auto shots = core.cameraTick(30 * kMs);
+  EXPECT_TRUE(shotOf(shots, 2).draw);
+  EXPECT_EQ(shotOf(shots, 2).window, (Window{10, 10, 100, 100}));
+  EXPECT_FALSE(shotOf(shots, 3).draw) << "robot 3's vision has not answered frame 0";
+  core.framesSent(30 * kMs, shots);
+  // Frame 30 goes unanswered: robot 2's next frame waits for the probe, whole.
+  shots = core.cameraTick(60 * kMs);
+  EXPECT_FALSE(shotOf(shots, 2).draw);
+  EXPECT_TRUE(shotOf(shots, 2).window.whole());
+  EXPECT_TRUE(shotOf(core.cameraTick(1000 * kMs), 3).draw);
+  EXPECT_TRUE(shotOf(core.cameraTick(1030 * kMs), 2).draw);
+}
+
+TEST(WorldCore, ARevivedRobotIsAcceptedAgain) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  core.expect(1, 0, kT0, false);
+  ASSERT_EQ(core.poll(1, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  core.world().takeEvents();
+  // Dead: not waited for, and a command too old does not revive it.
+  core.expect(1, 200 * kMs, kT0, false);
+  EXPECT_FALSE(core.waiting(1));
+  EXPECT_FALSE(core.onCommand(1, {50 * kMs, 0.0, 0.0}, kT0));
+  EXPECT_FALSE(core.world().alive(1));
+  // Its controller is back and answers a recent tick.
+  EXPECT_TRUE(core.onCommand(1, {190 * kMs, 1.0, 0.0}, kT0));
+  EXPECT_TRUE(core.world().alive(1));
+  const auto revived = eventsOf(core, "revived");
+  ASSERT_EQ(revived.size(), 1U);
+  EXPECT_EQ(revived[0].detail, "cmd_vel for t=0.190 s");
+  core.world().advance();
+  EXPECT_GT(core.world().truth(1).v, 0.0) << "the reviving command is applied";
+  // The next tick waits for it again, and its answer counts.
+  core.expect(1, 210 * kMs, kT0, false);
+  EXPECT_TRUE(core.waiting(1));
+  EXPECT_TRUE(core.onCommand(1, {210 * kMs, 0.0, 0.0}, kT0));
+  EXPECT_TRUE(core.answered(1));
+}
+
+TEST(WorldCore, ACameraRobotIsRevivedOnlyOnceItsVisionAnswersToo) {
+  Started started(lockstep());
+  WorldCore& core = started.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(2, 0, kT0, false);
+  ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  core.expect(2, 300 * kMs, kT0, false);
+  EXPECT_FALSE(core.onCommand(2, {300 * kMs, 0.0, 0.0}, kT0)) << "its vision is still silent";
+  EXPECT_FALSE(core.world().alive(2));
+  core.onPanCommand(2, {270 * kMs, 0.0, {50, 50, 50, 50}});
+  EXPECT_TRUE(core.onCommand(2, {300 * kMs, 0.0, 0.0}, kT0));
+  EXPECT_TRUE(core.world().alive(2));
+  const auto revived = eventsOf(core, "revived");
+  ASSERT_EQ(revived.size(), 1U);
+  EXPECT_EQ(revived[0].detail, "cmd_vel for t=0.300 s and its vision answers again");
+  // It starts afresh: no pan command of the frame before its death is due,
+  // and its next frame is whole (the window asked for while dead is not used).
+  core.expect(2, 310 * kMs, kT0, false);
+  core.onCommand(2, {310 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_TRUE(core.answered(2));
+  const auto shots = core.cameraTick(330 * kMs);
+  EXPECT_TRUE(shotOf(shots, 2).draw);
+  EXPECT_TRUE(shotOf(shots, 2).window.whole());
+}
+
+TEST(WorldCore, InRealtimeASilentRobotIsDeadAfterTheTimeoutAndAnyCommandRevivesIt) {
+  Started started(realtime());
+  WorldCore& core = started.core;
+  EXPECT_TRUE(core.onCommand(1, {0, 0.0, 0.0}, kT0 + milliseconds(1000)));
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(3000)), WorldCore::Poll::Wait);
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(3001)), WorldCore::Poll::Dead);
+  EXPECT_FALSE(core.world().alive(1));
+  auto dead = eventsOf(core, "dead");
+  ASSERT_EQ(dead.size(), 1U);
+  EXPECT_EQ(dead[0].detail, "no cmd_vel for 2.0 s (realtime)");
+  EXPECT_TRUE(core.onCommand(1, {5000 * kMs, 0.0, 0.0}, kT0 + milliseconds(5000)));
+  EXPECT_TRUE(core.world().alive(1));
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(6000)), WorldCore::Poll::Wait);
+}
+
+TEST(WorldCore, TheFirstTicksGraceIsCountedOnceForAllRobots) {
+  ProtocolConfig c = lockstep();
+  c.first_tick_grace_s = 10.0;
+  Started started(c);
+  WorldCore& core = started.core;
+  core.expect(1, 0, kT0, true);
+  EXPECT_EQ(core.deadline(1), kT0 + std::chrono::seconds(12));
+  ASSERT_EQ(core.poll(1, kT0 + std::chrono::seconds(12)), WorldCore::Poll::Dead);
+  // Robot 2's wait starts when robot 1's ended: no second grace, but a whole
+  // command timeout of its own.
+  core.expect(2, 0, kT0 + std::chrono::seconds(12), true);
+  EXPECT_EQ(core.deadline(2), kT0 + std::chrono::seconds(14));
+  // A robot waited for early in the first tick gets the shared deadline.
+  core.expect(3, 0, kT0 + std::chrono::seconds(1), true);
+  EXPECT_EQ(core.deadline(3), kT0 + std::chrono::seconds(12));
+  // Later ticks have no grace.
+  core.expect(3, 10 * kMs, kT0 + std::chrono::seconds(20), false);
+  EXPECT_EQ(core.deadline(3), kT0 + std::chrono::seconds(22));
+}
+
+TEST(WorldCore, AnswersOfFramesInFlightAreAppliedInFrameOrder) {
+  ProtocolConfig c = lockstep();
+  c.latency_ns = 30 * kMs;
+  Started started(c);
+  WorldCore& core = started.core;
+  core.framesSent(0, core.cameraTick(0));
+  answerAll(core, 0);
+  core.framesSent(30 * kMs, core.cameraTick(30 * kMs));
+  // Frame 30's answer comes before frame 0's.
+  core.onPanCommand(2, {30 * kMs, 0.7, {}});
+  core.onPanCommand(2, {0, 0.4, {}});
+  core.expect(2, 30 * kMs, kT0, false);
+  core.onCommand(2, {30 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_TRUE(core.answered(2));
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.4);
+  core.expect(2, 60 * kMs, kT0, false);
+  core.onCommand(2, {60 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_TRUE(core.answered(2));
+  EXPECT_DOUBLE_EQ(core.world().truth(2).pan_command, 0.7);
+}
+
+TEST(WorldCore, RejectsACameraOfARobotItDoesNotHave) {
+  EXPECT_THROW(WorldCore(threeRobots(), lockstep(), {2, 9}), core::InputError);
+}
