@@ -41,9 +41,21 @@ def repo_root():
     return os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__)))))
 
 
-def default_run_dir(name):
-    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
-    base = os.path.join("runs", f"{name}-{stamp}")
+def run_folder_name(name, when):
+    """<name>-<yyyymmddThhmmssZ> (UTC): the one naming rule of docs/run-folder.md,
+    as libs/metrics' runFolderName has it (tests/unit/metrics/test_run_folder.cpp
+    checks that both agree). Every byte of the name's UTF-8 outside
+    [A-Za-z0-9._-] becomes '_'; an empty name is 'run'."""
+    allowed = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-"
+    raw = name.encode("utf-8", "surrogateescape") or b"run"
+    safe = bytes(c if c in allowed else ord("_") for c in raw).decode("ascii")
+    return f"{safe}-{when.astimezone(datetime.timezone.utc).strftime('%Y%m%dT%H%M%SZ')}"
+
+
+def default_run_dir(name, when=None, root="runs"):
+    """<root>/<run_folder_name>, or the first of ...-2, -3, ... that does not exist."""
+    when = when or datetime.datetime.now(datetime.timezone.utc)
+    base = os.path.join(root, run_folder_name(name, when))
     path, n = base, 1
     while os.path.exists(path):
         n += 1

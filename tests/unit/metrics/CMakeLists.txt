@@ -1,1 +1,1 @@
-visform_test(test_metrics SOURCES test_summary.cpp DEPS visform::metrics)
+visform_test(test_metrics SOURCES test_summary.cpp test_run_folder.cpp DEPS visform::metrics)
