@@ -1,79 +1,20 @@
 #include "world_app.hpp"
 
-#include <sensor_msgs/msg/CameraInfoPubSubTypes.h>
-#include <sensor_msgs/msg/ImagePubSubTypes.h>
-#include <visform/msg/ObservationsPubSubTypes.h>
-#include <visform/msg/PanPubSubTypes.h>
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "scenario_setup.hpp"
 #include "visform/core/error.hpp"
 #include "visform/dds/odometry.hpp"
-#include "visform/model/dead_reckoning.hpp"
 #include "visform/metrics/summary.hpp"
-#include "visform/world/oracle.hpp"
 
 namespace visform::world {
 
 using Clock = std::chrono::steady_clock;
-
-struct WorldApp::RobotIo {
-  int id = 0;
-  std::vector<int> leaders;  // formation leaders of this robot (oracle observations)
-  dds::Writer<nav_msgs::msg::dds_::Odometry_PubSubType> odom;
-  dds::Writer<visform::msg::PanPubSubType> pan;
-  dds::Reader<geometry_msgs::msg::dds_::TwistStamped_PubSubType> cmd;
-  dds::Reader<visform::msg::PanPubSubType> pan_cmd;
-  std::optional<dds::Writer<visform::msg::ObservationsPubSubType>> observations;   // oracle
-  std::optional<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> image;      // vision
-  std::optional<dds::Writer<sensor_msgs::msg::dds_::CameraInfo_PubSubType>> info;  // vision
-  dds::OdometryMsg last_odom;  // this tick's, sent again while its command is missing
-  model::DeadReckoning dead_reckoning;  // the pose in last_odom
-  Odometry last_rates;                  // the rates it is advanced with to the next tick
-
-  // camera: with vision in the loop, the robot has leaders to look at (a
-  // formation leader follows its trajectory blind: no frames, no vision service).
-  RobotIo(dds::Participant& p, int robot, bool lockstep, bool oracle, bool camera)
-      : id(robot),
-        odom(p.makeWriter<nav_msgs::msg::dds_::Odometry_PubSubType>(
-            dds::topics::odom(robot), dds::qos::odom(), {dds::topics::robotPartition(robot)})),
-        pan(p.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(robot), dds::qos::pan(),
-                                                      {dds::topics::robotPartition(robot)})),
-        cmd(p.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
-            dds::topics::cmdVel(robot), dds::qos::cmdVel(), {dds::topics::robotPartition(robot)})),
-        pan_cmd(p.makeReader<visform::msg::PanPubSubType>(dds::topics::panCommand(robot),
-                                                          dds::qos::pan(),
-                                                          {dds::topics::robotPartition(robot)})) {
-    const std::vector<std::string> part{dds::topics::robotPartition(robot)};
-    if (oracle) {
-      observations.emplace(p.makeWriter<visform::msg::ObservationsPubSubType>(
-          dds::topics::observations(robot), dds::qos::observations(), part));
-    } else if (camera) {
-      image.emplace(p.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(
-          dds::topics::image(robot), dds::qos::image(lockstep), part));
-      info.emplace(p.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
-          dds::topics::cameraInfo(robot), dds::qos::cameraInfo(), part));
-    }
-  }
-  // What of this robot's services has not matched yet ("controller", "vision").
-  std::vector<std::string> missing() const {
-    std::vector<std::string> out;
-    if (odom.matchedReaders() < 1 || cmd.matchedWriters() < 1 ||
-        (observations && observations->matchedReaders() < 1))
-      out.emplace_back("controller");
-    if (image && (image->matchedReaders() < 1 || pan.matchedReaders() < 1 ||
-                  pan_cmd.matchedWriters() < 1))
-      out.emplace_back("vision");
-    return out;
-  }
-};
 
 namespace {
 
@@ -146,21 +87,6 @@ metrics::RunInfo runInfo(const scenario::Scenario& sc, const WorldOptions& opt) 
   return i;
 }
 
-visform::msg::Pan toMessage(const Window& w) {
-  visform::msg::Pan m;
-  m.window().x_offset(w.x);
-  m.window().y_offset(w.y);
-  m.window().width(w.width);
-  m.window().height(w.height);
-  return m;
-}
-
-PanCommand fromMessage(const visform::msg::Pan& m) {
-  const auto& w = m.window();
-  return {dds::toNanoseconds(m.stamp()), m.command(),
-          Window{w.x_offset(), w.y_offset(), w.width(), w.height()}};
-}
-
 }  // namespace
 
 WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
@@ -179,10 +105,8 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
   log_file_.open(folder_.file("world.log"));
   if (!log_file_) throw core::Error("cannot write " + folder_.file("world.log"));
   for (const auto& r : sc.robots) {
-    auto io = std::make_unique<RobotIo>(participant_, r.id, opt_.lockstep, opt_.oracle,
-                                        core_.hasCamera(r.id));
-    io->leaders = sc.graph.leadersOf(r.id);
-    robots_.push_back(std::move(io));
+    robots_.push_back(std::make_unique<RobotIo>(participant_, r.id, sc.graph.leadersOf(r.id),
+                                                opt_.lockstep, opt_.oracle, core_.hasCamera(r.id)));
   }
   if (const auto ids = cameras(sc, opt_.oracle); !ids.empty())
     frames_ = std::make_unique<FramePipeline>(
@@ -247,39 +171,6 @@ std::vector<std::string> WorldApp::waitForServices() {
   return {};
 }
 
-void WorldApp::publishObservations(RobotIo& io, std::int64_t stamp_ns,
-                                   const std::vector<RobotTruth>& truth) {
-  auto find = [&](int id) -> const RobotTruth& {
-    return *std::find_if(truth.begin(), truth.end(),
-                         [&](const RobotTruth& t) { return t.id == id; });
-  };
-  const RobotTruth& self = find(io.id);
-  visform::msg::Observations msg;
-  msg.stamp(dds::toTime(stamp_ns));
-  msg.observer(static_cast<std::uint32_t>(io.id));
-  msg.frame_seq(static_cast<std::uint64_t>(frame_seq_));
-  for (int leader : io.leaders) {
-    const RobotTruth& l = find(leader);
-    if (!l.alive) continue;  // a dead leader's process is gone: treat as not seen
-    const OracleObservation o =
-        oracleObservation(leader, l.pose, self.pose, core_.world().cameraOffset(io.id), self.pan);
-    visform::msg::RobotObservation r;
-    r.robot_id(static_cast<std::uint32_t>(leader));
-    r.ell(o.ell);
-    r.alpha(o.alpha);
-    r.theta(o.theta);
-    r.theta_t(o.theta_t);
-    r.theta_m(o.theta_m);
-    r.xc(o.xc);
-    r.yc(o.yc);
-    r.zc(o.zc);
-    r.covariance({0, 0, 0, 0, 0, 0, 0, 0, 0});
-    r.reprojection_error(0.0);
-    msg.robots().push_back(r);
-  }
-  io.observations->write(msg);
-}
-
 void WorldApp::recordTruth(std::int64_t stamp_ns) {
   const auto truth = core_.world().truth();
   const double t = static_cast<double>(stamp_ns) * 1e-9;
@@ -321,18 +212,15 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
     io->last_odom = dds::makeOdometry(io->id, {stamp_ns, o.v, o.w}, io->dead_reckoning.pose());
     io->odom.write(io->last_odom);
     if (!camera_tick) continue;
-    if (io->observations) publishObservations(*io, stamp_ns, truth);
+    if (io->observations)
+      io->observations->write(oracleObservations(io->id, io->leaders, truth,
+                                                 world.cameraOffset(io->id), stamp_ns, frame_seq_));
     if (!io->image) continue;
     // Pan state only with a frame: the vision service needs it for the frame's
     // tick (and the window it lies in), and every message wakes the reading process.
     const auto shot = std::find_if(shots.begin(), shots.end(),
                                    [&](const CameraShot& s) { return s.id == io->id; });
-    const RobotTruth self = world.truth(io->id);
-    visform::msg::Pan pan = toMessage(shot->window);
-    pan.stamp(stamp);
-    pan.angle(self.pan);
-    pan.command(self.pan_command);
-    io->pan.write(pan);
+    io->pan.write(panState(stamp_ns, world.truth(io->id), shot->window));
   }
   // Frames after every robot's odometry and pan state of this tick (the
   // vision service pairs a frame with its tick's pan).
@@ -352,16 +240,15 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
 }
 
 bool WorldApp::takeCommand(RobotIo& io, const geometry_msgs::msg::dds_::TwistStamped_& cmd) {
-  const double v = cmd.twist().linear().x(), w = cmd.twist().angular().z();
-  const bool applied =
-      core_.onCommand(io.id, {dds::toNanoseconds(cmd.header().stamp()), v, w}, Clock::now());
-  if (applied && (!std::isfinite(v) || !std::isfinite(w)))
+  const VelocityCommand c = toVelocityCommand(cmd);
+  const bool applied = core_.onCommand(io.id, c, Clock::now());
+  if (applied && (!std::isfinite(c.v) || !std::isfinite(c.w)))
     log("world: robot" + std::to_string(io.id) + " sent a non-finite cmd_vel; braking");
   return applied;
 }
 
 void WorldApp::takePanCommands(RobotIo& io) {
-  while (auto m = io.pan_cmd.take()) core_.onPanCommand(io.id, fromMessage(*m));
+  while (auto m = io.pan_cmd.take()) core_.onPanCommand(io.id, toPanCommand(*m));
 }
 
 void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
@@ -412,7 +299,7 @@ void WorldApp::gatherRealtime() {
     // A dead robot's pan commands wait in its reader: the newest is taken
     // once a command revived it.
     if (alive)
-      if (auto m = io->pan_cmd.takeLatest()) core_.onPanCommand(io->id, fromMessage(*m));
+      if (auto m = io->pan_cmd.takeLatest()) core_.onPanCommand(io->id, toPanCommand(*m));
     if (auto m = io->cmd.takeLatest(); m && takeCommand(*io, *m) && alive)
       trace(io->id, "apply", dds::toNanoseconds(m->header().stamp()));
     core_.poll(io->id, Clock::now());

@@ -5,8 +5,6 @@
 // WorldCore's (visform/world/world_core.hpp); the run folder's JSON files
 // are libs/metrics' (run_files.hpp).
 
-#include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
-#include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <rosgraph_msgs/msg/ClockPubSubTypes.h>
 #include <visform/msg/GroundTruthPubSubTypes.h>
 
@@ -19,6 +17,7 @@
 #include <vector>
 
 #include "frame_pipeline.hpp"
+#include "robot_io.hpp"
 #include "visform/dds/dds.hpp"
 #include "visform/metrics/run_files.hpp"
 #include "visform/metrics/run_log.hpp"
@@ -52,13 +51,9 @@ class WorldApp {
   const std::string& runFolder() const { return folder_.dir(); }
 
  private:
-  struct RobotIo;
-
   void log(const std::string& line);
   std::vector<std::string> waitForServices();
   void publishTick(std::int64_t stamp_ns, bool camera_tick);
-  void publishObservations(RobotIo& io, std::int64_t stamp_ns,
-                           const std::vector<RobotTruth>& truth);
   void recordTruth(std::int64_t stamp_ns);
   void gatherLockstep(std::int64_t stamp_ns, bool first_tick);
   void gatherRealtime();

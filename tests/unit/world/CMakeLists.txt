@@ -13,4 +13,8 @@ endif()
 # opencv_core through visform::markers (its include path is public there).
 visform_test(test_world_service SOURCES test_world_service.cpp DEPS visform::dds visform::markers
              LABELS system)
-add_dependencies(test_world_service visform-world)
+add_dependencies(test_world_service visform-world visform-sim)
+# visform-world run alone: no services, bad command lines (no DDS in the test).
+visform_test(test_world_cli SOURCES test_world_cli.cpp DEPS nlohmann_json::nlohmann_json
+             LABELS system)
+add_dependencies(test_world_cli visform-world)

@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <map>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -42,6 +44,7 @@ namespace fs = std::filesystem;
 // topics are the same).
 constexpr int kFirstTickDomain = 230;
 constexpr int kWindowDomain = 231;
+constexpr int kKeysDomain = 232;
 
 std::string readFile(const fs::path& p) {
   std::ifstream in(p);
@@ -255,6 +258,70 @@ TEST(WorldService, DrawsTheReadoutWindowItsVisionAsksFor) {
   const std::string summary = readFile(out / "run/summary.json");
   EXPECT_NE(summary.find("\"frames_windowed\": " + std::to_string(windows_seen)), std::string::npos)
       << summary;
+  fs::remove_all(out);
+}
+
+std::set<std::string> keysOf(const nlohmann::json& j) {
+  std::set<std::string> k;
+  for (const auto& [key, value] : j.items()) k.insert(key);
+  return k;
+}
+
+nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readFile(p)); }
+
+// One schema for every program's run folder (docs/run-folder.md): the world
+// (oracle measurements, robots played here) and the ideal simulator write
+// run.json, status.json, events.json and summary.json with the same keys.
+TEST(RunFolderSchema, VisformSimAndVisformWorldWriteTheSameKeys) {
+  char tmpl[] = "/tmp/visform-run-keys-XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const fs::path out = tmpl;
+  const std::string scenario = std::string(VISFORM_SOURCE_DIR) + "/tests/integration/world/three.yaml";
+  test::ServiceProcess world("visform-world",
+                             {scenario, "--out", (out / "world").string(), "--measure", "oracle",
+                              "--startup-timeout", "20"},
+                             kKeysDomain);
+  ASSERT_TRUE(world.started());
+  dds::Participant p(playedRobotsOptions(kKeysDomain));
+  std::map<int, PlayedRobot> robots = playRobots(p);
+  int exit_code = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (exit_code < 0 && std::chrono::steady_clock::now() < deadline) {
+    for (auto& [k, r] : robots) {
+      r.observations.takeAll();
+      while (auto m = r.odom.take()) {
+        geometry_msgs::msg::dds_::TwistStamped_ c;
+        c.header().stamp(dds::toTime(dds::readOdometry(*m).stamp_ns));
+        r.cmd.write(c);
+      }
+    }
+    std::this_thread::sleep_for(milliseconds(1));
+    exit_code = world.wait(milliseconds(0));
+  }
+  ASSERT_EQ(exit_code, 0) << readFile(out / "world" / "world.log");
+  test::ServiceProcess sim("visform-sim", {scenario, "--out", (out / "sim").string(), "--no-plots", "-q"},
+                           kKeysDomain);
+  ASSERT_EQ(sim.wait(std::chrono::seconds(60)), 0);
+
+  for (const char* file : {"run.json", "status.json", "summary.json"}) {
+    const auto w = readJson(out / "world" / file), s = readJson(out / "sim" / file);
+    EXPECT_EQ(keysOf(w), keysOf(s)) << file << "\nworld: " << w.dump() << "\nsim: " << s.dump();
+  }
+  const auto ws = readJson(out / "world" / "summary.json"), ss = readJson(out / "sim" / "summary.json");
+  ASSERT_EQ(ws["followers"].size(), 2U);
+  ASSERT_EQ(ss["followers"].size(), 2U);
+  EXPECT_EQ(keysOf(ws["followers"][0]), keysOf(ss["followers"][0]));
+  EXPECT_EQ(ws["tool"], "visform-world");
+  EXPECT_EQ(ss["tool"], "visform-sim");
+  EXPECT_EQ(ws["measure"], "oracle");
+  EXPECT_EQ(ss["measure"], "ideal");
+  EXPECT_EQ(ws["mode"], "lockstep");
+  EXPECT_EQ(ss["mode"], "ideal");
+  EXPECT_EQ(readJson(out / "world" / "status.json")["state"], "done");
+  EXPECT_EQ(readJson(out / "sim" / "status.json")["state"], "done");
+  // Both events.json files are {"events": [...]}; the sim's are its laws' status changes.
+  EXPECT_TRUE(readJson(out / "world" / "events.json")["events"].is_array());
+  EXPECT_TRUE(readJson(out / "sim" / "events.json")["events"].is_array());
   fs::remove_all(out);
 }
 
