@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "visform/core/error.hpp"
+#include "visform/scenario/markers.hpp"
 #include "visform/scenario/scenario.hpp"
 
 using namespace visform;
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   }
   try {
     const auto sc = scenario::loadScenario(path);
+    scenario::checkMarkerIds(sc);  // the world draws, and the vision reads, these faces
     nlohmann::json j;
     j["name"] = sc.name;
     j["seed"] = sc.seed;

@@ -1,5 +1,7 @@
 #include "visform/scenario/markers.hpp"
 
+#include <string>
+
 #include "visform/core/error.hpp"
 
 namespace visform::scenario {
@@ -26,6 +28,20 @@ markers::Family markerFamily(const Scenario& sc) {
   if (f == "aruco") return markers::Family::Aruco4x4_50;
   if (f == "visform") return markers::Family::Visform;
   return markers::parseFamily(f);
+}
+
+void checkMarkerIds(const Scenario& sc) {
+  const markers::Family family = markerFamily(sc);
+  const int capacity = markers::familyInfo(family).robotCapacity();
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const RobotConfig& r = sc.robots[i];
+    if (r.id >= 0 && r.id < capacity) continue;
+    throw core::InputError(sc.path + ":" + std::to_string(r.line) + ": robots[" +
+                           std::to_string(i) + "].id: robot " + std::to_string(r.id) +
+                           " has no marker faces: family " +
+                           std::string(markers::familyName(family)) + " numbers robots 0.." +
+                           std::to_string(capacity - 1));
+  }
 }
 
 }  // namespace visform::scenario

@@ -196,6 +196,16 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     MapReader t = top.map("time");
     sc.time.dt = t.positive("dt", sc.time.dt);
     sc.time.duration = t.positive("duration", sc.time.duration);
+    // Every program counts ticks as duration / dt in 64-bit integers of
+    // nanoseconds; beyond kMaxTicks a run would not end in any sensible time.
+    if (sc.time.duration < sc.time.dt)
+      t.fail("duration", "must be at least one time.dt (" + std::to_string(sc.time.dt) + " s)");
+    if (sc.time.duration / sc.time.dt > kMaxTicks) {
+      std::ostringstream why;
+      why << "must be at most " << kMaxTicks * sc.time.dt << " s (10^9 ticks of time.dt = "
+          << sc.time.dt << " s), got " << sc.time.duration;
+      t.fail("duration", why.str());
+    }
     sc.time.substeps = t.integer("substeps", sc.time.substeps);
     if (sc.time.substeps < 1 || sc.time.substeps > 1000) t.fail("substeps", "must be in 1..1000");
     if (t.has("measurement_period") && t.raw("measurement_period").IsScalar() &&

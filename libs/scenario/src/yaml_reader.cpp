@@ -1,6 +1,7 @@
 #include "yaml_reader.hpp"
 
 #include <cmath>
+#include <map>
 
 #include "visform/core/error.hpp"
 
@@ -27,6 +28,19 @@ double toNumber(const YAML::Node& n, const std::string& file, const std::string&
 MapReader::MapReader(YAML::Node node, std::string field, const std::string* file)
     : node_(std::move(node)), field_(std::move(field)), file_(file) {
   if (!node_.IsMap()) failHere("expected a map of key: value");
+  // The YAML spec makes a mapping's keys unique, yaml-cpp keeps both entries
+  // and looks up the first: a key given twice would silently lose a value.
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node_) {
+    const int at = kv.first.Mark().line + 1;
+    if (!kv.first.IsScalar() || kv.first.Scalar().empty())
+      failAt(*file_, at, field_.empty() ? "<top>" : field_,
+             "a key must be a plain name (found an empty, null or compound key)");
+    const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), at);
+    if (!fresh)
+      failAt(*file_, at, fieldOf(kv.first.Scalar()),
+             "given twice in one mapping (first at line " + std::to_string(it->second) + ")");
+  }
 }
 
 int MapReader::line() const { return node_.Mark().line + 1; }

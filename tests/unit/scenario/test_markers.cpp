@@ -61,3 +61,32 @@ TEST(ScenarioMarkers, AnImpossibleOctagonNamesTheScenarioFile) {
     EXPECT_NE(what.find("faceWidth"), std::string::npos) << what;
   }
 }
+
+// A robot id the family has no faces for is refused with its line, before any
+// process starts (visform-scenario-info calls this for the launcher).
+TEST(ScenarioMarkers, ARobotIdWithoutMarkerFacesIsAnError) {
+  const auto ok = scenario::parseScenario(withMarkers(""), "m.yaml");
+  EXPECT_NO_THROW(scenario::checkMarkerIds(ok));
+  std::string text = withMarkers("");
+  text.replace(text.find("id: 2"), 5, "id: 44");
+  const auto far = scenario::parseScenario(text, "m.yaml");
+  try {
+    scenario::checkMarkerIds(far);
+    FAIL() << "robot 44 accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "m.yaml:5: robots[1].id: robot 44 has no marker faces: family visform numbers "
+                 "robots 0..43");
+  }
+  // aruco's 50 ids cover the 5 rear faces of 10 robots.
+  std::string aruco = withMarkers("markers: {family: aruco}\n");
+  aruco.replace(aruco.find("id: 2"), 5, "id: 10");
+  try {
+    scenario::checkMarkerIds(scenario::parseScenario(aruco, "m.yaml"));
+    FAIL() << "robot 10 accepted with aruco";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robots[1].id: robot 10 has no marker faces: family aruco4x4_50 numbers robots 0..9"),
+              std::string::npos)
+        << e.what();
+  }
+}

@@ -97,6 +97,28 @@ TEST(Scenario, ErrorsNameFileLineFieldAndReason) {
             "s.yaml:17: robots[2].pose: missing (required)");
 }
 
+// YAML keys are unique within a mapping; yaml-cpp would keep the first and
+// drop the second silently, at any depth.
+TEST(Scenario, AKeyGivenTwiceInOneMappingIsAnError) {
+  EXPECT_EQ(errorOf(replace(kGood, "seed: 7", "seed: 7\nseed: 8")),
+            "s.yaml:3: seed: given twice in one mapping (first at line 2)");
+  EXPECT_EQ(errorOf(replace(kGood, "dt: 0.01, duration: 5", "dt: 0.01, duration: 5, dt: 0.02")),
+            "s.yaml:3: time.dt: given twice in one mapping (first at line 3)");
+  EXPECT_EQ(errorOf(replace(kGood, "    d: 0.1\n", "    d: 0.1\n    d: 0.2\n")),
+            "s.yaml:15: robots[1].d: given twice in one mapping (first at line 14)");
+}
+
+// A duration that no run can reach in ticks (1e308 once ran 0 steps and
+// exited 0 with an empty summary), or shorter than one tick, is refused.
+TEST(Scenario, ADurationOutsideOneTickToTheTickLimitIsAnError) {
+  EXPECT_EQ(errorOf(replace(kGood, "duration: 5", "duration: 1e308")),
+            "s.yaml:3: time.duration: must be at most 1e+07 s (10^9 ticks of time.dt = 0.01 s), "
+            "got 1e+308");
+  EXPECT_EQ(errorOf(replace(kGood, "duration: 5", "duration: 0.001")).rfind("s.yaml:3: time.duration: must be at least one time.dt", 0),
+            0u);
+  EXPECT_EQ(errorOf(replace(kGood, "duration: 5", "duration: 1e7")), "");  // 10^9 ticks: allowed
+}
+
 TEST(Scenario, GraphProblemsAreReported) {
   const std::string cyc = replace(replace(kGood, "trajectory: {type: circle, v: 1.0, w: 0.3}",
                                           "follow: {leader: 3, ell: 1.0, alpha: 0}"),

@@ -14,5 +14,9 @@ namespace visform::scenario {
 // scenario when the octagon is impossible.
 markers::OctagonGeometry markerGeometry(const Scenario& sc);
 markers::Family markerFamily(const Scenario& sc);
+// Throws core::InputError (file:line: robots[i].id: reason) for the first
+// robot whose id the scenario's marker family has no faces for (visform:
+// robots 0..43), so that a launcher refuses the scenario before it starts.
+void checkMarkerIds(const Scenario& sc);
 
 }  // namespace visform::scenario

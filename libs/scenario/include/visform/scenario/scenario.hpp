@@ -17,6 +17,11 @@
 
 namespace visform::scenario {
 
+// The longest run a scenario may ask for, in control ticks (duration / dt):
+// 10^9 ticks is 116 days at dt = 0.01 s, and keeps every tick's stamp in
+// nanoseconds far inside 64 bits.
+inline constexpr double kMaxTicks = 1e9;
+
 struct TimeConfig {
   double dt = 0.01;          // control period [s]
   double duration = 20.0;    // [s]
