@@ -41,13 +41,19 @@ def default_domain():
 
 
 def parser():
-    p = argparse.ArgumentParser(prog="swarm", description="Start, watch and stop a visform experiment.")
-    p.add_argument("--state", default=statefile.default_path(),
-                   help="state file of the running swarm (default: $VISFORM_SWARM_STATE or %(default)s)")
+    state_help = "state file of the running swarm (default: $VISFORM_SWARM_STATE or %s)" % statefile.default_path()
+    p = argparse.ArgumentParser(prog="swarm", description="Start, watch and stop a visform experiment.",
+                                epilog="exit codes: 0 done, 1 failed, 2 bad usage, 124 cut short by up --timeout, "
+                                       "130 interrupted (Ctrl-C, swarm down); deploy/swarm.md")
+    p.add_argument("--state", default=statefile.default_path(), help=state_help)
+    # --state is accepted after the command too (`swarm up --state F ...`); SUPPRESS keeps a
+    # subcommand without it from overwriting the value given before the command.
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--state", default=argparse.SUPPRESS, help=state_help)
     sub = p.add_subparsers(dest="command", metavar="{up,status,down,kill}")
     sub.required = True
 
-    up = sub.add_parser("up", help="run a scenario",
+    up = sub.add_parser("up", help="run a scenario", parents=[common],
                         description="Start the audit, every robot's services and the world; show progress; "
                                     "stop everything when the world ends (or on Ctrl-C); write the run folder "
                                     "(logs/, processes.json, audit.json, the world's outputs and plots).")
@@ -67,23 +73,26 @@ def parser():
                          "runs) or normal (default: $VISFORM_SCHED or %(default)s; realtime mode always runs normal)")
     up.add_argument("--grace", type=positive, default=5.0,
                     help="seconds between SIGTERM and SIGKILL when stopping (default %(default)s)")
-    up.add_argument("--timeout", type=positive, help="stop the run after this many wall seconds")
+    up.add_argument("--timeout", type=positive,
+                    help="stop the run after this many wall seconds; a run stopped so is cut short: exit 124")
     up.add_argument("--no-audit", action="store_true", help="do not run the isolation audit")
-    up.add_argument("--no-plots", action="store_true", help="do not call scripts/plot_run")
+    up.add_argument("--no-plots", action="store_true",
+                    help="no post-processing: neither scripts/plot_run (the PNG plots) nor, for vision runs, "
+                         "scripts/vision_errors (vision_errors.{csv,json,png}); run them later by hand")
     up.add_argument("--dry-run", action="store_true", help="print the commands and exit")
     up.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
 
-    st = sub.add_parser("status", help="processes and sim time of the running swarm",
+    st = sub.add_parser("status", help="processes and sim time of the running swarm", parents=[common],
                         description="Show the running swarm's processes (alive or not) and the world's sim time.")
     st.add_argument("--json", action="store_true", help="print JSON")
 
-    dn = sub.add_parser("down", help="stop the running swarm",
+    dn = sub.add_parser("down", help="stop the running swarm", parents=[common],
                         description="Ask the running launcher to stop everything cleanly (as Ctrl-C does); if "
                                     "the launcher is gone, stop its processes directly.")
     dn.add_argument("--wait", type=positive, default=60.0,
                     help="seconds to wait for the launcher to finish (default %(default)s)")
 
-    kl = sub.add_parser("kill", help="kill -9 one process of the running swarm",
+    kl = sub.add_parser("kill", help="kill -9 one process of the running swarm", parents=[common],
                         description="Send SIGKILL to one process (e.g. robot2/vision, robot1/controller, world, "
                                     "audit); the launcher records it in processes.json.")
     kl.add_argument("process", help="<robot>/<service>, e.g. robot2/vision, or world, audit")

@@ -12,7 +12,7 @@ import time
 
 from . import shm
 from . import state as statefile
-from .errors import EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
+from .errors import EXIT_CUT_SHORT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from .procs import Child, stop_all, utc_now
 
 POLL_S = 0.2
@@ -105,6 +105,7 @@ class Swarm:
         self.run_dir = run_dir
         self.children = children
         self.stop_signal = None
+        self.timed_out = False  # --timeout ended the watch: the run was cut short
         self.reported = set()  # names of children whose end was already reported
         self.started_utc = utc_now()
         self.last_progress = ""
@@ -219,7 +220,10 @@ class Swarm:
             if self.stop_signal is not None:
                 return f"stopping on {signal.Signals(self.stop_signal).name}"
             if self.opt.timeout and time.monotonic() - t0 > self.opt.timeout:
-                return f"stopping: --timeout {self.opt.timeout:g} s reached"
+                self.timed_out = True
+                s = self.world_status() or {}
+                return (f"stopping: --timeout {self.opt.timeout:g} s reached at t={float(s.get('t', 0)):.2f} "
+                        f"of {float(s.get('duration', self.info.duration)):g} s")
             now = time.monotonic()
             if now >= next_progress:
                 self.progress()
@@ -362,12 +366,17 @@ def up(info, opt):
     for line in summary_lines(run_dir):
         swarm.say(line)
     dead = (read_json(os.path.join(run_dir, "status.json")) or {}).get("dead") or []
-    swarm.say(f"{'interrupted' if swarm.stop_signal else 'FAILED' if failed else 'done'}: world {describe(world)}"
+    # A run that did not reach its duration is no success, however cleanly it stopped.
+    verdict = ("interrupted" if swarm.stop_signal else "CUT SHORT by --timeout" if swarm.timed_out
+               else "FAILED" if failed else "done")
+    swarm.say(f"{verdict}: world {describe(world)}"
               + (f", audit {'clean' if audit and audit.get('clean') else 'NOT clean'}" if opt.audit else "")
               + (f", robots dead at the end {dead} (world.log says why)" if dead else "")
               + f"; run folder {run_dir}")
     if swarm.stop_signal is not None:
         return EXIT_INTERRUPTED
+    if swarm.timed_out:
+        return EXIT_CUT_SHORT
     return EXIT_FAILED if failed else EXIT_OK
 
 
