@@ -25,7 +25,9 @@ function(visform_integration_test name script)
     set(cmd ${script})
   endif()
   add_test(NAME ${name} COMMAND ${cmd} ${ARG_ARGS})
-  # Exit code 77 = skipped (e.g. a program it needs is not built yet).
+  # Exit code 77 = skipped (a program it needs is not built, no root for
+  # network namespaces); under CI=true the tests return 1 instead
+  # (swarm_helpers.skip), so a CI machine cannot pass by skipping.
   set_tests_properties(${name} PROPERTIES
     LABELS integration TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77
     ENVIRONMENT "VISFORM_DOMAIN=${ARG_DOMAIN};VISFORM_SOURCE_DIR=${PROJECT_SOURCE_DIR};VISFORM_BINARY_DIR=${PROJECT_BINARY_DIR}")
@@ -39,6 +41,8 @@ visform_integration_test(swarm_real swarm_real_test.py DOMAIN 63 TIMEOUT 600)
 visform_integration_test(swarm_seven_vision swarm_seven_vision_test.py DOMAIN 66 TIMEOUT 420)
 visform_integration_test(swarm_kill_vision swarm_kill_vision_test.py DOMAIN 67 TIMEOUT 300)
 visform_integration_test(swarm_thesis_vision swarm_thesis_vision_test.py DOMAIN 68 TIMEOUT 240)
+# No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).
+visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 
 # Tests of sim/world and the services (written by the world team), same helper.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world/CMakeLists.txt)

@@ -6,7 +6,7 @@ pair (10.231.0.1/24 and .2, the addresses of deploy/profiles/udp_only.xml).
   discovered by the audit in host B (UDPv4 unicast across the link).
 * With localhost-only UDP (the default configuration minus shared memory,
   which crosses namespaces by design) it is not: nothing leaves host A.
-Needs root (ip netns); exits 77 (skipped) without it.
+Needs root (ip netns); skipped without it (exit 77; under CI=true a failure).
 """
 import json
 import os
@@ -17,13 +17,13 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
+from swarm_helpers import skip  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 AUDIT = os.path.join(BIN, "bin", "visform-audit")
 PROBE = os.path.join(BIN, "tests", "visform-dds-probe")
 UDP_ONLY = os.path.join(SRC, "deploy", "profiles", "udp_only.xml")
-SKIP = 77
 
 LOCALHOST_UDP_ONLY = """<?xml version="1.0" encoding="UTF-8" ?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
@@ -83,29 +83,31 @@ def run_pair(hosts, tmp, label, probe_profile, audit_profile):
             if p.poll() is None:
                 p.kill()
                 p.wait()
-    print(f"--- {label}\naudit: {alog.strip()}\nprobe: {plog.strip()}")
+    print(f"--- {label}\naudit: {alog.strip()}\nprobe: {plog.strip()} (exit codes: audit {audit.returncode}, "
+          f"probe {probe.returncode})")
     with open(out) as f:
-        return {p["name"] for p in json.load(f)["participants"]}
+        # Both ran their whole time (the probe's exit code), or "not seen" proves nothing.
+        return {p["name"] for p in json.load(f)["participants"]}, audit.returncode == 0 and probe.returncode == 0
 
 
 def main():
     print(f"DDS domain {domain_spread.apply()}")
     if os.geteuid() != 0 or subprocess.run(["ip", "netns", "list"], capture_output=True).returncode != 0:
-        print("needs root and ip netns: skipped")
-        return SKIP
+        return skip("needs root and ip netns")
     failures = []
     with tempfile.TemporaryDirectory() as tmp, Hosts() as hosts:
-        seen = run_pair(hosts, tmp, "udp_only", UDP_ONLY, UDP_ONLY)
-        ok = "robot1/remote" in seen
+        seen, ran = run_pair(hosts, tmp, "udp_only", UDP_ONLY, UDP_ONLY)
+        ok = ran and "robot1/remote" in seen
         print(("ok   " if ok else "FAIL ") + f"udp_only.xml: host B's audit sees host A's participant ({sorted(seen)})")
         if not ok:
             failures.append("udp_only")
         local = os.path.join(tmp, "localhost_udp.xml")
         with open(local, "w") as f:
             f.write(LOCALHOST_UDP_ONLY)
-        seen = run_pair(hosts, tmp, "localhost", local, UDP_ONLY)
-        ok = "robot1/remote" not in seen
-        print(("ok   " if ok else "FAIL ") + f"localhost-only UDP never reaches host B ({sorted(seen)})")
+        seen, ran = run_pair(hosts, tmp, "localhost", local, UDP_ONLY)
+        ok = ran and "robot1/remote" not in seen
+        print(("ok   " if ok else "FAIL ") + f"localhost-only UDP never reaches host B ({sorted(seen)}; "
+              f"the probe and the audit ran to their end: {ran})")
         if not ok:
             failures.append("localhost")
     print("PASSED" if not failures else f"FAILED: {failures}")

@@ -1,8 +1,49 @@
-"""What the integration tests share: a check recorder, JSON loading, and the
-bounded wait for a run's world to pass a simulated time."""
+"""What the integration tests share: a check recorder, JSON loading, the
+skip rule, and bounded waits (a test polls for what it waits for; it never
+sleeps a fixed time and hopes)."""
 import json
 import os
 import time
+
+SKIP = 77  # ctest: skipped (SKIP_RETURN_CODE in CMakeLists.txt)
+
+
+def in_ci():
+    """CI=true (as CI services set it): a test that cannot run here must fail, not
+    skip, or a broken CI machine passes silently."""
+    return os.environ.get("CI", "").strip().lower() in ("true", "1", "yes")
+
+
+def skip(reason):
+    """The exit code of a test that cannot run here: SKIP after saying why, or
+    1 under CI=true."""
+    if in_ci():
+        print(f"FAIL cannot run: {reason} (CI=true: a skip is a failure)", flush=True)
+        return 1
+    print(f"skipped: {reason}", flush=True)
+    return SKIP
+
+
+def missing_programs(bin_dir, *names):
+    """The names of bin_dir/<name> that are not built (empty when all are)."""
+    return [n for n in names if not os.access(os.path.join(bin_dir, n), os.X_OK)]
+
+
+def skip_unless_built(bin_dir, *names):
+    """None when every program is built; else skip()'s exit code, naming what is missing."""
+    missing = missing_programs(bin_dir, *names)
+    return skip(" / ".join(missing) + f" not built in {bin_dir}") if missing else None
+
+
+def wait_for(cond, timeout, poll=0.05):
+    """Polls cond() until it is true (returns True) or `timeout` seconds pass (False)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        if cond():
+            return True
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(poll)
 
 
 class Checks:
@@ -16,9 +57,21 @@ class Checks:
         if not cond:
             self.failures.append(what)
 
+    def skipped(self, what):
+        """A part of a test that cannot run here: said, and a failure under CI=true."""
+        if in_ci():
+            self(False, f"{what} (CI=true: a skipped part is a failure)")
+        else:
+            print(f"skip {what}", flush=True)
+
     def result(self):
         print("PASSED" if not self.failures else f"FAILED: {len(self.failures)} checks: {self.failures}")
         return 0 if not self.failures else 1
+
+
+def nonempty(path):
+    """A file that exists and holds something (os.path.getsize >= 0 holds for any file)."""
+    return os.path.isfile(path) and os.path.getsize(path) > 0
 
 
 def load_json(path):

@@ -6,7 +6,7 @@ The run must complete (no hang: bounded wall time after the kill), the world
 must log that robot as dead once (no dead/revived churn while its controller
 still answers), the other follower must be unaffected (settles, steady RMS
 < 0.05), and the launcher must report the killed process in processes.json.
-Exit 77 (ctest: skipped) when a program is not built.
+Skipped (exit 77; under CI=true a failure) when a program is not built.
 """
 import os
 import re
@@ -17,7 +17,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json as load, wait_running  # noqa: E402
+from swarm_helpers import Checks, load_json as load, skip_unless_built, wait_running  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -27,10 +27,10 @@ check = Checks()
 
 
 def main():
-    for name in ("visform-world", "visform-vision", "visform-controller", "visform-audit"):
-        if not os.access(os.path.join(BIN, "bin", name), os.X_OK):
-            print(f"skip: {name} not built")
-            return 77
+    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
+                           "visform-audit", "visform-scenario-info")
+    if rc is not None:
+        return rc
     domain_spread.apply()
     with tempfile.TemporaryDirectory(prefix="visform-killvision-") as tmp:
         with open(SCENARIO) as f:

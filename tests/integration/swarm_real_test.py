@@ -6,8 +6,10 @@ A: oracle, lockstep, 3 s: everything ends cleanly, the audit is clean and saw
 B: the fault rule: kill -9 of robot3's controller in a realtime run must not
    hang anyone: the world declares robot3 dead and finishes; the launcher
    records the kill and stops the rest cleanly.
-C: (when visform-vision is built) vision, lockstep, 3 s.
-Exit 77 (ctest: skipped) when the world or the controller is not built.
+C: vision, lockstep, 3 s (a part skipped when visform-vision is not built;
+   under CI=true a failure).
+Skipped (exit 77; under CI=true a failure) when the world, the controller or
+the audit is not built.
 """
 import os
 import re
@@ -18,13 +20,12 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json as load, wait_running  # noqa: E402
+from swarm_helpers import Checks, load_json as load, nonempty, skip_unless_built, wait_running  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 SWARM = os.path.join(SRC, "deploy", "swarm")
 SCENARIO = os.path.join(SRC, "tests", "integration", "scenarios", "three_robots_short.yaml")
-SKIP = 77
 
 check = Checks()
 
@@ -83,9 +84,10 @@ def check_clean_run(out, rc, services, label):
 
 def main():
     print(f"DDS domain {domain_spread.apply()}")
-    if not (built("visform-world") and built("visform-controller") and built("visform-audit")):
-        print("visform-world / visform-controller / visform-audit not built: skipped")
-        return SKIP
+    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-controller", "visform-audit",
+                           "visform-scenario-info")
+    if rc is not None:
+        return rc
     with tempfile.TemporaryDirectory() as tmp:
         state = os.path.join(tmp, "state.json")
         controllers = [f"robot{k}/controller" for k in (1, 2, 3)]
@@ -93,8 +95,8 @@ def main():
         # A
         out, p, _ = up(tmp, "oracle", SCENARIO, ["--measure", "oracle", "--mode", "lockstep"], state, plots=True)
         check_clean_run(out, finish(p), controllers, "oracle lockstep")
-        if os.access(os.path.join(SRC, "scripts", "plot_run"), os.X_OK):
-            check(os.path.exists(os.path.join(out, "trajectories.png")), "oracle lockstep: scripts/plot_run drew the plots")
+        for png in ("trajectories.png", "errors.png", "velocities.png"):
+            check(nonempty(os.path.join(out, png)), f"oracle lockstep: scripts/plot_run drew {png}")
 
         # B
         scen = scenario_with(tmp, 8)
@@ -122,7 +124,7 @@ def main():
             services = controllers + [f"robot{k}/vision" for k in (2, 3)]  # robot1 leads blind
             check_clean_run(out, finish(p), services, "vision lockstep")
         else:
-            print("visform-vision not built: vision run skipped")
+            check.skipped("C: visform-vision not built, no vision run")
 
     return check.result()
 

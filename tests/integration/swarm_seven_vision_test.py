@@ -8,7 +8,7 @@ collisions (bodies never overlap; no contact in the physics either), the
 audit is clean, and scripts/vision_errors found every follower seeing its
 leaders in >= 75 % of frames (the first seconds are spent finding them),
 with median range error < 1 %.
-Exit 77 (ctest: skipped) when a program is not built.
+Skipped (exit 77; under CI=true a failure) when a program is not built.
 """
 import json
 import os
@@ -18,7 +18,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks  # noqa: E402
+from swarm_helpers import Checks, skip_unless_built  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -27,11 +27,10 @@ check = Checks()
 
 
 def main():
-    for name in ("visform-world", "visform-vision", "visform-controller", "visform-audit",
-                 "visform-scenario-info"):
-        if not os.access(os.path.join(BIN, "bin", name), os.X_OK):
-            print(f"skip: {name} not built")
-            return 77
+    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
+                           "visform-audit", "visform-scenario-info")
+    if rc is not None:
+        return rc
     domain_spread.apply()
     with tempfile.TemporaryDirectory(prefix="visform-seven-") as tmp:
         out = os.path.join(tmp, "run")
@@ -57,13 +56,17 @@ def main():
         check(json.load(open(os.path.join(out, "audit.json")))["clean"], "audit clean")
         path = os.path.join(out, "vision_errors.json")
         check(os.path.exists(path), "vision_errors.json written")
-        if os.path.exists(path):
-            for r in json.load(open(path)):
-                for leader, pct in r["leader_in_view_pct"].items():
-                    check(pct >= 75.0, f"robot{r['robot']} sees leader {leader} in >= 75 % of frames (got {pct:.0f})")
-                if r["leader_in_view_pct"]:
-                    check(r["ell_err_pct_median"] < 1.0,
-                          f"robot{r['robot']} median range error < 1 % (got {r['ell_err_pct_median']:.2f})")
+        rows = json.load(open(path)) if os.path.exists(path) else []
+        # Every follower has a row naming each of its leaders: an empty list or a
+        # follower without leaders would pass the checks below without testing anything.
+        want = {f["id"]: sorted(f["leaders"]) for f in summary["followers"]}
+        got = {r["robot"]: sorted(int(k) for k in r["leader_in_view_pct"]) for r in rows}
+        check(got == want, f"vision_errors.json has every follower and its leaders (want {want}, got {got})")
+        for r in rows:
+            for leader, pct in r["leader_in_view_pct"].items():
+                check(pct >= 75.0, f"robot{r['robot']} sees leader {leader} in >= 75 % of frames (got {pct:.0f})")
+            med = r.get("ell_err_pct_median")
+            check(med is not None and med < 1.0, f"robot{r['robot']} median range error < 1 % (got {med})")
     return check.result()
 
 

@@ -2,8 +2,9 @@
 """deploy/swarm with stand-in world and services (the real audit and real DDS
 participants, a fake world): a normal run, `swarm status` and `swarm kill`
 during a run, a kill -9 of the world, Ctrl-C, SIGKILL escalation for a
-process that ignores SIGTERM, `swarm down`, and bad usage. Every step is
-bounded; no process may outlive its run.
+process that ignores SIGTERM, a run cut short by --timeout (with --state
+after the command), `swarm down`, and bad usage. Every step is bounded
+(waits poll for what they wait for); no process may outlive its run.
 """
 import json
 import mmap
@@ -17,7 +18,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks  # noqa: E402
+from swarm_helpers import Checks, wait_for  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -95,12 +96,27 @@ class Run:
         return subprocess.run([SWARM] + list(args), capture_output=True, text=True, env=self.env, timeout=90)
 
     def wait_state(self, timeout=20):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if os.path.exists(self.state):
-                return True
-            time.sleep(0.1)
-        return False
+        return wait_for(lambda: os.path.exists(self.state), timeout)
+
+    def wait_world_running(self, timeout=30):
+        """Every child started and the (stand-in) world ran past t = 0: its status.json says so."""
+        def running():
+            try:
+                with open(os.path.join(self.out, "status.json")) as f:
+                    s = json.load(f)
+                return s["state"] == "running" and s["t"] > 0
+            except (OSError, ValueError, KeyError):
+                return False
+        return wait_for(running, timeout)
+
+    def wait_recorded(self, name, timeout=20):
+        """The launcher noticed that `name` ended: processes.json has its end."""
+        def recorded():
+            try:
+                return by_name(self.processes())[name].get("end_utc") is not None
+            except (OSError, ValueError, KeyError):
+                return False
+        return wait_for(recorded, timeout)
 
     def finish(self, timeout=90):
         try:
@@ -177,8 +193,13 @@ def main():
         seen = {x["name"] for x in audit["participants"]}
         check(audit["clean"] and set(services_expected) <= seen,
               f"audit.json is clean and saw every service ({sorted(seen)})")
-        check(all(os.path.getsize(os.path.join(r.out, "logs", f)) >= 0 for f in
-                  ["audit.log", "world.log", "robot2-vision.log", "robot3-controller.log"]), "one log per process")
+        first_lines = {"audit.log": "visform-audit: domain", "world.log": "stand-in world"}
+        first_lines.update({f"robot{n.split('/')[0][5:]}-{n.split('/')[1]}.log": f"probe {n} up"
+                            for n in services_expected})
+        for f, line in sorted(first_lines.items()):
+            path = os.path.join(r.out, "logs", f)
+            text = open(path).read() if os.path.exists(path) else ""
+            check(line in text, f"logs/{f} holds its process's output ('{line}')")
         check(os.path.exists(os.path.join(r.out, "scenario.yaml")), "scenario.yaml copied into the run folder")
         check(not os.path.exists(r.state), "state file removed after the run")
         check(p["audit_clean"] is True and p["world_exit_code"] == 0, "processes.json records the outcome")
@@ -186,8 +207,7 @@ def main():
 
         # 2. status and kill during a run; the others carry on.
         r = Run(tmp, build, "kill", env={"STANDIN_WORLD_S": "300"})
-        check(r.wait_state(), "state file appears")
-        time.sleep(1.0)
+        check(r.wait_state() and r.wait_world_running(), "state file appears, world running")
         st = r.swarm("status")
         check(st.returncode == 0 and "robot2/controller" in st.stdout and "alive" in st.stdout,
               f"swarm status lists live processes:\n{st.stdout}{st.stderr}")
@@ -197,7 +217,7 @@ def main():
         check(k.returncode == 0, f"swarm kill robot2/controller: {k.stdout}{k.stderr}")
         bad = r.swarm("kill", "robot9/vision")
         check(bad.returncode == 2 and "robot9/vision" in bad.stderr, f"kill of an unknown process is exit 2: {bad.stderr}")
-        time.sleep(1.0)
+        check(r.wait_recorded("robot2/controller"), "the launcher recorded robot2/controller's end")
         check(r.proc.poll() is None, "launcher still running after one service was killed")
         world_kill = r.swarm("kill", "world")
         check(world_kill.returncode == 0, "swarm kill world")
@@ -212,8 +232,7 @@ def main():
 
         # 3. Ctrl-C (SIGINT to the launcher) ends every process cleanly.
         r = Run(tmp, build, "sigint", env={"STANDIN_WORLD_S": "300"})
-        check(r.wait_state(), "state file appears")
-        time.sleep(1.5)
+        check(r.wait_state() and r.wait_world_running(), "state file appears, world running")
         t0 = time.monotonic()
         r.proc.send_signal(signal.SIGINT)
         rc = r.finish(timeout=60)
@@ -247,10 +266,25 @@ def main():
         check(rc == 0, f"the run itself still succeeded (got {rc})")
         r.no_orphans("crash")
 
+        # 4c. --timeout cuts the run short: said so, exit 124, not "done"; --state after
+        #     the command is honoured (the environment's state file is left alone).
+        explicit = os.path.join(tmp, "explicit.state.json")
+        r = Run(tmp, build, "timeout", extra=["--timeout", "3", "--state", explicit], env={"STANDIN_WORLD_S": "300"})
+        check(wait_for(lambda: os.path.exists(explicit), 20) and not os.path.exists(r.state),
+              "up --state F (after the command) writes F, not $VISFORM_SWARM_STATE")
+        st = r.swarm("status", "--state", explicit)
+        check(st.returncode == 0 and "robot2/vision" in st.stdout, f"status --state F finds it:\n{st.stdout}{st.stderr}")
+        rc = r.finish(timeout=60)
+        check(rc == 124, f"a run cut short by --timeout exits 124 (got {rc})")
+        check("CUT SHORT by --timeout" in r.log and "done:" not in r.log,
+              "the last line says the run was cut short, not done")
+        p = r.processes()
+        check("--timeout 3 s reached at t=" in p.get("end_reason", ""), f"processes.json: end_reason ({p.get('end_reason')})")
+        r.no_orphans("timeout")
+
         # 5. swarm down.
         r = Run(tmp, build, "down", env={"STANDIN_WORLD_S": "300"})
-        check(r.wait_state(), "state file appears")
-        time.sleep(1.0)
+        check(r.wait_state() and r.wait_world_running(), "state file appears, world running")
         second = r.swarm("up", SCENARIO, "--build", build, "--out", os.path.join(tmp, "second"))
         check(second.returncode == 2 and "already running" in second.stderr,
               f"a second swarm on the same state file is refused: {second.stderr}")
@@ -264,16 +298,13 @@ def main():
         # 6. The launcher itself is killed -9: its children still stop (parent-death
         #    signal), and `swarm down` cleans up after it.
         r = Run(tmp, build, "orphan", env={"STANDIN_WORLD_S": "300"})
-        check(r.wait_state(), "state file appears")
-        time.sleep(1.0)
+        check(r.wait_state() and r.wait_world_running(), "state file appears, world running")
         r.proc.send_signal(signal.SIGKILL)
         r.finish(timeout=30)
         with open(r.state) as f:
             pids = [p["pid"] for p in json.load(f)["processes"]]
-        deadline = time.monotonic() + 15
-        while time.monotonic() < deadline and any(alive(p) for p in pids):
-            time.sleep(0.1)
-        check(not any(alive(p) for p in pids), "children of a kill -9'd launcher stop by themselves")
+        check(wait_for(lambda: not any(alive(p) for p in pids), 15, poll=0.1),
+              "children of a kill -9'd launcher stop by themselves")
         d = r.swarm("down")
         check(d.returncode == 0 and not os.path.exists(r.state), f"swarm down after a dead launcher: {d.stdout}{d.stderr}")
 

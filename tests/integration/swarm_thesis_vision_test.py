@@ -4,7 +4,7 @@ deploy/swarm with vision in the loop, lockstep: both followers settle and hold.
 Under vision RSFB takes its rates from the high-gain observer; with the old
 default eps = 0.01 this run never settled (rms ~0.09 m): 30 ms camera
 measurements need eps = 0.1 (libs/control law_config.hpp).
-Exit 77 (ctest: skipped) when the world, controller or vision is not built.
+Skipped (exit 77; under CI=true a failure) when the world, controller or vision is not built.
 """
 import os
 import re
@@ -14,7 +14,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json  # noqa: E402
+from swarm_helpers import Checks, load_json, skip_unless_built  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -27,10 +27,10 @@ check = Checks()
 
 def main():
     print(f"DDS domain {domain_spread.apply()}")
-    if not all(os.access(os.path.join(BIN, "bin", n), os.X_OK)
-               for n in ("visform-world", "visform-controller", "visform-vision", "visform-audit")):
-        print("world / controller / vision / audit not built: skipped")
-        return 77
+    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-controller", "visform-vision",
+                           "visform-audit", "visform-scenario-info")
+    if rc is not None:
+        return rc
     with tempfile.TemporaryDirectory() as tmp:
         with open(SCENARIO) as f:
             text = re.sub(r"duration: \d+", f"duration: {DURATION}", f.read())

@@ -16,7 +16,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from world_run import (HERE, SKIP, VISION_BINARIES, VISION_SERVICES, Checks, Run,  # noqa: E402
+from world_run import (HERE, VISION_BINARIES, VISION_SERVICES, Checks, Run,  # noqa: E402
                        last_errors, load_json, read, skip_unless_built)
 
 SCENARIO = os.path.join(HERE, "three.yaml")
@@ -32,8 +32,9 @@ def run(check, scenario, out, label):
 
 
 def main():
-    if skip_unless_built(*VISION_BINARIES):
-        return SKIP
+    rc = skip_unless_built(*VISION_BINARIES)
+    if rc is not None:
+        return rc
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:
         with open(SCENARIO) as f:

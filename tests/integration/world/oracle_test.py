@@ -23,16 +23,16 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from world_run import HERE, SKIP, Checks, Run, built, last_errors, load_json, read  # noqa: E402
+from world_run import HERE, Checks, Run, last_errors, load_json, read, skip_unless_built  # noqa: E402
 
 SCENARIO = os.path.join(HERE, "three.yaml")
 CONTROLLERS = [("controller", k) for k in (1, 2, 3)]
 
 
 def main():
-    if not built("visform-world", "visform-controller"):
-        print("visform-world / visform-controller not built: skipped")
-        return SKIP
+    rc = skip_unless_built("visform-world", "visform-controller")
+    if rc is not None:
+        return rc
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:
         runs = []
@@ -63,6 +63,8 @@ def main():
         b_sched = load_json(os.path.join(runs[1], "run.json")).get("scheduling", "")
         if os.geteuid() == 0:
             check(b_sched == "fifo", f"b: run.json scheduling fifo ({b_sched!r})")
+        else:
+            check.skipped(f"b: SCHED_FIFO needs root here, the run fell back ({b_sched!r})")
         logs = ""
         for name in sorted(os.listdir(runs[1])):
             if name.endswith((".log", ".out")):

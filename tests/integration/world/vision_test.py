@@ -15,15 +15,16 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from world_run import (HERE, SKIP, VISION_BINARIES, VISION_SERVICES, Checks, Run,  # noqa: E402
+from world_run import (HERE, VISION_BINARIES, VISION_SERVICES, Checks, Run,  # noqa: E402
                        last_errors, load_json, read, skip_unless_built)
 
 SCENARIO = os.path.join(HERE, "three.yaml")
 
 
 def main():
-    if skip_unless_built(*VISION_BINARIES):
-        return SKIP
+    rc = skip_unless_built(*VISION_BINARIES)
+    if rc is not None:
+        return rc
     check = Checks()
     with tempfile.TemporaryDirectory() as tmp:
         outs = []
@@ -41,23 +42,24 @@ def main():
             if rc != 0:
                 break
         a = outs[0]
-        if os.path.exists(os.path.join(a, "run.json")):
-            check(load_json(os.path.join(a, "run.json"))["measure"] == "vision", "run.json: measure vision")
+        for f in ("run.json", "events.json", "errors.csv", "ground_truth.csv"):
+            check(os.path.exists(os.path.join(a, f)), f"run folder has {f}")
+        if check.failures:  # the checks below read files a failed run may not have written
+            return check.result()
+        check(load_json(os.path.join(a, "run.json"))["measure"] == "vision", "run.json: measure vision")
         for k in (2, 3):
             with open(os.path.join(a, f"robot{k}-vision.log")) as f:
                 log = f.read()
             print(f"robot{k} vision: {log.strip().splitlines()[-1] if log.strip() else ''}")
             check(" 100 frames" in log, f"robot{k} vision answered all 100 frames")
-        events = load_json(os.path.join(a, "events.json"))["events"] if os.path.exists(
-            os.path.join(a, "events.json")) else None
-        check(events is not None and not [e for e in events if e["kind"] == "dead"], f"nobody declared dead ({events})")
-        if os.path.exists(os.path.join(a, "errors.csv")):
-            e = last_errors(a)
-            print("final errors", e)
-            check(all(abs(v) < 0.1 for v in e.values()), "followers converged on vision: final |e| < 0.1")
-        if len(outs) == 2:
-            check(read(os.path.join(a, "ground_truth.csv")) == read(os.path.join(outs[1], "ground_truth.csv")),
-                  "two vision runs (batch, normal): identical ground_truth.csv")
+        events = load_json(os.path.join(a, "events.json"))["events"]
+        check(not [e for e in events if e["kind"] == "dead"], f"nobody declared dead ({events})")
+        e = last_errors(a)
+        print("final errors", e)
+        check(sorted(e) == ["e1_2", "e1_3", "e2_2", "e2_3"], f"errors.csv has both followers' errors ({sorted(e)})")
+        check(all(abs(v) < 0.1 for v in e.values()), "followers converged on vision: final |e| < 0.1")
+        check(read(os.path.join(a, "ground_truth.csv")) == read(os.path.join(outs[1], "ground_truth.csv")),
+              "two vision runs (batch, normal): identical ground_truth.csv")
     return check.result()
 
 

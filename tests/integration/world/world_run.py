@@ -8,12 +8,12 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from swarm_helpers import Checks, load_json  # noqa: E402,F401 (re-exported to the world tests)
+import swarm_helpers  # noqa: E402
+from swarm_helpers import SKIP, Checks, load_json  # noqa: E402,F401 (re-exported to the world tests)
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
 BIN = os.path.join(os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build")), "bin")
 HERE = os.path.dirname(os.path.abspath(__file__))
-SKIP = 77
 # The vision-in-the-loop tests' services for three.yaml: robot1 leads on its
 # trajectory (the world draws no frames for it, it has no vision service).
 VISION_SERVICES = [("controller", 1)] + [(s, k) for k in (2, 3) for s in ("vision", "controller")]
@@ -21,11 +21,9 @@ VISION_BINARIES = ("visform-world", "visform-controller", "visform-vision")
 
 
 def skip_unless_built(*names):
-    """True (after saying so) when a binary is missing: the test then returns SKIP."""
-    if built(*names):
-        return False
-    print(" / ".join(names) + " not built: skipped")
-    return True
+    """None when every program is built; else the test's exit code (swarm_helpers.skip:
+    77, or a failure under CI=true)."""
+    return swarm_helpers.skip_unless_built(BIN, *names)
 
 
 def built(*names):

@@ -1,9 +1,11 @@
 #pragma once
 // Shared set-up of the renderer tests: one Renderer per test binary, skipped
-// (not crashed) when EGL cannot be initialised on the machine.
+// (not crashed) when EGL cannot be initialised on the machine; under CI=true
+// failed instead, so that a CI machine without EGL cannot pass silently.
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 #include <optional>
@@ -14,6 +16,25 @@
 #include "visform/render/renderer.hpp"
 
 namespace visform::render::testing {
+
+// CI=true (as CI services set it): a test that cannot run must fail, not skip.
+inline bool skipsFail() {
+  const char* ci = std::getenv("CI");
+  if (ci == nullptr) return false;
+  const std::string v(ci);
+  return v == "true" || v == "TRUE" || v == "True" || v == "1" || v == "yes";
+}
+
+// Skips the current test (from SetUp or a test body) with the reason, or fails
+// it when skipsFail(). A fatal failure in SetUp keeps the test body from running.
+#define VISFORM_SKIP_OR_FAIL_IN_CI(why)                                               \
+  do {                                                                                \
+    if (::visform::render::testing::skipsFail()) {                                    \
+      FAIL() << (why) << " (CI=true: a skipped test is a failure)";                   \
+    } else {                                                                          \
+      GTEST_SKIP() << (why);                                                          \
+    }                                                                                 \
+  } while (0)
 
 inline Renderer* sharedRenderer(std::string* why = nullptr) {
   static std::unique_ptr<Renderer> r;
@@ -36,7 +57,7 @@ class RenderTest : public ::testing::Test {
   void SetUp() override {
     std::string why;
     renderer = sharedRenderer(&why);
-    if (renderer == nullptr) GTEST_SKIP() << "no EGL/OpenGL here: " << why;
+    if (renderer == nullptr) VISFORM_SKIP_OR_FAIL_IN_CI("no EGL/OpenGL here: " + why);
   }
 
   // A camera at the origin, 0.28 m high (the default marker centre height),
