@@ -21,7 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(GTest REQUIRED)
 
-# Pure libraries, in dependency order (DESIGN §4). A folder that does not exist
+# Pure libraries, in dependency order (docs/architecture.md §4). A folder that does not exist
 # yet is skipped, so the tree builds while pieces are being added.
 set(VISFORM_LIBS core model estimation control formation markers render vision scenario metrics dds)
 # Working on one part: -DVISFORM_ONLY="core;formation;scenario;sim/ideal" configures

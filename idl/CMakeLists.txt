@@ -1,4 +1,4 @@
-# Message types (DESIGN §2): ROS 2 standard messages with ROS 2's DDS names
+# Message types (docs/architecture.md §2): ROS 2 standard messages with ROS 2's DDS names
 # (module dds_, trailing _) and the project's visform::msg types.
 # fastddsgen runs at build time into the build tree; generated code is never
 # committed. Included from libs/dds/CMakeLists.txt; target visform::msgs.

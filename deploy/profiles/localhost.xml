@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  visform's default DDS configuration (DESIGN §6): shared memory plus UDPv4
+  visform's default DDS configuration (docs/architecture.md §6): shared memory plus UDPv4
   restricted to 127.0.0.1, builtin transports off, so no DDS packet leaves
   this machine. libs/dds applies exactly this in code (dds::TransportOptions
   defaults), so processes need no environment variable; this file is the

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  Template for multi-host runs (DESIGN §5 hosts section): UDPv4 only, no
+  Template for multi-host runs (docs/architecture.md §5, "Launcher and faults"): UDPv4 only, no
   shared memory (SHM ignores network namespaces and would prove nothing),
   whitelisted to the addresses of the run's own hosts, discovery by unicast
   initial peers (no multicast). Copy it, replace the 10.231.0.x addresses

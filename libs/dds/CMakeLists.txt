@@ -1,4 +1,4 @@
-# Thin Fast DDS layer (DESIGN §4): participants scoped per robot, QoS presets,
+# Thin Fast DDS layer (docs/architecture.md §4): participants scoped per robot, QoS presets,
 # typed pub/sub, shutdown signal. The message types come from idl/.
 add_subdirectory(${PROJECT_SOURCE_DIR}/idl ${CMAKE_BINARY_DIR}/idl)
 

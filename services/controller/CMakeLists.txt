@@ -1,4 +1,4 @@
-# Robot K's controller service (DESIGN §1): observations + odometry -> cmd_vel.
+# Robot K's controller service (docs/architecture.md §1): observations + odometry -> cmd_vel.
 # controller_core is the pure part (no DDS), unit-tested in tests/unit/world.
 if(TARGET visform::scenario AND TARGET visform::control)
   add_library(visform_controller_core STATIC controller_core.cpp)

@@ -1,6 +1,6 @@
 // visform-controller --robot K <scenario.yaml>
 //
-// Robot K's controller (DESIGN §1): its own odometry and vision observations
+// Robot K's controller (docs/architecture.md §1): its own odometry and vision observations
 // in, its cmd_vel out, one per world control tick. A formation leader runs its
 // reference trajectory; a follower its law (PSFB / RSFB / OFB) from the scenario.
 

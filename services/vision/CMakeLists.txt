@@ -1,4 +1,4 @@
-# Robot K's vision service (DESIGN §1): camera frames -> Observations + pan.
+# Robot K's vision service (docs/architecture.md §1): camera frames -> Observations + pan.
 # vision_core is the pure part (no DDS).
 if(TARGET visform::vision AND TARGET visform::scenario_markers)
   add_library(visform_vision_core STATIC vision_core.cpp)

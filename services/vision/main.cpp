@@ -1,6 +1,6 @@
 // visform-vision --robot K <scenario.yaml>
 //
-// Robot K's vision (DESIGN §1): its own camera frames in, one Observations
+// Robot K's vision (docs/architecture.md §1): its own camera frames in, one Observations
 // per frame out (every robot it sees: ell, alpha, theta of eq 4.1–4.4, named
 // by marker ID; empty when nothing is seen), and its camera's pan command.
 

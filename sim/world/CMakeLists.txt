@@ -1,4 +1,4 @@
-# The world process (DESIGN §1): Bullet physics, renderer, clock, ground truth.
+# The world process (docs/architecture.md §1): Bullet physics, renderer, clock, ground truth.
 # visform::world is the pure part (no DDS): the physics, the World and the
 # tick protocol (WorldCore), unit-tested in tests/unit/world. app/ is the
 # process and stays private to it.

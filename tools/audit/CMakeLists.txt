@@ -1,4 +1,4 @@
-# visform-audit: isolation audit from DDS discovery data (DESIGN §1).
+# visform-audit: isolation audit from DDS discovery data (docs/architecture.md §1).
 find_package(CLI11 REQUIRED)
 visform_program(visform-audit
   SOURCES audit_main.cpp discovery_monitor.cpp

@@ -1,4 +1,4 @@
-// visform-audit: the isolation audit of DESIGN §1. Joins the domain as
+// visform-audit: the isolation audit of docs/architecture.md §1. Joins the domain as
 // participant "audit", reads DDS built-in discovery data, and reports every
 // endpoint of a robot participant ("robot<k>/...") that is not on its own
 // robot's topics or rt/clock (or is on ground truth, or outside partition
@@ -53,7 +53,7 @@ void printNew(const std::vector<Violation>& all, std::set<std::string>& printed)
 // Inside namespace visform: Fast DDS declares a global `namespace dds`, so
 // `using namespace visform` would make `dds::` ambiguous.
 int run(int argc, char** argv) {
-  CLI::App app("visform-audit: isolation audit reading DDS discovery (DESIGN §1)");
+  CLI::App app("visform-audit: isolation audit reading DDS discovery (docs/architecture.md §1)");
   std::string out;
   double duration = 0;
   int domain = -1;

@@ -41,7 +41,7 @@ namespace {
 
 void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) {
   // Builtin transports would add UDPv4 on every interface (multicast leaving
-  // the machine): never (PLATFORM-NOTES, DESIGN §6).
+  // the machine): never (PLATFORM-NOTES, docs/architecture.md §6).
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
   if (t.sharedMemory) {

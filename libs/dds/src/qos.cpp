@@ -35,7 +35,7 @@ Qos pan() { return make(kReliable, 5); }
 // answered with an ACKNACK from its event thread: two more messages and
 // about three more thread wakes per sample. Lockstep stays lossless: the
 // world sends a tick's odometry again while its command is missing, and the
-// controller answers a repeated tick with the same command (DESIGN §3).
+// controller answers a repeated tick with the same command (docs/architecture.md §3).
 // Context switches of a 7-robot bench run 194k -> 147k.
 Qos odom() { return make(Qos::Reliability::BestEffort, 10); }
 Qos observations() { return make(kReliable, 10); }
@@ -43,7 +43,7 @@ Qos cmdVel() { return make(Qos::Reliability::BestEffort, 1); }
 
 Qos status() {
   Qos q = make(kReliable, 1);
-  q.livelinessLease = std::chrono::milliseconds(1000);  // DESIGN §2
+  q.livelinessLease = std::chrono::milliseconds(1000);  // docs/architecture.md §2
   return q;
 }
 

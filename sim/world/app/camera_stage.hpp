@@ -1,5 +1,5 @@
 #pragma once
-// Every robot's camera (DESIGN §5, "World"): the pinhole model of
+// Every robot's camera (docs/architecture.md §5, "World"): the pinhole model of
 // §4.3.1–4.3.2 at the scenario's resolution and field of view, mounted d ahead
 // of the axle at camera.mount_height on the pan joint; frames drawn by
 // libs/render.

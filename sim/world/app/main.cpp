@@ -1,6 +1,6 @@
 // visform-world <scenario.yaml> [--out DIR] [--mode lockstep|realtime] [--measure vision|oracle]
 //
-// The world of one experiment (DESIGN §1, §3): Bullet physics at 1 kHz, every
+// The world of one experiment (docs/architecture.md §1, §3): Bullet physics at 1 kHz, every
 // robot's camera, the sim clock, ground truth. Reads each robot's cmd_vel,
 // writes its frames (or, with --measure oracle, exact observations), odometry
 // and pan state, and a run folder (docs/run-folder.md): ground_truth.csv,

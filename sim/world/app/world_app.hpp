@@ -1,5 +1,5 @@
 #pragma once
-// The world process's application class (DESIGN §1, §3): the DDS endpoints
+// The world process's application class (docs/architecture.md §1, §3): the DDS endpoints
 // of every robot and the loop that runs the experiment in lockstep or in
 // realtime. What to publish, whom to wait for and who is dead is the
 // WorldCore's (visform/world/world_core.hpp); the run folder's JSON files

@@ -1,7 +1,7 @@
 // Domain id and transport settings shared by every visform participant.
 //
 // Default (no environment): shared memory + UDPv4 restricted to 127.0.0.1,
-// builtin transports off, so no DDS packet leaves the machine (DESIGN §6).
+// builtin transports off, so no DDS packet leaves the machine (docs/architecture.md §6).
 // deploy/profiles/localhost.xml is the same configuration as an XML profile.
 // Environment:
 //   VISFORM_DOMAIN       domain id (default 42; tests pick their own)

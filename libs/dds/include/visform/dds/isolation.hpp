@@ -1,4 +1,4 @@
-// The isolation rule of DESIGN §1, checked by the audit (tools/audit) on
+// The isolation rule of docs/architecture.md §1, checked by the audit (tools/audit) on
 // every endpoint discovered in a run: a robot-scoped participant
 // ("robot<k>/<service>") may only have endpoints on its own robot's topics
 // (rt/robot<k>/...) and on rt/clock, in partition "robot<k>" only, and never

@@ -1,4 +1,4 @@
-// One DDS participant, scoped by name and partition (DESIGN §1: a robot's
+// One DDS participant, scoped by name and partition (docs/architecture.md §1: a robot's
 // services use only their own robot's topics). Creates typed writers and
 // readers:
 //

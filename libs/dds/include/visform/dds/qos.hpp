@@ -1,4 +1,4 @@
-// Endpoint QoS presets of DESIGN §2. A small value type so callers never need
+// Endpoint QoS presets of docs/architecture.md §2. A small value type so callers never need
 // the Fast DDS QoS classes; the writer and reader of a topic use the same preset.
 #pragma once
 
@@ -15,8 +15,8 @@ struct Qos {
   int depth = 10;  // KEEP_LAST depth
   // Liveliness lease; zero means infinite. Manual by topic: each write
   // asserts the writer, so a reader notices after this long a writer that
-  // stopped writing, because its process died or its loop stalled (DESIGN
-  // §2, status topic: services write it every 0.5 s).
+  // stopped writing, because its process died or its loop stalled
+  // (docs/architecture.md §2, status topic: services write it every 0.5 s).
   std::chrono::milliseconds livelinessLease{0};
 };
 

@@ -1,4 +1,4 @@
-// Topic names of DESIGN §2 (ROS 2 naming: "rt/" prefix), one function each.
+// Topic names of docs/architecture.md §2 (ROS 2 naming: "rt/" prefix), one function each.
 #pragma once
 
 #include <optional>
