@@ -23,11 +23,7 @@ markers::OctagonGeometry markerGeometry(const Scenario& sc) {
 }
 
 markers::Family markerFamily(const Scenario& sc) {
-  const std::string& f = sc.markers.family;
-  if (f == "apriltag") return markers::Family::AprilTag36h11;
-  if (f == "aruco") return markers::Family::Aruco4x4_50;
-  if (f == "visform") return markers::Family::Visform;
-  return markers::parseFamily(f);
+  return markers::parseFamily(sc.markers.family);
 }
 
 void checkMarkerIds(const Scenario& sc) {

@@ -269,7 +269,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     mk.face_height = k.positive("face_height", mk.face_height);
     mk.radius = k.positive("radius", mk.radius);
     mk.mount_height = k.nonNegative("mount_height", mk.mount_height);
-    mk.family = k.choice("family", mk.family, {"visform", "apriltag", "aruco"});
+    mk.family = k.choice("family", mk.family, {"visform", "tag36h11", "aruco4x4_50"});
     k.finish();
   }
   if (top.has("world")) {

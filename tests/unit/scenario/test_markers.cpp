@@ -24,7 +24,7 @@ std::string withMarkers(const std::string& markers) {
 TEST(ScenarioMarkers, TheMarkerSectionBecomesTheOctagon) {
   const auto sc = scenario::parseScenario(
       withMarkers("markers: {face_width: 0.12, face_height: 0.15, radius: 0.2, mount_height: 0.1, "
-                  "family: aruco}\n"),
+                  "family: aruco4x4_50}\n"),
       "m.yaml");
   const markers::OctagonGeometry g = scenario::markerGeometry(sc);
   EXPECT_DOUBLE_EQ(g.faceWidth, 0.12);
@@ -44,7 +44,7 @@ TEST(ScenarioMarkers, WithoutAMarkerSectionTheOctagonIsLibsMarkersDefault) {
   EXPECT_DOUBLE_EQ(g.faceBottom, d.faceBottom);
   EXPECT_EQ(scenario::markerFamily(sc), markers::Family::Visform);
   EXPECT_EQ(scenario::markerFamily(scenario::parseScenario(
-                withMarkers("markers: {family: apriltag}\n"), "m.yaml")),
+                withMarkers("markers: {family: tag36h11}\n"), "m.yaml")),
             markers::Family::AprilTag36h11);
 }
 
@@ -79,7 +79,7 @@ TEST(ScenarioMarkers, ARobotIdWithoutMarkerFacesIsAnError) {
                  "robots 0..43");
   }
   // aruco's 50 ids cover the 5 rear faces of 10 robots.
-  std::string aruco = withMarkers("markers: {family: aruco}\n");
+  std::string aruco = withMarkers("markers: {family: aruco4x4_50}\n");
   aruco.replace(aruco.find("id: 2"), 5, "id: 10");
   try {
     scenario::checkMarkerIds(scenario::parseScenario(aruco, "m.yaml"));

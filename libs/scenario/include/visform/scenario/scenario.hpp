@@ -87,7 +87,7 @@ struct MarkerConfig {
   double face_width = 0.14, face_height = 0.196;  // [m], outer edge of the black border
   double radius = 0.22;                           // octagon apothem [m]
   double mount_height = 0.18;                     // bottom of the faces above the floor [m]
-  std::string family = "visform";                  // visform | apriltag | aruco
+  std::string family = "visform";                  // visform | tag36h11 | aruco4x4_50 (markers::familyName)
 };
 
 struct WorldConfig {
