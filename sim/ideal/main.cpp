@@ -3,13 +3,16 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
 #include "ideal_sim.hpp"
 #include "visform/core/error.hpp"
 #include "visform/metrics/run_files.hpp"
+#include "visform/metrics/string_report.hpp"
 #include "visform/metrics/summary.hpp"
 
 using namespace visform;
@@ -19,11 +22,17 @@ int main(int argc, char** argv) {
                "Writes trajectory.csv, errors.csv, run.json, status.json, events.json, summary.json\n"
                "and PNG plots to a run folder (docs/run-folder.md)."};
   std::string scenario_path, out;
-  bool no_plots = false, quiet = false;
+  bool no_plots = false, quiet = false, string = false;
+  double string_from = 0.0;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--out", out, "run folder (default: runs/<scenario>-<UTC time>)");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   app.add_flag("-q,--quiet", quiet, "print only the run folder");
+  app.add_flag("--string", string,
+               "also report string stability: each link's peak and RMS error over its leader's "
+               "(string.json, string.png)");
+  app.add_option("--string-from", string_from, "start of the string report's window [s] (default 0)")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,11 +90,18 @@ int main(int argc, char** argv) {
     status.events = run.events.size();
     folder.writeStatus(status);
     if (!no_plots) metrics::plotRunFolder(dir);
+    std::optional<metrics::StringReport> report;
+    if (string) {
+      report = metrics::stringReport(sc, run.trajectory, run.errors, string_from);
+      std::ofstream(dir + "/string.json") << metrics::toJson(*report).dump(2) << '\n';
+      if (!no_plots) metrics::plotStringReport(dir + "/string.json", dir + "/string.png");
+    }
 
     if (!quiet) {
       std::printf("scenario %s: %.1f s simulated in %.3f s wall (x%.0f real time)\n", sc.name.c_str(),
                   sc.time.duration, wall, wall > 0 ? sc.time.duration / wall : 0.0);
       std::printf("%s", metrics::formatTable(summary).c_str());
+      if (report) std::printf("%s", metrics::formatTable(*report).c_str());
     }
     std::printf("run folder: %s\n", dir.c_str());
     return 0;

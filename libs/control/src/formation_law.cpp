@@ -20,8 +20,8 @@ Eigen::Vector2d robustTerm(const LawConfig& cfg, const Eigen::Vector2d& e) {
 
 Eigen::Vector2d auxiliaryInput(const LawConfig& cfg, const ErrorSystem& es) {
   const Eigen::Vector2d k(cfg.k1, cfg.k2);
-  Eigen::Vector2d ubar =
-      2.0 * k.cwiseProduct(es.e_dot) + k.cwiseProduct(k).cwiseProduct(es.e) - es.g0bar;
+  Eigen::Vector2d ubar = es.sd_ddot + 2.0 * k.cwiseProduct(es.e_dot) +
+                         k.cwiseProduct(k).cwiseProduct(es.e) - es.g0bar;
   if (cfg.kind == LawKind::Psfb) {
     ubar -= es.gvV;  // eq 5.38
   } else {

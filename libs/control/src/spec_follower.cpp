@@ -51,6 +51,11 @@ SpecFollower::SpecFollower(const LawConfig& cfg, const RobotLimits& self, const 
   require(cfg.hgo_alpha.size() >= 2, "hgo alpha needs at least 2 coefficients (rates are estimated)");
   require(spec.ell_d > cfg.ell_min, "desired ell must exceed ell_min");
   require(spec.mode_leaders == 1 || spec.second_d > cfg.ell_min, "desired ell_jk must exceed ell_min");
+  require(cfg.string.heading_lag > 0 && cfg.string.turn_lag > 0 && cfg.string.v_floor > 0 &&
+              cfg.string.min_lag > 0 && cfg.string.speed_memory > 0,
+          "string: heading_lag, turn_lag, v_floor, min_lag and speed_memory must be > 0");
+  require(cfg.string.headway >= 0, "string: headway must be >= 0");
+  if (cfg.string.on && spec.mode_leaders == 1) string_.emplace(cfg.string, spec.ell_d, spec.second_d);
 }
 
 Command SpecFollower::step(const FollowerSample& sample, double dt) {
@@ -67,10 +72,12 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
   }
 
   for (int i = 0; i < n; ++i) est_[i].update(sample.leaders[i], sample.fresh, dt, modelAccel(i));
+  heading_ += last_uk_(1) * dt;
   last_uk_ = u_k;
   for (int i = 0; i < n; ++i) {
     if (!sample.leaders[i].valid) {
       backstep_.reset();
+      if (string_) string_->reset();
       return slowDown(u_k, dt, "leader lost");
     }
   }
@@ -78,6 +85,11 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
   std::array<LeaderState, 2> ls;
   for (int i = 0; i < n; ++i) ls[i] = leaderState(i, sample.leaders[i], u_k);
   errors_ = specErrors(ls);
+  if (string_) {
+    // The leader's heading and turn rate in the own odometry frame (eq 5.3).
+    const LeaderState& L = ls[0];
+    shaped_ = string_->update(heading_ + L.x.theta, L.alpha_theta_dot(1) + u_k(1), u_k(0), dt);
+  }
   for (int i = 0; i < n; ++i) {
     if (!(ls[i].x.ell >= cfg_.ell_min)) {
       backstep_.reset();
@@ -109,6 +121,7 @@ SpecFollower::LeaderState SpecFollower::leaderState(int i, const LeaderView& vie
   LeaderState s;
   s.x = est.x;
   s.rates = est.rates;
+  s.alpha_theta_dot = {est.rates.alpha_dot, est.rates.theta_dot};
   // PSFB and RSFB use exact rates when the sample carries them; OFB never does.
   if (cfg_.kind != LawKind::Ofb && view.rates) {
     s.rates.ell_dot = (*view.rates)(0);
@@ -116,6 +129,7 @@ SpecFollower::LeaderState SpecFollower::leaderState(int i, const LeaderView& vie
   }
   if (cfg_.kind == LawKind::Psfb) {
     if (view.leader_u) s.rates.theta_dot = (*view.leader_u)(1) - u_k(1);  // eq 5.3
+    if (view.leader_u && view.rates) s.alpha_theta_dot = {s.rates.alpha_dot, s.rates.theta_dot};
     s.u = view.leader_u ? *view.leader_u : model::leaderVelocity(s.x, s.rates, u_k, self_.d);
     s.du = view.leader_du ? *view.leader_du : Eigen::Vector2d::Zero();
   }
@@ -145,6 +159,14 @@ Command SpecFollower::lawCommand(const std::array<LeaderState, 2>& ls, const Eig
   if (leaderCount() == 1) {
     const LeaderState& L = ls[0];
     es.e_dot = -Eigen::Vector2d(L.rates.ell_dot, L.rates.alpha_dot);
+    if (string_) {  // the time-varying spec (string_reference.hpp)
+      es.e = {shaped_.s_d(0) - L.x.ell, core::angleDiff(shaped_.s_d(1), L.x.alpha)};
+      es.e_dot(0) += shaped_.s_d_dot(0);
+      es.e_dot(1) = shaped_.s_d_dot(1) - L.alpha_theta_dot(0);
+      es.sd_ddot = shaped_.s_d_ddot;
+      // PSFB knows the leader's omega_i', which s_d'' and alpha'' then both carry.
+      if (cfg_.kind == LawKind::Psfb) es.sd_ddot(1) -= L.du(1);
+    }
     const model::LfSecondOrder m = d0 ? model::lfSecondOrderD0(L.x, L.rates, u_k(0))
                                       : model::lfSecondOrder(L.x, L.rates, u_k, d);
     g = m.g;

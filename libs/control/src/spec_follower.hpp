@@ -2,7 +2,9 @@
 // The follower controller behind makeFollowerController: one class for
 // leader–follower and two-leader–follower specs, d = 0 (backstepping on omega,
 // §5.4) and d != 0 (direct, eq 5.16 / 5.27), and the three laws PSFB, RSFB, OFB
-// (they differ in ubar and in where the rates come from). Private to libs/control.
+// (they differ in ubar and in where the rates come from), each lf spec rigid
+// (the thesis) or string-stable (LawConfig::string, string_reference.hpp).
+// Private to libs/control.
 
 #include <algorithm>
 #include <array>
@@ -15,6 +17,7 @@
 #include "visform/control/follower.hpp"
 #include "visform/control/formation_law.hpp"
 #include "visform/control/relative_estimator.hpp"
+#include "visform/control/string_reference.hpp"
 #include "visform/model/first_order.hpp"
 #include "visform/model/polar_state.hpp"
 
@@ -34,6 +37,10 @@ class SpecFollower final : public FollowerController {
     model::PolarRates rates;
     Eigen::Vector2d u = Eigen::Vector2d::Zero();   // leader velocity (PSFB: exact or reconstructed)
     Eigen::Vector2d du = Eigen::Vector2d::Zero();  // leader acceleration (PSFB: exact or 0)
+    // (alpha', theta') from one source, both exact or both estimated: the string
+    // reference's bearing rate zeta' = alpha' + theta' + omega_k must not mix an
+    // exact rate with an estimate (the estimate's lag would pass the leader's turn through).
+    Eigen::Vector2d alpha_theta_dot = Eigen::Vector2d::Zero();
   };
 
   int leaderCount() const { return spec_.mode_leaders == 2 ? 2 : 1; }
@@ -59,6 +66,11 @@ class SpecFollower final : public FollowerController {
   Eigen::Vector2d errors_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d last_accel_ = Eigen::Vector2d::Zero();  // last commanded (F, T)
   Eigen::Vector2d last_uk_ = Eigen::Vector2d::Zero();     // own (v, w) at the last period
+  // lf with LawConfig::string on: the filtered leader heading, in the frame of
+  // the own heading dead-reckoned from odometry.
+  std::optional<StringReference> string_;
+  ShapedSpec shaped_;
+  double heading_ = 0.0;  // own heading since the start, from odometry [rad]
 };
 
 }  // namespace visform::control

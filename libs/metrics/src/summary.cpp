@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "visform/metrics/band.hpp"
+
 namespace visform::metrics {
 
 namespace {
@@ -44,6 +46,7 @@ Summary summarize(const scenario::Scenario& sc, const TrajectoryLog& log, const 
   s.duration_s = log.t.empty() ? 0.0 : log.t.back();
   const double t_end = s.duration_s;
 
+  const auto depth = chainDepths(sc);
   for (std::size_t f = 0; f < errors.followers.size(); ++f) {
     const int id = errors.followers[f];
     const auto& spec = *sc.robot(id).follow;
@@ -75,6 +78,14 @@ Summary summarize(const scenario::Scenario& sc, const TrajectoryLog& log, const 
       else if (*last_out + 1 < errors.e.size()) fs.settle_time_s = log.t[*last_out + 1];
     }
     if (n_last > 0) fs.rms_last5s = {std::sqrt(sq1 / n_last), std::sqrt(sq2 / n_last)};
+    fs.chain_depth = depth.at(id);
+    std::vector<Eigen::Vector2d> e(errors.e.size());
+    for (std::size_t n = 0; n < errors.e.size(); ++n) e[n] = errors.e[n][f];
+    const BandStats band = bandStats(log.t, e, band2);
+    fs.first_settle_s = band.first_settle_s;
+    fs.rms_after_settle = band.rms_after;
+    fs.peak_after_settle = band.peak_after;
+    if (band.first_settle_s) fs.in_band_fraction = band.in_band_fraction;
     s.followers.push_back(fs);
   }
 
@@ -117,6 +128,17 @@ nlohmann::json toJson(const Summary& s) {
     o["max_abs_v"] = f.max_abs_v;
     o["max_abs_w"] = f.max_abs_w;
     o["peak_abs_e"] = {f.peak_abs_e1, f.peak_abs_e2};
+    o["chain_depth"] = f.chain_depth;
+    auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+    o["first_settle_s"] = opt(f.first_settle_s);
+    if (f.first_settle_s) {
+      o["rms_after_settle"] = {f.rms_after_settle[0], f.rms_after_settle[1]};
+      o["peak_after_settle"] = {f.peak_after_settle[0], f.peak_after_settle[1]};
+    } else {
+      o["rms_after_settle"] = nullptr;
+      o["peak_after_settle"] = nullptr;
+    }
+    o["in_band_fraction"] = opt(f.in_band_fraction);
     j["followers"].push_back(o);
   }
   j["min_pair_distance_m"] = s.min_pair_distance_m;
@@ -129,8 +151,10 @@ nlohmann::json toJson(const Summary& s) {
 std::string formatTable(const Summary& s) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-8s %-4s %-8s %9s %10s %10s %7s %7s\n", "follower", "mode",
-                "leaders", "settle_s", "rms_e1", "rms_e2", "max|v|", "max|w|");
+  // rms_e*: the last 5 s; "after first settle": RMS and in-band fraction from it on.
+  std::snprintf(buf, sizeof buf, "%-8s %-4s %-8s %5s %9s %10s %10s %7s %7s %8s %9s %9s %7s\n",
+                "follower", "mode", "leaders", "depth", "settle_s", "rms_e1", "rms_e2", "max|v|",
+                "max|w|", "first_s", "rms1>set", "rms2>set", "in_band");
   out += buf;
   for (const auto& f : s.followers) {
     std::string leaders;
@@ -141,9 +165,21 @@ std::string formatTable(const Summary& s) {
     char settle[32];
     if (f.settle_time_s) std::snprintf(settle, sizeof settle, "%.2f", *f.settle_time_s);
     else std::snprintf(settle, sizeof settle, "never");
-    std::snprintf(buf, sizeof buf, "%-8d %-4s %-8s %9s %10.4f %10.4f %7.3f %7.3f\n", f.id,
-                  f.mode.c_str(), leaders.c_str(), settle, f.rms_last5s[0], f.rms_last5s[1],
-                  f.max_abs_v, f.max_abs_w);
+    char first[32], r1[32], r2[32], band[32];
+    if (f.first_settle_s) {
+      std::snprintf(first, sizeof first, "%.2f", *f.first_settle_s);
+      std::snprintf(r1, sizeof r1, "%.4f", f.rms_after_settle[0]);
+      std::snprintf(r2, sizeof r2, "%.4f", f.rms_after_settle[1]);
+      std::snprintf(band, sizeof band, "%.1f%%", 100.0 * f.in_band_fraction.value_or(0.0));
+    } else {
+      std::snprintf(first, sizeof first, "never");
+      std::snprintf(r1, sizeof r1, "-");
+      std::snprintf(r2, sizeof r2, "-");
+      std::snprintf(band, sizeof band, "-");
+    }
+    std::snprintf(buf, sizeof buf, "%-8d %-4s %-8s %5d %9s %10.4f %10.4f %7.3f %7.3f %8s %9s %9s %7s\n",
+                  f.id, f.mode.c_str(), leaders.c_str(), f.chain_depth, settle, f.rms_last5s[0],
+                  f.rms_last5s[1], f.max_abs_v, f.max_abs_w, first, r1, r2, band);
     out += buf;
   }
   std::snprintf(buf, sizeof buf, "min pair distance %.3f m, collisions %d\n", s.min_pair_distance_m,

@@ -25,6 +25,28 @@ struct RobotDefaults {
   double speed = 0.0;
 };
 
+// law.string: `true` / `false`, or a map of the reference's constants
+// (control::StringConfig, libs/control/string_reference.hpp).
+// Like every law key, it overrides the inherited settings key by key.
+control::StringConfig readString(MapReader& m, control::StringConfig c) {
+  const YAML::Node n = m.raw("string");
+  if (n.IsScalar()) {
+    c.on = m.boolean("string", c.on);
+    return c;
+  }
+  if (!n.IsMap()) m.fail("string", "expected true, false or a map {heading_lag, turn_lag, v_floor, min_lag, headway, speed_memory}");
+  MapReader r = m.map("string");
+  c.on = r.boolean("on", true);
+  c.heading_lag = r.positive("heading_lag", c.heading_lag);
+  c.turn_lag = r.positive("turn_lag", c.turn_lag);
+  c.v_floor = r.positive("v_floor", c.v_floor);
+  c.min_lag = r.positive("min_lag", c.min_lag);
+  c.headway = r.nonNegative("headway", c.headway);
+  c.speed_memory = r.positive("speed_memory", c.speed_memory);
+  r.finish();
+  return c;
+}
+
 control::LawConfig readLaw(MapReader m, control::LawConfig law) {
   const std::string type = m.choice("type", law.kind == control::LawKind::Psfb   ? "psfb"
                                             : law.kind == control::LawKind::Rsfb ? "rsfb"
@@ -66,6 +88,7 @@ control::LawConfig readLaw(MapReader m, control::LawConfig law) {
     law.hgo_model = h.boolean("model", law.hgo_model);
     h.finish();
   }
+  if (m.has("string")) law.string = readString(m, law.string);
   m.finish();
   return law;
 }

@@ -3,7 +3,8 @@
 // leader–follower (s = (ell, alpha)) and two-leader–follower (s = (ell_ik, ell_jk))
 // cases through the error system (eq 5.32 / 5.37):
 //   e'' = s_d'' − g0bar − gvbar V − ubar.
-// The specs are constant here, so s_d' = s_d'' = 0 and e' = −s'.
+// The thesis' specs are constant (s_d' = s_d'' = 0, e' = −s'); the string
+// reference (string_reference.hpp) makes the alpha spec time-varying.
 
 #include <Eigen/Core>
 
@@ -13,7 +14,8 @@ namespace visform::control {
 
 struct ErrorSystem {
   Eigen::Vector2d e = Eigen::Vector2d::Zero();      // s_d − s (angle rows wrapped)
-  Eigen::Vector2d e_dot = Eigen::Vector2d::Zero();  // −s', exact or estimated
+  Eigen::Vector2d e_dot = Eigen::Vector2d::Zero();  // s_d' − s', exact or estimated
+  Eigen::Vector2d sd_ddot = Eigen::Vector2d::Zero();  // s_d'' (0 for a constant spec)
   Eigen::Vector2d g0bar = Eigen::Vector2d::Zero();  // s rows of g0 (known drift)
   Eigen::Vector2d gvV = Eigen::Vector2d::Zero();    // s rows of g_v V (PSFB only)
 };
@@ -21,8 +23,8 @@ struct ErrorSystem {
 // eq 5.41 (sign) or eq 5.43 (tanh(e / eps0)), times beta = diag(beta1, beta2).
 Eigen::Vector2d robustTerm(const LawConfig& cfg, const Eigen::Vector2d& e);
 
-// PSFB eq 5.38:  ubar = 2 K e' + K^2 e − g0bar − gvbar V
-// RSFB eq 5.40:  ubar = 2 K e' + K^2 e − g0bar + beta sw(e)   (e' exact)
+// PSFB eq 5.38:  ubar = s_d'' + 2 K e' + K^2 e − g0bar − gvbar V
+// RSFB eq 5.40:  ubar = s_d'' + 2 K e' + K^2 e − g0bar + beta sw(e)   (e' exact)
 // OFB  eq 5.52:  the RSFB form with e' and g0bar from the HGO estimates.
 Eigen::Vector2d auxiliaryInput(const LawConfig& cfg, const ErrorSystem& es);
 

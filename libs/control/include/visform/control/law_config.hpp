@@ -25,6 +25,23 @@ struct FollowerSpec {
 enum class LawKind { Psfb, Rsfb, Ofb };
 enum class RobustSwitch { Tanh, Sign };
 
+// The string-stable reference of a leader–follower spec (law option `string`,
+// libs/control/string_reference.hpp derives it). Off: the thesis' rigid spec,
+// alpha measured against the leader's own heading. On: alpha against a
+// filtered leader heading whose time constants scale with a = |ell_d cos
+// alpha_d| / v, the time the follower needs to cover the spec's lever arm.
+struct StringConfig {
+  bool on = false;
+  double heading_lag = 1.0;  // T  = heading_lag * a: bandwidth of the heading filter
+  double turn_lag = 3.0;     // Tw = turn_lag * a: of its turn-rate estimate (no lag on circles)
+  double v_floor = 0.25;     // [m/s] a uses max(|v|, v_floor): a standing follower filters hardest
+  double min_lag = 0.2;      // [s] lower bound on T (and Tw): a spec with no lever arm
+  // Transient time headway on ell: ell_d + headway (v − vbar), vbar the own
+  // speed averaged over speed_memory. 0: the thesis' constant spacing.
+  double headway = 0.1;        // h [s]
+  double speed_memory = 10.0;  // Tv [s]
+};
+
 struct LawConfig {
   LawKind kind = LawKind::Ofb;
   double k1 = 5.0, k2 = 5.0;        // K = diag(k1, k2)      (eq 5.38)
@@ -49,6 +66,7 @@ struct LawConfig {
   // torque limit, a larger turn rate lets the saturated laws slalom: at wmax 11.5
   // the 7-robot formation of §5.5 falls into heading limit cycles; at 3 it settles.
   double omega_max = 3.0;           // [rad/s]
+  StringConfig string;              // leader–follower specs only; 2lf specs hold no heading
 };
 
 }  // namespace visform::control

@@ -24,6 +24,14 @@ struct FollowerSummary {
   Eigen::Vector2d rms_last5s = Eigen::Vector2d::Zero();
   double max_abs_v = 0.0, max_abs_w = 0.0;
   double peak_abs_e1 = 0.0, peak_abs_e2 = 0.0;  // transient peaks (|e| maximum over the run)
+  // For maneuvering leaders (band.hpp): chain depth (1 + the deepest leader's),
+  // and from the first settle (errors inside the band for kFirstSettleHold) on:
+  // RMS and peak of each error and the fraction of samples inside the band.
+  int chain_depth = 1;
+  std::optional<double> first_settle_s;
+  Eigen::Vector2d rms_after_settle = Eigen::Vector2d::Zero();
+  Eigen::Vector2d peak_after_settle = Eigen::Vector2d::Zero();
+  std::optional<double> in_band_fraction;  // nullopt: never settled
 };
 
 struct Summary {

@@ -1,0 +1,51 @@
+#include "visform/control/string_reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "visform/core/angles.hpp"
+
+namespace visform::control {
+
+StringReference::StringReference(const StringConfig& cfg, double ell_d, double alpha_d)
+    : cfg_(cfg), ell_d_(ell_d), alpha_d_(alpha_d), lever_(std::abs(ell_d * std::cos(alpha_d))) {}
+
+double StringReference::headingLag(double speed) const {
+  const double a = lever_ / std::max(std::abs(speed), cfg_.v_floor);
+  return std::max(cfg_.heading_lag * a, cfg_.min_lag);
+}
+
+double StringReference::turnLag(double speed) const {
+  const double a = lever_ / std::max(std::abs(speed), cfg_.v_floor);
+  return std::max(cfg_.turn_lag * a, cfg_.min_lag);
+}
+
+ShapedSpec StringReference::update(double theta_i, double omega_i, double v, double dt) {
+  if (!started_) {
+    theta_bar_ = theta_i;
+    omega_bar_ = omega_i;
+    v_bar_ = v;
+    started_ = true;
+  }
+  // The measured heading unwrapped next to the filter's.
+  const double theta = theta_bar_ + core::angleDiff(theta_i, theta_bar_);
+  const double T = headingLag(v), Tw = turnLag(v);
+  const double k1 = 1.0 / T + 1.0 / Tw, k2 = 1.0 / (T * Tw);
+  // Semi-implicit Euler: the turn rate first, then the heading with it; stable
+  // for dt k1 < 2, far inside with dt = 10 ms and T >= min_lag.
+  omega_bar_ += dt * k2 * (theta - theta_bar_);
+  theta_bar_ += dt * (omega_bar_ + k1 * (theta - theta_bar_));
+  v_bar_ += dt * (v - v_bar_) / cfg_.speed_memory;
+
+  ShapedSpec out;
+  out.delta = theta - theta_bar_;
+  const double theta_bar_dot = omega_bar_ + k1 * out.delta;
+  const double delta_dot = omega_i - theta_bar_dot;
+  out.s_d = {ell_d_ + cfg_.headway * (v - v_bar_), alpha_d_ - out.delta};
+  // ell row: the headway's rate without the own acceleration v' (see the header).
+  out.s_d_dot = {-cfg_.headway * (v - v_bar_) / cfg_.speed_memory, -delta_dot};
+  out.s_d_ddot = {0.0, k2 * out.delta + k1 * delta_dot};  // thetabar''; less omega_i' if known
+  return out;
+}
+
+}  // namespace visform::control
