@@ -1,6 +1,6 @@
 visform_library(scenario
-  SOURCES src/scenario.cpp src/yaml_reader.cpp
-  DEPS visform::core visform::formation visform::control yaml-cpp Eigen3::Eigen)
+  SOURCES src/scenario.cpp src/yaml_reader.cpp src/feasibility.cpp
+  DEPS visform::core visform::formation visform::control visform::model yaml-cpp Eigen3::Eigen)
 
 # The scenario's marker section as libs/markers types, shared by the world's
 # cameras and the vision service so both use the same octagon. A target of
