@@ -31,13 +31,10 @@ ShapedSpec StringReference::update(double theta_i, double omega_i, double v, dou
   const double theta = theta_bar_ + core::angleDiff(theta_i, theta_bar_);
   const double T = headingLag(v), Tw = turnLag(v);
   const double k1 = 1.0 / T + 1.0 / Tw, k2 = 1.0 / (T * Tw);
-  // Semi-implicit Euler: the turn rate first, then the heading with it; stable
-  // for dt k1 < 2, far inside with dt = 10 ms and T >= min_lag.
-  omega_bar_ += dt * k2 * (theta - theta_bar_);
-  theta_bar_ += dt * (omega_bar_ + k1 * (theta - theta_bar_));
-  v_bar_ += dt * (v - v_bar_) / cfg_.speed_memory;
-
   ShapedSpec out;
+  // Outputs from the filter's estimate for this period, then the step to the
+  // next (forward Euler: exact on a ramp, so no lag on a steady turn; stable
+  // for dt k1 < 2, far inside with dt = 10 ms and T >= min_lag).
   out.delta = theta - theta_bar_;
   const double theta_bar_dot = omega_bar_ + k1 * out.delta;
   const double delta_dot = omega_i - theta_bar_dot;
@@ -45,6 +42,9 @@ ShapedSpec StringReference::update(double theta_i, double omega_i, double v, dou
   // ell row: the headway's rate without the own acceleration v' (see the header).
   out.s_d_dot = {-cfg_.headway * (v - v_bar_) / cfg_.speed_memory, -delta_dot};
   out.s_d_ddot = {0.0, k2 * out.delta + k1 * delta_dot};  // thetabar''; less omega_i' if known
+  theta_bar_ += dt * theta_bar_dot;
+  omega_bar_ += dt * k2 * out.delta;
+  v_bar_ += dt * (v - v_bar_) / cfg_.speed_memory;
   return out;
 }
 

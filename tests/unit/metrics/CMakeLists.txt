@@ -1,1 +1,2 @@
-visform_test(test_metrics SOURCES test_summary.cpp test_run_folder.cpp DEPS visform::metrics)
+visform_test(test_metrics SOURCES test_summary.cpp test_run_folder.cpp test_band.cpp test_string_report.cpp
+  DEPS visform::metrics)

@@ -153,3 +153,39 @@ TEST(Scenario, WaypointAndProfileTrajectories) {
   EXPECT_EQ(errorOf(replace(wp, "[2, 2]", "[2]")),
             "s.yaml:11: robots[0].trajectory.points[1]: expected [x, y]");
 }
+
+TEST(Scenario, StringLawOption) {
+  // Off unless asked for; `true` takes the documented constants; a map sets
+  // them, and a robot's law overrides the defaults' key by key.
+  auto sc = scenario::parseScenario(kGood, "s.yaml");
+  EXPECT_FALSE(sc.robot(2).law.string.on);
+  const std::string text =
+      replace(replace(kGood, "hgo: {eps: 0.01, model: false}}",
+                      "hgo: {eps: 0.01, model: false}, string: {heading_lag: 1.5, headway: 0}}"),
+              "law: {type: rsfb, switch: sign}", "law: {type: rsfb, switch: sign, string: false}");
+  sc = scenario::parseScenario(text, "s.yaml");
+  EXPECT_TRUE(sc.robot(3).law.string.on);
+  EXPECT_DOUBLE_EQ(sc.robot(3).law.string.heading_lag, 1.5);
+  EXPECT_DOUBLE_EQ(sc.robot(3).law.string.headway, 0.0);
+  EXPECT_DOUBLE_EQ(sc.robot(3).law.string.turn_lag, control::StringConfig{}.turn_lag);
+  EXPECT_FALSE(sc.robot(2).law.string.on);
+  EXPECT_DOUBLE_EQ(sc.robot(2).law.string.heading_lag, 1.5);  // inherited, though off
+  sc = scenario::parseScenario(replace(kGood, "model: false}}", "model: false}, string: true}"), "s.yaml");
+  EXPECT_TRUE(sc.robot(3).law.string.on);
+  EXPECT_DOUBLE_EQ(sc.robot(3).law.string.heading_lag, control::StringConfig{}.heading_lag);
+}
+
+TEST(Scenario, StringLawOptionErrors) {
+  auto bad = [](const std::string& law) {
+    return errorOf(replace(kGood, "model: false}}", "model: false}, string: " + law + "}"));
+  };
+  EXPECT_EQ(bad("{heading_lag: 0}"), "s.yaml:6: defaults.law.string.heading_lag: must be > 0, got 0.000000");
+  EXPECT_EQ(bad("{turn_lag: -1}"), "s.yaml:6: defaults.law.string.turn_lag: must be > 0, got -1.000000");
+  EXPECT_EQ(bad("{headway: -0.1}"), "s.yaml:6: defaults.law.string.headway: must be >= 0, got -0.100000");
+  EXPECT_EQ(bad("{speed_memory: .nan}"), "s.yaml:6: defaults.law.string.speed_memory: must be a finite number, got .nan");
+  EXPECT_EQ(bad("{lag: 1}"), "s.yaml:6: defaults.law.string.lag: unknown key");
+  EXPECT_EQ(bad("maybe"), "s.yaml:6: defaults.law.string: expected true or false");
+  EXPECT_EQ(bad("[1, 2]"),
+            "s.yaml:6: defaults.law.string: expected true, false or a map {heading_lag, turn_lag, "
+            "v_floor, min_lag, headway, speed_memory}");
+}
