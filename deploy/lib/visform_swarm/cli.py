@@ -187,6 +187,8 @@ def cmd_up(args):
     if not os.path.isdir(os.path.join(args.build, "bin")):
         raise UsageError(f"build folder '{args.build}' has no bin/ (build first, or pass --build DIR)")
     info = scenario.load(args.scenario, args.build)
+    for line in scenario.feasibility_warnings(info.path, args.build):
+        print(f"swarm: WARNING: {line}", file=sys.stderr)
     opt = run.Options(scenario=args.scenario, out=args.out, mode=args.mode, measure=args.measure,
                       build=os.path.abspath(args.build),
                       domain=args.domain if args.domain is not None else default_domain(),

@@ -42,3 +42,17 @@ def load(path, build_dir):
         return ScenarioInfo(os.path.abspath(path), data)
     except (ValueError, KeyError, TypeError) as e:
         raise UsageError(f"{tool} printed unexpected output for {path}: {e}")
+
+
+def feasibility_warnings(path, build_dir):
+    """Followers whose spec asks more than vmax or their turn bound along the
+    leader's trajectory (`visform-scenario-info --check`): one line each, none if feasible."""
+    tool = os.path.join(build_dir, "bin", "visform-scenario-info")
+    try:
+        out = subprocess.run([tool, "--check", path], capture_output=True, text=True, timeout=120)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return [f"feasibility check not run: {e}"]
+    if out.returncode == 0:
+        return []
+    lines = out.stdout.strip().splitlines()
+    return lines[:-1] if out.returncode == 3 else [(out.stderr or out.stdout).strip()]
