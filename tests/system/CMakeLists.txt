@@ -5,6 +5,14 @@ if(TARGET visform-sim)
   visform_test(test_thesis_scenarios SOURCES test_thesis_scenarios.cpp run_program.cpp
                DEPS nlohmann_json::nlohmann_json LABELS system)
   add_dependencies(test_thesis_scenarios visform-sim)
+  visform_test(test_string_stability SOURCES test_string_stability.cpp run_program.cpp
+               DEPS nlohmann_json::nlohmann_json LABELS system)
+  add_dependencies(test_string_stability visform-sim visform-scenario-info)
+endif()
+if(TARGET visform-scenario-info)
+  visform_test(test_feasibility_cli SOURCES test_feasibility_cli.cpp run_program.cpp
+               DEPS nlohmann_json::nlohmann_json LABELS system)
+  add_dependencies(test_feasibility_cli visform-scenario-info)
 endif()
 if(TARGET visform_ideal_sim)
   visform_test(test_hgo_sampling SOURCES test_hgo_sampling.cpp DEPS visform_ideal_sim LABELS system)

@@ -1,0 +1,77 @@
+// String stability under ideal sensing (README, "Deep formations"): the
+// bench's 20-robot two-chain formation, every law with and without
+// law.string, through scripts/string_bench; and the shipped deep formations
+// behind turning leaders, through visform-sim.
+
+#include <filesystem>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "run_program.hpp"
+
+namespace fs = std::filesystem;
+
+TEST(StringStability, BenchFormationErrorsDoNotGrowDownTheChainsWithLawString) {
+  const std::string out = freshTempDir("string-bench");
+  const auto r = runProgram("/usr/bin/python3 " + sourcePath("scripts/string_bench") + " --build " +
+                            binPath("..") + " --out " + out + " --json " + out + "/bench.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = readJson(out + "/bench.json");
+  ASSERT_EQ(j["runs"].size(), 12u);  // {line, circle} x {psfb, rsfb, ofb} x {thesis, string}
+  for (const auto& run : j["runs"]) {
+    const std::string who = run["case"].get<std::string>() + " " + run["law"].get<std::string>() +
+                            (run["string"].get<bool>() ? "+string" : "");
+    ASSERT_FALSE(run["worst_peak_ratio"].is_null()) << who;
+    const double ratio = run["worst_peak_ratio"].get<double>();
+    const double deepest = run["peak_deepest_m"].get<double>();
+    if (run["string"].get<bool>()) {
+      // Each link passes its leader's error on at most a few percent larger
+      // (the excess a zero-steady-error law cannot avoid, string_reference.hpp);
+      // the tenth robot of a chain stays within the settle band.
+      EXPECT_LE(ratio, 1.04) << who;
+      EXPECT_LT(deepest, 0.06) << who;
+      EXPECT_LT(run["max_abs_w"].get<double>(), 0.1) << who;
+    } else {
+      // The rigid spec: each link amplifies, the rear breaks away with |omega| at its bound.
+      EXPECT_GT(ratio, 3.0) << who;
+      EXPECT_GT(deepest, 1.0) << who;
+    }
+  }
+  EXPECT_TRUE(fs::exists(out + "/string-line.png"));
+  EXPECT_TRUE(fs::exists(out + "/string-circle.png"));
+  fs::remove_all(out);
+}
+
+class DeepFormation : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DeepFormation, FeasibleAndInTheBandBehindATurningLeader) {
+  const std::string path = sourcePath("deploy/scenarios/" + GetParam() + ".yaml");
+  const auto check = runProgram(binPath("visform-scenario-info") + " --check " + path);
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  const std::string out = freshTempDir("deep-" + GetParam());
+  const auto r = runProgram(binPath("visform-sim") + " --no-plots -q --out " + out + " " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = readJson(out + "/summary.json");
+  int deepest = 0;
+  for (const auto& f : j["followers"]) {
+    const std::string who = GetParam() + " robot " + std::to_string(f["id"].get<int>());
+    ASSERT_FALSE(f["in_band_fraction"].is_null()) << who << " never settled";
+    EXPECT_GE(f["in_band_fraction"].get<double>(), 0.99) << who;
+    EXPECT_LT(f["rms_after_settle"][1].get<double>(), 0.03) << who;
+    deepest = std::max(deepest, f["chain_depth"].get<int>());
+  }
+  EXPECT_GE(deepest, GetParam().rfind("column", 0) == 0 ? 10 : 5);
+  EXPECT_EQ(j["collisions"].get<int>(), 0);
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, DeepFormation,
+                         ::testing::Values("column10-waypoints", "column10-profile", "wedge11-waypoints",
+                                           "wedge11-profile"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
