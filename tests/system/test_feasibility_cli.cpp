@@ -14,17 +14,14 @@ std::string write(const std::string& dir, const std::string& name, const std::st
   return path;
 }
 
-const char* kTwoChain = R"(time: {dt: 0.01, duration: 20}
-defaults: {d: 0.1, vmax: 1.6, wmax: 11.5}
-robots:
-  - {id: 1, pose: [0, 0, 0], speed: 1.0, trajectory: {type: circle, v: 1.0, w: W}}
-  - {id: 2, pose: [-1.5, -1.4, 0], speed: 1.0, follow: {leader: 1, ell: 2.0, alpha_deg: 45}}
-  - {id: 3, pose: [-3, -2.8, 0], speed: 1.0, follow: {leader: 2, ell: 2.0, alpha_deg: 45}}
-)";
-
+// A chain of two on the outside of a circle of turn rate w.
 std::string withW(const std::string& w) {
-  std::string s = kTwoChain;
-  return s.replace(s.find("W}"), 1, w);
+  return "time: {dt: 0.01, duration: 20}\n"
+         "defaults: {d: 0.1, vmax: 1.6, wmax: 11.5}\n"
+         "robots:\n"
+         "  - {id: 1, pose: [0, 0, 0], speed: 1.0, trajectory: {type: circle, v: 1.0, w: " + w + "}}\n"
+         "  - {id: 2, pose: [-1.5, -1.4, 0], speed: 1.0, follow: {leader: 1, ell: 2.0, alpha_deg: 45}}\n"
+         "  - {id: 3, pose: [-3, -2.8, 0], speed: 1.0, follow: {leader: 2, ell: 2.0, alpha_deg: 45}}\n";
 }
 
 }  // namespace

@@ -69,8 +69,8 @@ TEST_P(DeepFormation, FeasibleAndInTheBandBehindATurningLeader) {
 INSTANTIATE_TEST_SUITE_P(Shipped, DeepFormation,
                          ::testing::Values("column10-waypoints", "column10-profile", "wedge11-waypoints",
                                            "wedge11-profile"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const auto& param_info) {
+                           std::string n = param_info.param;
                            for (char& c : n)
                              if (c == '-') c = '_';
                            return n;
