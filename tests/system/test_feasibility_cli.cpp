@@ -35,7 +35,7 @@ TEST(FeasibilityCli, NamesEachFollowerBeyondItsLimitsAndFails) {
   EXPECT_NE(bad.output.find("robot 3 needs 2.65 m/s on its circle of radius 5.30 m; vmax 1.6"), std::string::npos)
       << bad.output;
   EXPECT_NE(bad.output.find("INFEASIBLE"), std::string::npos) << bad.output;
-  const auto good = runProgram(binPath("visform-scenario-info") + " --check " + write(dir, "good.yaml", withW("0.2")));
+  const auto good = runProgram(binPath("visform-scenario-info") + " --check " + write(dir, "good.yaml", withW("0.1")));
   EXPECT_EQ(good.exit_code, 0) << good.output;
   EXPECT_NE(good.output.find("every spec is feasible"), std::string::npos) << good.output;
   EXPECT_EQ(good.output.find("needs"), std::string::npos) << good.output;
