@@ -137,8 +137,13 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
       const auto& lim = r.cfg->limits;
       const double F = std::clamp(r.cmd.F, -lim.Fmax, lim.Fmax);
       const double T = std::clamp(r.cmd.T, -lim.Tmax, lim.Tmax);
-      for (int s = 0; s < inner; ++s)
-        r.state = model::rk4Step(r.state, F, T, h_ctrl / inner, speedLimits(lim));
+      const double k = options.drive_gain;
+      for (int s = 0; s < inner; ++s) {
+        // The world's drive tracks the velocity command (F = m k (v_cmd − v), m = J = 1).
+        const double Fs = k > 0 ? std::clamp(k * (r.cmd.v - r.state.v), -lim.Fmax, lim.Fmax) : F;
+        const double Ts = k > 0 ? std::clamp(k * (r.cmd.w - r.state.w), -lim.Tmax, lim.Tmax) : T;
+        r.state = model::rk4Step(r.state, Fs, Ts, h_ctrl / inner, speedLimits(lim));
+      }
     }
     if ((n + 1) % ticks_per_dt == 0) record((n + 1) * h_ctrl);
     if (progress && t + h_ctrl >= next_progress) {

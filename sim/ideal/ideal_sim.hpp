@@ -24,6 +24,11 @@ struct IdealOptions {
   // observer: with it, a small epsilon re-converges to each held sample and
   // estimates rates of about zero.
   bool hold_as_fresh = false;
+  // 0: every robot's drive applies the force and torque its law asks for (eq
+  // 2.1). > 0: it tracks the commanded velocities as the world's drive does,
+  // F = k (v_cmd − v), T = k (w_cmd − w) every sub-step [1/s]; the laws' model
+  // of their own acceleration is then off by the drive's lag.
+  double drive_gain = 0.0;
   std::function<void(double)> progress;  // called about every simulated second
 };
 

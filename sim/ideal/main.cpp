@@ -33,6 +33,11 @@ int main(int argc, char** argv) {
                "(string.json, string.png)");
   app.add_option("--string-from", string_from, "start of the string report's window [s] (default 0)")
       ->check(CLI::NonNegativeNumber);
+  double drive_gain = 0.0;
+  app.add_option("--drive-gain", drive_gain,
+                 "drives track the commanded velocities with this gain [1/s] (the world's: 100) instead of "
+                 "applying the laws' force and torque")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -68,6 +73,7 @@ int main(int argc, char** argv) {
     };
     sim::IdealOptions options;
     options.progress = progress;
+    options.drive_gain = drive_gain;
     const auto run = sim::runIdeal(sc, options);
     const double wall = elapsed();
     if (!quiet && wall > 2.0) std::fprintf(stderr, "\n");

@@ -55,7 +55,9 @@ SpecFollower::SpecFollower(const LawConfig& cfg, const RobotLimits& self, const 
               cfg.string.min_lag > 0 && cfg.string.speed_memory > 0,
           "string: heading_lag, turn_lag, v_floor, min_lag and speed_memory must be > 0");
   require(cfg.string.headway >= 0, "string: headway must be >= 0");
-  if (cfg.string.on && spec.mode_leaders == 1) string_.emplace(cfg.string, spec.ell_d, spec.second_d);
+  if (cfg.string.on && spec.mode_leaders == 1)
+    string_.emplace(cfg.string, spec.ell_d, spec.second_d,
+                    estimation::HighGainObserverConfig{cfg.hgo_alpha, cfg.hgo_eps, 1, {cfg.hgo_saturation}});
 }
 
 Command SpecFollower::step(const FollowerSample& sample, double dt) {
@@ -88,7 +90,11 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
   if (string_) {
     // The leader's heading and turn rate in the own odometry frame (eq 5.3).
     const LeaderState& L = ls[0];
-    shaped_ = string_->update(heading_ + L.x.theta, L.alpha_theta_dot(1) + u_k(1), u_k(0), dt);
+    // Only a fresh measurement: held samples carry the HGO's prediction of
+    // theta_ik, whose model of the own turning the drive may not follow.
+    const std::optional<double> theta_i =
+        sample.fresh ? std::optional<double>(heading_ + sample.leaders[0].theta) : std::nullopt;
+    shaped_ = string_->update(theta_i, L.omega_i, u_k(0), dt);
   }
   for (int i = 0; i < n; ++i) {
     if (!(ls[i].x.ell >= cfg_.ell_min)) {
@@ -121,15 +127,18 @@ SpecFollower::LeaderState SpecFollower::leaderState(int i, const LeaderView& vie
   LeaderState s;
   s.x = est.x;
   s.rates = est.rates;
-  s.alpha_theta_dot = {est.rates.alpha_dot, est.rates.theta_dot};
+  s.alpha_dot_est = est.rates.alpha_dot;
+
   // PSFB and RSFB use exact rates when the sample carries them; OFB never does.
   if (cfg_.kind != LawKind::Ofb && view.rates) {
     s.rates.ell_dot = (*view.rates)(0);
     s.rates.alpha_dot = (*view.rates)(1);
   }
   if (cfg_.kind == LawKind::Psfb) {
-    if (view.leader_u) s.rates.theta_dot = (*view.leader_u)(1) - u_k(1);  // eq 5.3
-    if (view.leader_u && view.rates) s.alpha_theta_dot = {s.rates.alpha_dot, s.rates.theta_dot};
+    if (view.leader_u) {
+      s.rates.theta_dot = (*view.leader_u)(1) - u_k(1);  // eq 5.3
+      s.omega_i = (*view.leader_u)(1);
+    }
     s.u = view.leader_u ? *view.leader_u : model::leaderVelocity(s.x, s.rates, u_k, self_.d);
     s.du = view.leader_du ? *view.leader_du : Eigen::Vector2d::Zero();
   }
@@ -162,10 +171,10 @@ Command SpecFollower::lawCommand(const std::array<LeaderState, 2>& ls, const Eig
     if (string_) {  // the time-varying spec (string_reference.hpp)
       es.e = {shaped_.s_d(0) - L.x.ell, core::angleDiff(shaped_.s_d(1), L.x.alpha)};
       es.e_dot(0) += shaped_.s_d_dot(0);
-      es.e_dot(1) = shaped_.s_d_dot(1) - L.alpha_theta_dot(0);
+      es.e_dot(1) = shaped_.s_d_dot(1) - (shaped_.omega_known ? L.rates.alpha_dot : L.alpha_dot_est);
       es.sd_ddot = shaped_.s_d_ddot;
       // PSFB knows the leader's omega_i', which s_d'' and alpha'' then both carry.
-      if (cfg_.kind == LawKind::Psfb) es.sd_ddot(1) -= L.du(1);
+      if (shaped_.omega_known && cfg_.kind == LawKind::Psfb) es.sd_ddot(1) -= L.du(1);
     }
     const model::LfSecondOrder m = d0 ? model::lfSecondOrderD0(L.x, L.rates, u_k(0))
                                       : model::lfSecondOrder(L.x, L.rates, u_k, d);

@@ -37,10 +37,12 @@ class SpecFollower final : public FollowerController {
     model::PolarRates rates;
     Eigen::Vector2d u = Eigen::Vector2d::Zero();   // leader velocity (PSFB: exact or reconstructed)
     Eigen::Vector2d du = Eigen::Vector2d::Zero();  // leader acceleration (PSFB: exact or 0)
-    // (alpha', theta') from one source, both exact or both estimated: the string
-    // reference's bearing rate zeta' = alpha' + theta' + omega_k must not mix an
-    // exact rate with an estimate (the estimate's lag would pass the leader's turn through).
-    Eigen::Vector2d alpha_theta_dot = Eigen::Vector2d::Zero();
+    std::optional<double> omega_i;  // the leader's turn rate, when the sample carries it (PSFB)
+    // The HGO's alpha' even where the sample has the exact one (RSFB): the
+    // string reference's zeta' = alpha' + omega_i adds it to an observed
+    // omega_i, and an exact rate beside an estimate's lag passes the leader's
+    // fast turning through.
+    double alpha_dot_est = 0.0;
   };
 
   int leaderCount() const { return spec_.mode_leaders == 2 ? 2 : 1; }

@@ -25,26 +25,30 @@ StringConfig config() {
   return c;
 }
 
+visform::estimation::HighGainObserverConfig hgo() { return {{2.0, 1.0}, 0.1, 1, {10.0}}; }
+
 }  // namespace
 
 TEST(StringReference, TimeConstantsScaleWithLeverOverSpeed) {
   StringConfig c = config();
-  StringReference r(c, 1.2, 0.0);  // L = 1.2 m
+  StringReference r(c, 1.2, 0.0, hgo());  // L = 1.2 m
   EXPECT_NEAR(r.headingLag(0.6), c.heading_lag * 1.2 / 0.6, 1e-12);
   EXPECT_NEAR(r.turnLag(0.6), c.turn_lag * 1.2 / 0.6, 1e-12);
   EXPECT_NEAR(r.headingLag(0.0), c.heading_lag * 1.2 / c.v_floor, 1e-12);  // standing: v_floor
   EXPECT_NEAR(r.headingLag(-0.6), r.headingLag(0.6), 1e-12);               // backing up alike
-  StringReference abreast(c, 1.2, visform::core::kPi / 2);  // no lever arm: min_lag
+  StringReference abreast(c, 1.2, visform::core::kPi / 2, hgo());  // no lever arm: min_lag
   EXPECT_NEAR(abreast.headingLag(1.0), c.min_lag, 1e-12);
 }
 
 TEST(StringReference, NoLagOnASteadyTurn) {
-  StringReference r(config(), 1.0, 0.3);
+  StringReference r(config(), 1.0, 0.3, hgo());
   const double w = 0.2, v = 0.8;
   ShapedSpec s;
   for (int n = 0; n <= 6000; ++n) {  // 60 s; Tw = 3 * 1.0 cos(0.3) / 0.8 = 3.6 s
     const double t = n * kDt;
-    s = r.update(visform::core::wrapAngle(w * t), w, v, kDt);  // wraps through +-pi
+    // Measured every third period (30 ms frames), the turn rate from the observer.
+    s = r.update(n % 3 == 0 ? std::optional<double>(visform::core::wrapAngle(w * t)) : std::nullopt,
+                 std::nullopt, v, kDt);  // wraps through +-pi
   }
   EXPECT_NEAR(s.delta, 0.0, 1e-4);
   EXPECT_NEAR(r.omegaBar(), w, 1e-4);
@@ -55,7 +59,7 @@ TEST(StringReference, NoLagOnASteadyTurn) {
 TEST(StringReference, KeepsTTwTimesTheTurnAcceleration) {
   StringConfig c = config();
   const double L = 1.0, v = 1.0, wdot = 0.01;
-  StringReference r(c, L, 0.0);
+  StringReference r(c, L, 0.0, hgo());
   ShapedSpec s;
   for (int n = 0; n <= 8000; ++n) {
     const double t = n * kDt;
@@ -68,7 +72,7 @@ TEST(StringReference, KeepsTTwTimesTheTurnAcceleration) {
 
 TEST(StringReference, HeadwayStretchesTheSpacingWhileTheSpeedChanges) {
   StringConfig c = config();
-  StringReference r(c, 1.0, 0.0);
+  StringReference r(c, 1.0, 0.0, hgo());
   ShapedSpec s;
   for (int n = 0; n < 100; ++n) s = r.update(0.0, 0.0, 0.5, kDt);
   EXPECT_NEAR(s.s_d(0), 1.0, 1e-12);
@@ -88,7 +92,7 @@ TEST(StringReference, LinkGainStaysNearOneWhereTheRigidSpecAmplifies) {
   double worst = 0.0;
   for (double wa : {0.1, 0.2, 0.35, 0.5, 1.0, 2.0, 5.0, 10.0}) {
     const double w = wa / a;
-    StringReference r(config(), L, 0.0);
+    StringReference r(config(), L, 0.0, hgo());
     // Y = sin(w t): theta = (w / v) cos(w t); the follower's reference Y − L thetabar.
     // Past the start's transient (Tw = 6.2 s), then two periods.
     const double period = 2.0 * visform::core::kPi / w, from = 60.0 + period, T_end = from + 2.0 * period;

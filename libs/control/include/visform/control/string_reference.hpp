@@ -70,14 +70,28 @@
 //     G = (K_p + K_d s) / (s^2 + K_p (1 + h s HP) + K_d s (1 − (h / Tv) HP)),
 //     HP = Tv s / (1 + Tv s), K_p = K^2 + beta / eps0, K_d = 2 K:
 //     peak 1.009 at 0.36 rad/s with h = 0.1 s, Tv = 10 s (1.015 with h = 0.2).
-// omega_i = theta_ik' + omega_k comes from the HGO's rate and odometry; the
-// leader's unknown omega_i' of s_d'' cancels the −omega_i' of alpha'' (eq 5.15):
-// zeta − thetabar does not depend on the leader's heading, so OFB and RSFB
-// leave both out, and PSFB, which knows omega_i', keeps both.
+// The leader's heading theta_i and turn rate omega_i come from a high-gain
+// observer (eq 5.44, the law's eps) on theta_i = (own heading from odometry)
+// + (measured theta_ik), fed only the fresh measurements: the sum holds no
+// own turning, so the observer needs no model of it. The HGO's theta_ik' +
+// omega_k, the obvious estimate, mixes two measurements of the own turning,
+// and where the drive lags its commands (the world's velocity loop) the HGO's
+// model theta_ik'' = omega_i' − omega_k' (the commanded omega_k') no longer
+// cancels the measured omega_k: the own turning feeds back through e' and the
+// loop oscillates (visform-sim --drive-gain 100, the world's drive: 0.07 rad
+// RMS, |omega| to 1.7 rad/s). Leaving omega_i out of delta' instead (omegabar
+// in its place) does not do: e' then holds the leader's fast turning and the
+// chain amplifies again (ratios 6 to 19). PSFB, which knows omega_i, uses it.
+// omega_i' stays unknown: zeta − thetabar does not depend on the leader's
+// heading, so the −omega_i' of alpha'' (eq 5.15) and that of s_d'' cancel;
+// OFB and RSFB leave both out, PSFB keeps both.
+
+#include <optional>
 
 #include <Eigen/Core>
 
 #include "visform/control/law_config.hpp"
+#include "visform/estimation/high_gain_observer.hpp"
 
 namespace visform::control {
 
@@ -87,20 +101,26 @@ struct ShapedSpec {
   Eigen::Vector2d s_d_dot = Eigen::Vector2d::Zero();  // its rate
   Eigen::Vector2d s_d_ddot = Eigen::Vector2d::Zero();  // alpha row without the leader's omega_i'
   double delta = 0.0;  // theta_i − thetabar [rad]
+  bool omega_known = false;  // omega_i was given: s_d'' wants −omega_i' where it is known
 };
 
 class StringReference {
  public:
   // The lf spec (ell_d, alpha_d); its lever arm is L = ell_d cos alpha_d.
-  StringReference(const StringConfig& cfg, double ell_d, double alpha_d);
+  // hgo: the law's observer settings (eps, alpha, rate bound).
+  StringReference(const StringConfig& cfg, double ell_d, double alpha_d,
+                  const estimation::HighGainObserverConfig& hgo);
 
   // Forget the filter (the next update starts it at the measured heading).
   void reset() { started_ = false; }
 
-  // One control period dt: theta_i is the leader's heading in the follower's
-  // odometry frame (own dead-reckoned heading + measured theta_ik), omega_i
-  // the leader's turn rate (HGO theta_ik' + own omega), v the own speed.
-  ShapedSpec update(double theta_i, double omega_i, double v, double dt);
+  // One control period dt. theta_i: the leader's heading in the follower's
+  // odometry frame (own dead-reckoned heading + measured theta_ik) if this
+  // period brought a measurement; omega_i: the leader's turn rate if known
+  // (PSFB; else the observer's); v: the own speed.
+  ShapedSpec update(std::optional<double> theta_i, std::optional<double> omega_i, double v,
+                    double dt);
+  bool started() const { return started_; }
 
   double thetaBar() const { return theta_bar_; }
   double omegaBar() const { return omega_bar_; }  // estimate of the leader's turn rate
@@ -111,6 +131,7 @@ class StringReference {
  private:
   StringConfig cfg_;
   double ell_d_, alpha_d_, lever_;
+  estimation::HighGainObserver heading_obs_;  // theta_i, omega_i
   bool started_ = false;
   double theta_bar_ = 0.0;
   double omega_bar_ = 0.0;
