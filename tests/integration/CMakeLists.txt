@@ -41,6 +41,7 @@ visform_integration_test(swarm_real swarm_real_test.py DOMAIN 63 TIMEOUT 600)
 visform_integration_test(swarm_seven_vision swarm_seven_vision_test.py DOMAIN 66 TIMEOUT 420)
 visform_integration_test(swarm_kill_vision swarm_kill_vision_test.py DOMAIN 67 TIMEOUT 300)
 visform_integration_test(swarm_thesis_vision swarm_thesis_vision_test.py DOMAIN 68 TIMEOUT 240)
+visform_integration_test(swarm_deep_vision swarm_deep_vision_test.py DOMAIN 69 TIMEOUT 420)
 # No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).
 visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 

@@ -43,6 +43,25 @@ TEST(StringStability, BenchFormationErrorsDoNotGrowDownTheChainsWithLawString) {
   fs::remove_all(out);
 }
 
+// With drives that track velocity commands as the world's do (their lag is
+// what made a first version of law.string oscillate at depth 1 under vision).
+TEST(StringStability, HoldsWithTheWorldsDrive) {
+  const std::string out = freshTempDir("string-bench-drive");
+  const auto r = runProgram("/usr/bin/python3 " + sourcePath("scripts/string_bench") + " --build " +
+                            binPath("..") + " --laws ofb --drive-gain 100 --out " + out + " --json " + out +
+                            "/bench.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = readJson(out + "/bench.json");
+  ASSERT_EQ(j["runs"].size(), 4u);
+  for (const auto& run : j["runs"]) {
+    if (!run["string"].get<bool>()) continue;
+    EXPECT_LE(run["worst_peak_ratio"].get<double>(), 1.07) << run["case"];
+    EXPECT_LT(run["peak_deepest_m"].get<double>(), 0.08) << run["case"];
+    EXPECT_LT(run["max_abs_w"].get<double>(), 0.1) << run["case"];
+  }
+  fs::remove_all(out);
+}
+
 class DeepFormation : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DeepFormation, FeasibleAndInTheBandBehindATurningLeader) {
@@ -50,7 +69,8 @@ TEST_P(DeepFormation, FeasibleAndInTheBandBehindATurningLeader) {
   const auto check = runProgram(binPath("visform-scenario-info") + " --check " + path);
   EXPECT_EQ(check.exit_code, 0) << check.output;
   const std::string out = freshTempDir("deep-" + GetParam());
-  const auto r = runProgram(binPath("visform-sim") + " --no-plots -q --out " + out + " " + path);
+  // The world's drive (velocity loop, gain 100).
+  const auto r = runProgram(binPath("visform-sim") + " --no-plots -q --drive-gain 100 --out " + out + " " + path);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = readJson(out + "/summary.json");
   int deepest = 0;
