@@ -7,7 +7,7 @@ if(TARGET visform-sim)
   add_dependencies(test_thesis_scenarios visform-sim)
   visform_test(test_string_stability SOURCES test_string_stability.cpp run_program.cpp
                DEPS nlohmann_json::nlohmann_json LABELS system)
-  add_dependencies(test_string_stability visform-sim visform-scenario-info)
+  add_dependencies(test_string_stability visform-sim visform-scenario-info visform-string-report)
 endif()
 if(TARGET visform-scenario-info)
   visform_test(test_feasibility_cli SOURCES test_feasibility_cli.cpp run_program.cpp

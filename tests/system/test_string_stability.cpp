@@ -4,6 +4,7 @@
 // behind turning leaders, through visform-sim.
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -95,3 +96,37 @@ INSTANTIATE_TEST_SUITE_P(Shipped, DeepFormation,
                              if (c == '-') c = '_';
                            return n;
                          });
+
+TEST(StringStability, ReportOfARunFolderIsTheSimulatorsOwn) {
+  const std::string dir = freshTempDir("string-report");
+  const std::string scenario = dir + "/chain.yaml";
+  {
+    std::ofstream f(scenario);
+    f << "time: {dt: 0.01, duration: 10, measurement_period: 0.03}\n"
+         "defaults: {d: 0.1, law: {type: ofb, hgo: {eps: 0.1}}}\n"
+         "robots:\n"
+         "  - {id: 1, pose: [0, 0, 0], speed: 0.5, trajectory: {type: circle, v: 0.5, w: 0.1}}\n"
+         "  - {id: 2, pose: [-1.1, 0, 0], speed: 0.5, follow: {leader: 1, ell: 1.0, alpha: 0}}\n"
+         "  - {id: 3, pose: [-2.2, 0, 0], speed: 0.5, follow: {leader: 2, ell: 1.0, alpha: 0}}\n"
+         "  - {id: 4, pose: [-3.3, 0, 0], speed: 0.5, follow: {leader: 3, ell: 1.0, alpha: 0}}\n";
+  }
+  const auto sim = runProgram(binPath("visform-sim") + " --string --no-plots -q --out " + dir + "/run " + scenario);
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto own = readJson(dir + "/run/string.json");
+  fs::remove(dir + "/run/string.json");
+  const auto rep = runProgram(binPath("visform-string-report") + " " + dir + "/run --plot " + dir + "/p.png");
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  const auto again = readJson(dir + "/run/string.json");
+  ASSERT_FALSE(own["worst_peak_ratio"].is_null());
+  // From the CSV the run folder holds (printed to 9 digits): the same ratios.
+  EXPECT_NEAR(again["worst_peak_ratio"].get<double>(), own["worst_peak_ratio"].get<double>(), 1e-6);
+  EXPECT_EQ(again["links"].size(), 3u);
+  EXPECT_NE(rep.output.find("worst link: peak ratio"), std::string::npos) << rep.output;
+  EXPECT_TRUE(fs::exists(dir + "/p.png"));
+  // A folder that is no run folder: one line, exit 2.
+  fs::create_directories(dir + "/empty");
+  const auto bad = runProgram(binPath("visform-string-report") + " " + dir + "/empty");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("scenario.yaml"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}

@@ -128,7 +128,6 @@ SpecFollower::LeaderState SpecFollower::leaderState(int i, const LeaderView& vie
   s.x = est.x;
   s.rates = est.rates;
   s.alpha_dot_est = est.rates.alpha_dot;
-
   // PSFB and RSFB use exact rates when the sample carries them; OFB never does.
   if (cfg_.kind != LawKind::Ofb && view.rates) {
     s.rates.ell_dot = (*view.rates)(0);

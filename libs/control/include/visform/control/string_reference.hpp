@@ -35,14 +35,16 @@
 //   quantity, here from the follower's own camera and odometry). A filter
 //   without lag on ramps cannot keep |G| <= 1 at every frequency (H = 1 + O(s^2)
 //   makes |G|^2 = 1 + (a^2 − tau_d^2) w^2 + O(w^4)), but the excess is small
-//   and at low frequency: with T = a, Tw = 2a (the defaults) the peak of |G|
-//   is 1.023 at w a = 0.35 (a 20 s period at the bench's a), d = 0 or not,
+//   and at low frequency: with T = a, Tw = 3a (the defaults) the peak of |G|
+//   is 1.010 at w a = 0.22 (a 60 s period at the bench's a), d = 0 or not,
 //   against the rigid spec's 10 at high frequency; the high-frequency gain
-//   falls to |1 − a (1/T + 1/Tw)| = 0.5 (d = 0) or below.
+//   falls to |1 − a (1/T + 1/Tw)| = 1/3 (d = 0) or below. (Tw = 2a: 1.023;
+//   T = a/2: 1.2 and more, the lever arm's gain comes back.)
 // The price: while the leader's turn rate changes the follower keeps a
 // deliberate alpha error delta = theta − thetabar = (1 − H) theta:
 //   delta -> T Tw w' for a steady change w' of the turn rate,
-//   peak 0.5 a dw after a step dw (T = a, Tw = 2a).
+//   peak T Tw dw (e^{−t*/Tw} − e^{−t*/T}) / (Tw − T) = 0.58 a dw after a
+//   step dw (t* = ln(Tw / T) T Tw / (Tw − T)).
 // The time constants scale with a = |L| / max(|v|, v_floor), the follower's
 // own speed from odometry: a faster formation needs less filtering.
 //
@@ -78,10 +80,10 @@
 // and where the drive lags its commands (the world's velocity loop) the HGO's
 // model theta_ik'' = omega_i' − omega_k' (the commanded omega_k') no longer
 // cancels the measured omega_k: the own turning feeds back through e' and the
-// loop oscillates (visform-sim --drive-gain 100, the world's drive: 0.07 rad
-// RMS, |omega| to 1.7 rad/s). Leaving omega_i out of delta' instead (omegabar
-// in its place) does not do: e' then holds the leader's fast turning and the
-// chain amplifies again (ratios 6 to 19). PSFB, which knows omega_i, uses it.
+// loop oscillates (visform-sim --drive-gain shows it). Leaving omega_i out of
+// delta' (omegabar in its place) does not do either: e' then holds the
+// leader's fast turning and the chain amplifies again. PSFB, which knows
+// omega_i, uses it.
 // omega_i' stays unknown: zeta − thetabar does not depend on the leader's
 // heading, so the −omega_i' of alpha'' (eq 5.15) and that of s_d'' cancel;
 // OFB and RSFB leave both out, PSFB keeps both.
