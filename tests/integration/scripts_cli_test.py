@@ -21,6 +21,9 @@ check = Checks()
 # script -> a bad command line of it
 SCRIPTS = {
     "scripts/gen_thesis_scenarios": ["--frobnicate"],
+    "scripts/gen_chain_scenarios": ["--frobnicate"],
+    "scripts/string_bench": ["--laws", "pid"],
+    "scripts/plot_string": [],                         # OUT.png and REPORT.json missing
     "scripts/plot_eps_sweep": [],                      # DIR missing
     "scripts/plot_run": [],                            # RUN_DIR missing
     "scripts/vision_errors": [],                       # RUN_DIR missing
@@ -74,6 +77,10 @@ def main():
     c = subprocess.run([os.path.join(SRC, "scripts", "gen_thesis_scenarios"), "--check"], capture_output=True,
                        text=True, timeout=60)
     check(c.returncode == 0, f"the tracked thesis scenarios are what gen_thesis_scenarios makes ({c.stdout.strip()}"
+                             f"{c.stderr.strip()})")
+    c = subprocess.run([os.path.join(SRC, "scripts", "gen_chain_scenarios"), "--check"], capture_output=True,
+                       text=True, timeout=60)
+    check(c.returncode == 0, f"the tracked deep formations are what gen_chain_scenarios makes ({c.stdout.strip()}"
                              f"{c.stderr.strip()})")
     return check.result()
 
