@@ -41,6 +41,7 @@ function(visform_program name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} visform_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  set_property(GLOBAL APPEND PROPERTY VISFORM_PROGRAMS ${name})
 endfunction()
 
 # visform_test(<name> SOURCES ... [DEPS ...] [LABELS ...]) — a GoogleTest binary

@@ -7,7 +7,6 @@ if(TARGET visform::scenario AND TARGET visform::control)
   add_library(visform::controller_core ALIAS visform_controller_core)
 endif()
 if(TARGET visform_controller_core AND TARGET visform::dds)
-  find_package(CLI11 REQUIRED)
   visform_program(visform-controller SOURCES main.cpp controller_app.cpp
-                  DEPS visform::controller_core visform::dds CLI11::CLI11)
+                  DEPS visform::controller_core visform::dds visform::cli)
 endif()

@@ -9,9 +9,8 @@
 #include <limits>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
-
 #include "ideal_sim.hpp"
+#include "visform/cli/program.hpp"
 #include "visform/core/error.hpp"
 #include "visform/metrics/run_folder.hpp"
 #include "visform/metrics/summary.hpp"
@@ -19,26 +18,24 @@
 using namespace visform;
 
 int main(int argc, char** argv) {
-  CLI::App app{"visform-eps-sweep: follower settle time vs the high-gain observer's epsilon\n"
-               "for several measurement periods; writes eps_sweep.csv and eps_sweep.png."};
+  cli::Program program("visform-eps-sweep",
+                       "visform-eps-sweep: follower settle time vs the high-gain observer's "
+                       "epsilon\nfor several measurement periods; writes eps_sweep.csv and "
+                       "eps_sweep.png.");
+  CLI::App& app = program.app();
   std::string scenario_path, out;
   std::vector<double> eps = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1};
   std::vector<double> periods = {0.01, 0.03};
   bool no_plots = false;
   app.add_option("scenario", scenario_path, "scenario YAML (its followers' laws become OFB)")->required();
-  app.add_option("--eps", eps, "epsilons to try")->delimiter(',');
-  app.add_option("--periods", periods, "measurement periods [s] (multiples of time.dt)")->delimiter(',');
+  app.add_option("--eps", eps, "epsilons to try")->delimiter(',')->check(cli::positive());
+  app.add_option("--periods", periods, "measurement periods [s] (multiples of time.dt)")
+      ->delimiter(',')
+      ->check(cli::positive());
   app.add_option("--out", out, "output folder (default: runs/<scenario>-eps-sweep-<time>)");
   app.add_flag("--no-plots", no_plots, "skip eps_sweep.png");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
+  return program.run(argc, argv, [&] {
     const auto base = scenario::loadScenario(scenario_path);
-    for (double e : eps)
-      if (!(e > 0)) throw core::InputError("--eps: every epsilon must be > 0");
     for (double p : periods) {
       const double r = p / base.time.dt;
       if (!(p > 0) || std::abs(r - std::round(r)) > 1e-6)
@@ -80,12 +77,6 @@ int main(int argc, char** argv) {
       if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "visform-eps-sweep: plotting failed\n");
     }
     std::printf("results: %s\n", dir.c_str());
-    return 0;
-  } catch (const core::InputError& e) {
-    std::fprintf(stderr, "visform-eps-sweep: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "visform-eps-sweep: error: %s\n", e.what());
-    return 1;
-  }
+    return cli::kExitOk;
+  });
 }

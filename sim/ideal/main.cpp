@@ -7,10 +7,8 @@
 #include <iostream>
 #include <optional>
 
-#include <CLI/CLI.hpp>
-
 #include "ideal_sim.hpp"
-#include "visform/core/error.hpp"
+#include "visform/cli/program.hpp"
 #include "visform/metrics/run_files.hpp"
 #include "visform/metrics/string_report.hpp"
 #include "visform/metrics/summary.hpp"
@@ -18,9 +16,12 @@
 using namespace visform;
 
 int main(int argc, char** argv) {
-  CLI::App app{"visform-sim: simulate a formation with ideal (exact or noisy) relative sensing.\n"
-               "Writes trajectory.csv, errors.csv, run.json, status.json, events.json, summary.json\n"
-               "and PNG plots to a run folder (docs/run-folder.md)."};
+  cli::Program program(
+      "visform-sim",
+      "visform-sim: simulate a formation with ideal (exact or noisy) relative sensing.\n"
+      "Writes trajectory.csv, errors.csv, run.json, status.json, events.json, summary.json\n"
+      "and PNG plots to a run folder (docs/run-folder.md).");
+  CLI::App& app = program.app();
   std::string scenario_path, out;
   bool no_plots = false, quiet = false, string = false;
   double string_from = 0.0;
@@ -38,14 +39,7 @@ int main(int argc, char** argv) {
                  "drives track the commanded velocities with this gain [1/s] (the world's: 100) instead of "
                  "applying the laws' force and torque")
       ->check(CLI::NonNegativeNumber);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
-
-  try {
+  return program.run(argc, argv, [&] {
     const auto sc = scenario::loadScenario(scenario_path);
     metrics::RunInfo info;
     info.tool = "visform-sim";
@@ -110,12 +104,6 @@ int main(int argc, char** argv) {
       if (report) std::printf("%s", metrics::formatTable(*report).c_str());
     }
     std::printf("run folder: %s\n", dir.c_str());
-    return 0;
-  } catch (const core::InputError& e) {
-    std::fprintf(stderr, "visform-sim: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "visform-sim: error: %s\n", e.what());
-    return 1;
-  }
+    return cli::kExitOk;
+  });
 }

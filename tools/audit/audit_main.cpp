@@ -9,14 +9,15 @@
 // Runs for --duration seconds (0: until SIGINT/SIGTERM), rewriting --out
 // whenever discovery changes and once more at the end.
 // Exit: 0 clean, 1 violations, 2 bad usage, 3 DDS or file error.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 
 #include "discovery_monitor.hpp"
+#include "visform/cli/program.hpp"
 #include "visform/core/error.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/shutdown_signal.hpp"
@@ -24,8 +25,9 @@
 namespace visform::audit {
 namespace {
 
+// Exit codes beside cli::kExitOk and cli::kExitUsage: the verdict "violations"
+// is 1, so "could not look" (DDS or file error) is 3.
 constexpr int kExitViolations = 1;
-constexpr int kExitUsage = 2;
 constexpr int kExitFailure = 3;
 constexpr auto kPoll = std::chrono::milliseconds(200);
 
@@ -53,27 +55,20 @@ void printNew(const std::vector<Violation>& all, std::set<std::string>& printed)
 // Inside namespace visform: Fast DDS declares a global `namespace dds`, so
 // `using namespace visform` would make `dds::` ambiguous.
 int run(int argc, char** argv) {
-  CLI::App app("visform-audit: isolation audit reading DDS discovery (docs/architecture.md §1)");
+  cli::Program program("visform-audit",
+                       "visform-audit: isolation audit reading DDS discovery (docs/architecture.md §1)");
+  CLI::App& app = program.app();
   std::string out;
   double duration = 0;
-  int domain = -1;
+  std::optional<int> domain;
   app.add_option("--out", out, "JSON report file")->required();
-  app.add_option("--duration", duration, "seconds to run; 0 = until SIGINT/SIGTERM")->check(CLI::NonNegativeNumber);
-  app.add_option("--domain", domain, "DDS domain id (default: VISFORM_DOMAIN or 42)")->check(CLI::Range(0, 232));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "visform-audit: " << e.what() << "\n" << app.help();
-    return kExitUsage;
-  }
-
-  try {
+  app.add_option("--duration", duration, "seconds to run; 0 = until SIGINT/SIGTERM")->check(cli::nonNegative());
+  app.add_option("--domain", domain, "DDS domain id (default: VISFORM_DOMAIN or 42)")->check(cli::inRange(0, 232));
+  return program.run(argc, argv, [&] {
     dds::ShutdownSignal shutdown;
     DiscoveryMonitor monitor;
     auto options = dds::namedOptions("audit", {});
-    if (domain >= 0) options.domain = domain;
+    if (domain) options.domain = *domain;
     std::set<std::string> printed;
     std::size_t written = static_cast<std::size_t>(-1);
     {
@@ -97,14 +92,8 @@ int run(int argc, char** argv) {
     const bool clean = report["clean"].get<bool>();
     std::cout << "visform-audit: " << (clean ? "clean" : "VIOLATIONS") << ", " << report["participants"].size()
               << " participants, " << report["violations"].size() << " violations" << std::endl;
-    return clean ? 0 : kExitViolations;
-  } catch (const core::InputError& e) {
-    std::cerr << "visform-audit: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << "visform-audit: " << e.what() << "\n";
-    return kExitFailure;
-  }
+    return clean ? cli::kExitOk : kExitViolations;
+  }, kExitFailure);
 }
 
 }  // namespace visform::audit

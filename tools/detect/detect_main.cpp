@@ -2,7 +2,6 @@
 // file or a camera and prints one JSON line per frame; with --out DIR it also
 // writes annotated images (quads, IDs, robot axes).
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,9 +9,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <string>
 
 #include "annotate.hpp"
+#include "visform/cli/program.hpp"
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 #include "visform/vision/detector.hpp"
@@ -83,36 +84,42 @@ json frameJson(long frame, const vision::Detections& d,
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  cli::Program program(
+      "visform-detect",
       "Detects visform markers in an image, a video file or a camera (given by its index) and\n"
       "prints one JSON line per frame: decoded markers (robot, face, sub-pixel corners, Hamming\n"
       "distance, quality) and, per robot seen, the pose and the formation variables ell, alpha,\n"
-      "theta (eq 4.1-4.4) for the camera described by the options."};
+      "theta (eq 4.1-4.4) for the camera described by the options.");
+  CLI::App& app = program.app();
   std::string input;
   std::string outDir;
   std::string methodName = "lowe";
   std::string thresholdName = "modified_otsu";
-  double fovDeg = 60.0, fx = 0.0, fy = 0.0, cx = -1.0, cy = -1.0;
+  double fovDeg = 60.0;
+  std::optional<double> fx, fy, cx, cy;
   double d = 0.0, height = 0.28, tiltDeg = 0.0, panDeg = 0.0;
-  long maxFrames = -1;
+  std::optional<long> maxFrames;
   app.add_option("input", input, "image file, video file, or camera index (0, 1, ...)")->required();
   app.add_option("--out", outDir, "write annotated frames to this directory (created if missing)");
-  app.add_option("--method", methodName, "pose method: posit, pra or lowe");
-  app.add_option("--threshold", thresholdName, "modified_otsu, otsu or adaptive");
+  app.add_option("--method", methodName, "pose method")
+      ->check(CLI::IsMember({"posit", "pra", "lowe"}));
+  app.add_option("--threshold", thresholdName, "binarisation")
+      ->check(CLI::IsMember({"modified_otsu", "otsu", "adaptive"}));
   app.add_option("--fov", fovDeg, "horizontal field of view in degrees (when --fx is not given)")
-      ->check(CLI::Range(1.0, 179.0));
-  app.add_option("--fx", fx, "focal length in pixels (x)");
-  app.add_option("--fy", fy, "focal length in pixels (y; default fx)");
+      ->check(cli::inRange(1.0, 179.0));
+  app.add_option("--fx", fx, "focal length in pixels (x; default: from --fov)")
+      ->check(cli::positive());
+  app.add_option("--fy", fy, "focal length in pixels (y; default: fx)")->check(cli::positive());
   app.add_option("--cx", cx, "principal point x (default image centre)");
   app.add_option("--cy", cy, "principal point y (default image centre)");
-  app.add_option("--d", d, "camera offset ahead of the axle, m");
-  app.add_option("--height", height, "camera height above the floor, m");
+  app.add_option("--d", d, "camera offset ahead of the axle, m")->check(cli::nonNegative());
+  app.add_option("--height", height, "camera height above the floor, m")->check(cli::positive());
   app.add_option("--tilt", tiltDeg, "camera tilt in degrees, positive looks down");
   app.add_option("--pan", panDeg, "camera pan in degrees, positive turns left");
-  app.add_option("--max-frames", maxFrames, "stop after this many frames (video, camera)");
-  CLI11_PARSE(app, argc, argv);
-
-  try {
+  app.add_option("--max-frames", maxFrames,
+                 "stop after this many frames (video, camera; default: all)")
+      ->check(cli::positive());
+  return program.run(argc, argv, [&] {
     vision::DetectorConfig config;
     config.threshold.method = parseThreshold(thresholdName);
     vision::Detector detector(config);
@@ -140,7 +147,7 @@ int main(int argc, char** argv) {
 
     const double pan = core::deg2rad(panDeg);
     cv::Mat frame;
-    for (long n = 0; maxFrames < 0 || n < maxFrames; ++n) {
+    for (long n = 0; !maxFrames || n < *maxFrames; ++n) {
       if (!still.empty()) {
         if (n > 0) break;
         frame = still;
@@ -149,9 +156,9 @@ int main(int argc, char** argv) {
         break;
       }
       vision::CameraModel camera;
-      const double f = fx > 0.0 ? fx : 0.5 * frame.cols / std::tan(0.5 * core::deg2rad(fovDeg));
-      camera.K << f, 0.0, cx >= 0.0 ? cx : 0.5 * (frame.cols - 1), 0.0, fy > 0.0 ? fy : f,
-          cy >= 0.0 ? cy : 0.5 * (frame.rows - 1), 0.0, 0.0, 1.0;
+      const double f = fx.value_or(0.5 * frame.cols / std::tan(0.5 * core::deg2rad(fovDeg)));
+      camera.K << f, 0.0, cx.value_or(0.5 * (frame.cols - 1)), 0.0, fy.value_or(f),
+          cy.value_or(0.5 * (frame.rows - 1)), 0.0, 0.0, 1.0;
       camera.d = d;
       camera.height = height;
       camera.tilt = core::deg2rad(tiltDeg);
@@ -168,12 +175,6 @@ int main(int argc, char** argv) {
         }
       }
     }
-  } catch (const core::InputError& e) {
-    std::cerr << "visform-detect: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "visform-detect: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+    return cli::kExitOk;
+  });
 }

@@ -2,7 +2,6 @@
 // their physical size, so the markers of the simulation can be printed and
 // glued on real robots' octagons.
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "png_dpi.hpp"
+#include "visform/cli/program.hpp"
 #include "visform/core/error.hpp"
 #include "visform/markers/face_image.hpp"
 
@@ -23,26 +23,26 @@ constexpr double kMetresPerInch = 0.0254;
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  cli::Program program(
+      "visform-markers",
       "Writes the marker images of robot K as PNG files at their physical size (pHYs set to the\n"
       "given DPI): one file per octagon face, DIR/robot<K>_face<S>_<family>.png, with a white\n"
-      "quiet zone. Faces are octagon sides 0..7 (0 forward, counter-clockwise, 4 rear)."};
+      "quiet zone. Faces are octagon sides 0..7 (0 forward, counter-clockwise, 4 rear).");
+  CLI::App& app = program.app();
   int robot = -1;
   double dpi = 300.0;
   std::string outDir = ".";
   std::string familyName = "visform";
   std::vector<int> faces;
   double marginMm = 10.0;
-  app.add_option("--robot", robot, "robot id K")->required();
-  app.add_option("--dpi", dpi, "print resolution, dots per inch")->check(CLI::Range(30.0, 4800.0));
+  app.add_option("--robot", robot, "robot id K")->required()->check(cli::nonNegative());
+  app.add_option("--dpi", dpi, "print resolution, dots per inch")->check(cli::inRange(30.0, 4800.0));
   app.add_option("--out", outDir, "output directory (created if missing)");
   app.add_option("--family", familyName, "visform, tag36h11 or aruco4x4_50");
   app.add_option("--faces", faces, "octagon sides to write (default: the 5 rear faces 2..6)");
   app.add_option("--margin-mm", marginMm, "white margin around each marker, mm")
-      ->check(CLI::Range(0.0, 200.0));
-  CLI11_PARSE(app, argc, argv);
-
-  try {
+      ->check(cli::inRange(0.0, 200.0));
+  return program.run(argc, argv, [&] {
     const markers::Family family = markers::parseFamily(familyName);
     const markers::OctagonGeometry geometry;
     if (faces.empty()) faces = geometry.faces;
@@ -72,15 +72,6 @@ int main(int argc, char** argv) {
       std::printf("%s  marker %.1f x %.1f mm (%d x %d px at %.0f dpi), margin %.1f mm\n",
                   path.c_str(), mm.x(), mm.y(), size.width, size.height, dpi, marginMm);
     }
-  } catch (const core::InputError& e) {
-    std::fprintf(stderr, "visform-markers: %s\n", e.what());
-    return 2;
-  } catch (const core::Error& e) {
-    std::fprintf(stderr, "visform-markers: %s\n", e.what());
-    return 1;
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::fprintf(stderr, "visform-markers: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return cli::kExitOk;
+  });
 }

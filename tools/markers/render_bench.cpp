@@ -7,13 +7,13 @@
 // Wall time depends on what else the machine runs; "cpu ms" (process CPU
 // time, llvmpipe's worker threads included, divided by frames) does not.
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <vector>
 
+#include "visform/cli/program.hpp"
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 #include "visform/render/renderer.hpp"
@@ -46,21 +46,21 @@ render::Scene makeScene(int n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Cost per frame of the synthetic camera (libs/render), as a table."};
+  cli::Program program("visform-render-bench",
+                       "Cost per frame of the synthetic camera (libs/render), as a table.");
+  CLI::App& app = program.app();
   int frames = 200;
   int width = 640;
   int height = 480;
   int samples = render::RendererConfig{}.samples;
   double hfovDeg = 60.0;
-  app.add_option("--frames", frames, "frames per row of the table")->check(CLI::PositiveNumber);
-  app.add_option("--width", width, "image width")->check(CLI::PositiveNumber);
-  app.add_option("--height", height, "image height")->check(CLI::PositiveNumber);
-  app.add_option("--samples", samples, "MSAA samples (0 = off)")->check(CLI::NonNegativeNumber);
+  app.add_option("--frames", frames, "frames per row of the table")->check(cli::positive());
+  app.add_option("--width", width, "image width")->check(cli::positive());
+  app.add_option("--height", height, "image height")->check(cli::positive());
+  app.add_option("--samples", samples, "MSAA samples (0 = off)")->check(cli::nonNegative());
   app.add_option("--hfov", hfovDeg, "horizontal field of view, degrees")
-      ->check(CLI::Range(1.0, 170.0));
-  CLI11_PARSE(app, argc, argv);
-
-  try {
+      ->check(cli::inRange(1.0, 170.0));
+  return program.run(argc, argv, [&] {
     render::RendererConfig config;
     config.width = width;
     config.height = height;
@@ -103,9 +103,6 @@ int main(int argc, char** argv) {
         }
       }
     }
-  } catch (const visform::core::Error& e) {
-    std::fprintf(stderr, "visform-render-bench: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return cli::kExitOk;
+  });
 }

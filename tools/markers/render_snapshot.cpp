@@ -4,7 +4,6 @@
 //
 //   visform-render-snapshot --robot 1,1.5,0.2,0 --robot 2,3,-0.5,0.5,tag36h11 --out view.png
 
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "visform/cli/program.hpp"
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 #include "visform/render/renderer.hpp"
@@ -55,7 +55,9 @@ render::SceneRobot parseRobot(const std::string& spec) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Renders one synthetic camera frame of robots at given poses to a PNG."};
+  cli::Program program("visform-render-snapshot",
+                       "Renders one synthetic camera frame of robots at given poses to a PNG.");
+  CLI::App& app = program.app();
   std::vector<std::string> robots;
   std::string camera = "0,0,0";
   std::string out = "snapshot.png";
@@ -73,26 +75,25 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--camera", camera, "pose x,y,theta of the robot carrying the camera");
   app.add_option("--pan", pan, "camera pan angle, rad");
-  app.add_option("--d", mount.d, "camera distance ahead of the axle, m");
-  app.add_option("--mount-height", mount.height, "camera height above the floor, m");
+  app.add_option("--d", mount.d, "camera distance ahead of the axle, m")->check(cli::nonNegative());
+  app.add_option("--mount-height", mount.height, "camera height above the floor, m")
+      ->check(cli::positive());
   app.add_option("--tilt", mount.tilt, "camera tilt down, rad");
-  app.add_option("--width", width, "image width")->check(CLI::PositiveNumber);
-  app.add_option("--height", height, "image height")->check(CLI::PositiveNumber);
+  app.add_option("--width", width, "image width")->check(cli::positive());
+  app.add_option("--height", height, "image height")->check(cli::positive());
   app.add_option("--hfov", hfovDeg, "horizontal field of view, degrees")
-      ->check(CLI::Range(1.0, 170.0));
+      ->check(cli::inRange(1.0, 170.0));
   app.add_flag("--rgb", rgb, "rgb8 instead of mono8");
   app.add_flag("--no-floor", noFloor, "leave the floor out");
-  app.add_option("--fog", fx.fogDensity, "fog density, 1/m")->check(CLI::NonNegativeNumber);
+  app.add_option("--fog", fx.fogDensity, "fog density, 1/m")->check(cli::nonNegative());
   app.add_option("--noise", fx.noiseStddev, "pixel noise sigma, grey levels")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--blur", fx.blurSigma, "blur sigma, px")->check(CLI::NonNegativeNumber);
-  app.add_option("--gain", fx.gain, "lighting gain");
+      ->check(cli::nonNegative());
+  app.add_option("--blur", fx.blurSigma, "blur sigma, px")->check(cli::nonNegative());
+  app.add_option("--gain", fx.gain, "lighting gain")->check(cli::positive());
   app.add_option("--offset", fx.offset, "lighting offset, grey levels");
   app.add_option("--seed", seed, "noise seed");
   app.add_option("--out", out, "output PNG");
-  CLI11_PARSE(app, argc, argv);
-
-  try {
+  return program.run(argc, argv, [&] {
     render::Scene scene;
     scene.floor.visible = !noFloor;
     for (const auto& spec : robots) scene.robots.push_back(parseRobot(spec));
@@ -115,12 +116,6 @@ int main(int argc, char** argv) {
     std::printf("%s: %dx%d %s, K = [%.2f 0 %.2f; 0 %.2f %.2f; 0 0 1]\n", out.c_str(), width, height,
                 rgb ? "rgb8" : "mono8", cam.intrinsics.fx, cam.intrinsics.cx, cam.intrinsics.fy,
                 cam.intrinsics.cy);
-  } catch (const core::InputError& e) {
-    std::fprintf(stderr, "visform-render-snapshot: %s\n", e.what());
-    return 2;
-  } catch (const core::Error& e) {
-    std::fprintf(stderr, "visform-render-snapshot: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return cli::kExitOk;
+  });
 }

@@ -3,11 +3,10 @@
 // they never parse YAML themselves. --check: whether every follower's spec is
 // feasible along its leader's trajectory (scenario/feasibility.hpp).
 
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "visform/core/error.hpp"
+#include "visform/cli/program.hpp"
 #include "visform/scenario/feasibility.hpp"
 #include "visform/scenario/markers.hpp"
 #include "visform/scenario/scenario.hpp"
@@ -15,19 +14,17 @@
 using namespace visform;
 
 int main(int argc, char** argv) {
-  CLI::App app{"visform-scenario-info: check a scenario and print its robots and settings as JSON"};
+  cli::Program program(
+      "visform-scenario-info",
+      "visform-scenario-info: check a scenario and print its robots and settings as JSON");
   std::string path;
   bool check = false;
+  CLI::App& app = program.app();
   app.add_option("scenario", path, "scenario YAML file")->required();
   app.add_flag("--check", check,
                "instead: the speed and turn rate each follower's spec demands along its leader's "
                "trajectory; one line per follower beyond vmax or its turn bound, exit code 3 then");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
+  return program.run(argc, argv, [&] {
     const auto sc = scenario::loadScenario(path);
     scenario::checkMarkerIds(sc);  // the world draws, and the vision reads, these faces
     if (check) {
@@ -68,12 +65,6 @@ int main(int argc, char** argv) {
       j["robots"].push_back(o);
     }
     std::printf("%s\n", j.dump().c_str());
-    return 0;
-  } catch (const core::InputError& e) {
-    std::fprintf(stderr, "visform-scenario-info: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "visform-scenario-info: error: %s\n", e.what());
-    return 1;
-  }
+    return cli::kExitOk;
+  });
 }

@@ -5,7 +5,6 @@
 // OpenCV ArUco (DICT_4X4_50), each on faces dressed in its own family, one
 // thread each. Prints tables; --out writes CSV and PNG plots; --json a summary.
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -18,6 +17,7 @@
 #include "peers.hpp"
 #include "report.hpp"
 #include "scenes.hpp"
+#include "visform/cli/program.hpp"
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 #include "visform/render/renderer.hpp"
@@ -103,13 +103,15 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  cli::Program program(
+      "visform-vision-bench",
       "Compares visform's marker pipeline with AprilTag 3 and OpenCV ArUco on identical rendered\n"
-      "scenes: detection rate, wrong IDs, pose error per distance, ms per frame (one thread)."};
+      "scenes: detection rate, wrong IDs, pose error per distance, ms per frame (one thread).");
+  CLI::App& app = program.app();
   int frames = 2000;
   std::uint64_t seed = 1;
   std::string outDir, jsonFile, framesDir;
-  app.add_option("--frames", frames, "number of scenes")->check(CLI::Range(1, 10000000));
+  app.add_option("--frames", frames, "number of scenes")->check(cli::inRange(1, 10000000));
   app.add_option("--seed", seed, "scene seed");
   app.add_option("--out", outDir, "write detection.csv, pose.csv, timing.csv and PNG plots here");
   app.add_option("--json", jsonFile, "write the summary JSON here");
@@ -122,9 +124,7 @@ int main(int argc, char** argv) {
                "print every wrong id, every in-spec miss and every robot dropped as physically "
                "impossible to stderr");
   app.add_option("--save", saveList, "frame numbers to save (visform-dressed) into --save-frames");
-  CLI11_PARSE(app, argc, argv);
-
-  try {
+  return program.run(argc, argv, [&] {
     cv::setNumThreads(1);
     bench::BenchCamera cam;
     render::Renderer renderer(render::RendererConfig{cam.width, cam.height});
@@ -223,12 +223,6 @@ int main(int argc, char** argv) {
       if (!f) throw core::Error(jsonFile + ": cannot write");
       f << bench::toJson(stats, frames).dump(2) << "\n";
     }
-  } catch (const core::InputError& e) {
-    std::cerr << "visform-vision-bench: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "visform-vision-bench: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+    return cli::kExitOk;
+  });
 }
