@@ -23,7 +23,7 @@ find_package(GTest REQUIRED)
 
 # Pure libraries, in dependency order (docs/architecture.md §4). A folder that does not exist
 # yet is skipped, so the tree builds while pieces are being added.
-set(VISFORM_LIBS core cli model estimation control formation markers render vision scenario metrics dds)
+set(VISFORM_LIBS core cli model estimation control formation markers render vision scenario metrics dds messages)
 # Working on one part: -DVISFORM_ONLY="core;formation;scenario;sim/ideal" configures
 # just those folders (libraries, their tests and programs). Empty: everything.
 set(VISFORM_ONLY "" CACHE STRING "Folders to configure (empty = all)")

@@ -40,9 +40,7 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
           dds::topics::odom(options.robot), dds::qos::odom())),
       observations_(participant_.makeReader<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
-      status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(
-          dds::topics::status(options.robot), dds::qos::status())),
-      next_status_(Clock::now()) {
+      status_(participant_, options.robot, "controller") {
   if (!opt_.trace_path.empty()) {
     trace_.open(opt_.trace_path);
     if (!trace_) throw std::runtime_error("cannot write " + opt_.trace_path);
@@ -59,8 +57,8 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
   // vision answers at all (a dead vision service must not delay every
   // command). Then use the frame of this tick (lockstep) or the newest one.
   for (auto& m : observations_.takeAll()) pending_.push_back(std::move(m));
-  used_frame_ns_ = -1;
-  std::int64_t expect = -1;
+  used_frame_ns_.reset();
+  std::optional<std::int64_t> expect;  // stamp of the frame to wait for
   const std::int64_t frame_ns = ticks_per_frame_ * dt_ns_;
   // Lockstep: this tick uses the frame taken camera.latency earlier, if that
   // tick was a camera tick.
@@ -69,18 +67,18 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
   if (!core_.isLeader()) {
     if (opt_.lockstep) {
       if (camera_tick) expect = due_ns;
-    } else if (newest_seen_ns_ >= 0 && stamp_ns - newest_seen_ns_ <= 5 * frame_ns) {
+    } else if (newest_seen_ns_ && stamp_ns - *newest_seen_ns_ <= 5 * frame_ns) {
       expect = stamp_ns - stamp_ns % frame_ns;
     }
   }
   auto has = [&] {
     return std::any_of(pending_.begin(), pending_.end(),
-                       [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= expect; });
+                       [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= *expect; });
   };
-  if (expect >= 0 && expect > newest_seen_ns_ && !has()) {
-    const double wait = opt_.lockstep             ? opt_.observation_timeout
-                        : opt_.realtime_wait >= 0 ? opt_.realtime_wait
-                                                  : 0.9 * static_cast<double>(dt_ns_) * 1e-9;
+  if (expect && (!newest_seen_ns_ || *expect > *newest_seen_ns_) && !has()) {
+    const double wait = opt_.lockstep ? opt_.observation_timeout
+                                      : opt_.realtime_wait.value_or(
+                                            0.9 * static_cast<double>(dt_ns_) * 1e-9);
     const auto deadline = Clock::now() + std::chrono::microseconds(std::llround(wait * 1e6));
     while (!has() && Clock::now() < deadline && !shutdown_.requested())
       if (auto m = observations_.waitForSample(
@@ -88,7 +86,8 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
         pending_.push_back(std::move(*m));
   }
   for (const auto& m : pending_)
-    newest_seen_ns_ = std::max(newest_seen_ns_, dds::toNanoseconds(m.stamp()));
+    newest_seen_ns_ = std::max(newest_seen_ns_.value_or(dds::toNanoseconds(m.stamp())),
+                               dds::toNanoseconds(m.stamp()));
   std::optional<visform::msg::Observations> use;
   if (opt_.lockstep) {
     std::vector<visform::msg::Observations> later;
@@ -114,19 +113,8 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
   return seen;
 }
 
-void ControllerApp::publishStatus(std::int64_t stamp_ns, const std::string& message) {
-  visform::msg::ServiceStatus s;
-  s.stamp(dds::toTime(stamp_ns));
-  s.robot(static_cast<std::uint32_t>(opt_.robot));
-  s.service("controller");
-  s.mode(core_.mode());
-  s.message(message);
-  s.heartbeat(++heartbeat_);
-  status_.write(s);
-}
-
 int ControllerApp::run() {
-  std::cout << "controller robot" << opt_.robot << ": " << core_.mode() << ", "
+  std::cout << "controller robot" << opt_.robot << ": " << toString(core_.mode()) << ", "
             << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain()
             << std::endl;
   last_mode_ = core_.mode();
@@ -142,26 +130,14 @@ int ControllerApp::run() {
   // receive thread of its own (receiveThreadPerReader), so frameFor may wait
   // there. This thread only writes the status.
   odom_.onData([this] { pump_.kick(); });
-  try {
-    pump_.kick();  // samples that came before the callback was set
-    while (!shutdown_.requested()) {
-      shutdown_.waitFor(std::chrono::milliseconds(100));
-      pump_.rethrowFailure();  // what answering a sample threw
-      pump_.locked([&] {
-        if (Clock::now() >= next_status_) {
-          publishStatus(std::max<std::int64_t>(last_stamp_, 0),
-                        last_status_ == "ok" ? "" : last_status_);
-          next_status_ = Clock::now() + std::chrono::milliseconds(500);
-          if (trace_.is_open()) trace_.flush();  // a killed service loses at most 0.5 s of it
-        }
-      });
-    }
-  } catch (...) {
-    odom_.onData({});  // no callback may outlive this object
-    throw;
-  }
-  odom_.onData({});  // waits for a running call
-  pump_.locked([&] { publishStatus(std::max<std::int64_t>(last_stamp_, 0), "shutting down"); });
+  dds::serve(
+      pump_, shutdown_, status_,
+      [this] {
+        if (trace_.is_open()) trace_.flush();  // a killed service loses at most a status period
+        return dds::ServiceState{last_stamp_.value_or(0), toString(core_.mode()),
+                                 last_status_ == "ok" ? "" : last_status_};
+      },
+      [this] { odom_.onData({}); });  // waits for a running call
   return 0;
 }
 
@@ -210,21 +186,22 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
   // The world sends a tick's odometry again while it misses our command
   // (best effort, dds::qos::odom): answer with the same command.
   if (stamp_ns == last_stamp_ && last_cmd_) cmd_->write(*last_cmd_);
-  if (stamp_ns <= last_stamp_) return;  // repeated or out of order
+  if (last_stamp_ && stamp_ns <= *last_stamp_) return;  // repeated or out of order
   last_stamp_ = stamp_ns;
   const auto frame = frameFor(stamp_ns);
   const int corrections_before = core_.corrections();
   const control::Command c =
       core_.step(static_cast<double>(stamp_ns) * 1e-9, reading.v, reading.omega, frame);
+  const std::string status = core_.statusText();
   if (core_.corrections() != corrections_before)
-    std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: " << c.status
+    std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: " << status
               << '\n';
-  if (core_.mode() != last_mode_ || (opt_.verbose && c.status != last_status_)) {
+  if (core_.mode() != last_mode_ || (opt_.verbose && status != last_status_)) {
     std::cout << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: mode "
-              << core_.mode() << ", " << c.status << std::endl;
+              << toString(core_.mode()) << ", " << status << std::endl;
     last_mode_ = core_.mode();
   }
-  last_status_ = c.status;
+  last_status_ = status;
   geometry_msgs::msg::dds_::TwistStamped_ msg;
   msg.header().stamp(odom.header().stamp());
   msg.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");
@@ -232,8 +209,8 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
   msg.twist().angular().z(c.w);
   cmd_->write(msg);
   last_cmd_ = std::move(msg);
-  if (trace_.is_open() && used_frame_ns_ >= 0 && !core_.isLeader())
-    trace_ << stamp_ns << ',' << used_frame_ns_ << '\n';
+  if (trace_.is_open() && used_frame_ns_ && !core_.isLeader())
+    trace_ << stamp_ns << ',' << *used_frame_ns_ << '\n';
 }
 
 }  // namespace visform::controller

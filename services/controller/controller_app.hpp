@@ -6,7 +6,6 @@
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
-#include <visform/msg/ServiceStatusPubSubTypes.h>
 
 #include <chrono>
 #include <cstdint>
@@ -29,8 +28,8 @@ struct ControllerOptions {
   // Realtime: on a camera tick, wait up to this long for that frame's
   // observation before computing the tick's command, so the command already
   // uses it (the world applies the newest command at every physics step and
-  // keeps the previous one meanwhile) [wall s]; < 0: 0.9 control periods.
-  double realtime_wait = -1.0;
+  // keeps the previous one meanwhile) [wall s]; unset: 0.9 control periods.
+  std::optional<double> realtime_wait;
   bool verbose = false;
   std::string trace_path;  // if set: CSV of each command and the frame it used
 };
@@ -43,7 +42,6 @@ class ControllerApp {
 
  private:
   std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns);
-  void publishStatus(std::int64_t stamp_ns, const std::string& message);
   void onOdometry();     // takes and answers every odometry sample that has come
   void waitForVision();  // before cmd_vel exists (see there)
   void answer(const dds::OdometryMsg& odom);
@@ -61,21 +59,19 @@ class ControllerApp {
   // Created by run() once a follower's vision service is matched: the
   // world's start-up check waits for this writer (waitForVision says why).
   std::optional<dds::Writer<geometry_msgs::msg::dds_::TwistStamped_PubSubType>> cmd_;
-  dds::Writer<visform::msg::ServiceStatusPubSubType> status_;
+  dds::StatusWriter status_;
   std::vector<visform::msg::Observations> pending_;  // observations not yet used (realtime / early)
-  std::int64_t used_frame_ns_ = -1;                  // stamp of the frame frameFor() returned
-  std::int64_t newest_seen_ns_ = -1;                 // stamp of the newest observations received
+  std::optional<std::int64_t> used_frame_ns_;   // stamp of the frame frameFor() returned
+  std::optional<std::int64_t> newest_seen_ns_;  // stamp of the newest observations received
   std::optional<geometry_msgs::msg::dds_::TwistStamped_> last_cmd_;  // answer to a repeated tick
   std::ofstream trace_;
-  std::uint64_t heartbeat_ = 0;
-  std::chrono::steady_clock::time_point next_status_;
   // Runs onOdometry on the odometry reader's receive thread (and once on
   // run()'s); its mutex, held meanwhile, guards everything below and above
   // that run() uses too.
   dds::Pump pump_{[this] { onOdometry(); }};
-  std::int64_t last_stamp_ = -1;
-  std::string last_status_ = "ok";
-  std::string last_mode_;
+  std::optional<std::int64_t> last_stamp_;  // of the newest odometry answered
+  std::string last_status_ = "ok";          // ControllerCore::statusText()
+  Mode last_mode_ = Mode::Leader;
 };
 
 }  // namespace visform::controller

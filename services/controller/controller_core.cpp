@@ -8,11 +8,41 @@
 
 namespace visform::controller {
 
+const char* toString(Mode mode) {
+  switch (mode) {
+    case Mode::Leader: return "leader";
+    case Mode::Lf: return "lf";
+    case Mode::TwoLf: return "2lf";
+    case Mode::LfFallback: return "lf-fallback";
+    case Mode::Acquiring: return "acquiring";
+    case Mode::Stopped: return "stopped";
+    case Mode::Turning: return "turning";
+  }
+  return "?";
+}
+
+std::string toString(Mode mode, const TickStatus& status) {
+  if (status.replaced) return "non-finite command replaced by a stop";
+  std::string out;
+  if (mode == Mode::Acquiring) {
+    out = "looking for both leaders";
+  } else if (mode == Mode::Turning) {
+    out = "turning toward the leader lost behind";
+  } else if (mode == Mode::LfFallback && status.fallback_leader) {
+    out = "fallback to robot" + std::to_string(*status.fallback_leader);
+    if (status.law != control::CommandStatus::Ok) out += ": " + control::toString(status.law);
+  } else {
+    out = control::toString(status.law);
+  }
+  if (status.clamped) out += " (clamped)";
+  return out;
+}
+
 ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     : robot_(sc.robot(robot)), dt_(sc.time.dt), pose_(robot_.pose) {
   if (robot_.isLeader()) {
     leader_ = std::make_unique<control::LeaderController>(*robot_.trajectory, robot_.limits);
-    mode_ = "leader";
+    mode_ = Mode::Leader;
     return;
   }
   if (!robot_.follow)
@@ -33,7 +63,7 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
       tr.dukf = std::make_unique<estimation::LeaderVelocityDukf>(cfg);
     }
   }
-  mode_ = leaders_.size() == 2 ? "2lf" : "lf";
+  mode_ = leaders_.size() == 2 ? Mode::TwoLf : Mode::Lf;
   std::map<int, double> offsets;
   for (const auto& r : sc.robots) offsets[r.id] = r.limits.d;
   shape_ = formation::designedShape(sc.graph, offsets);
@@ -41,7 +71,7 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
 
 bool ControllerCore::visible(int id, double t) const {
   const Track& tr = tracks_.at(id);
-  return t - tr.last_seen <= kLeaderLostAfter + 1e-9;
+  return tr.last_seen && t - *tr.last_seen <= kLeaderLostAfter + 1e-9;
 }
 
 control::Command ControllerCore::step(double t, double v, double w,
@@ -56,8 +86,12 @@ control::Command ControllerCore::step(double t, double v, double w,
     pose_.y += v * dt_ * std::sin(th);
   }
   pose_.theta = core::wrapAngle(th + w * dt_);
-  if (leader_) return sanitize(leader_->step(t, pose_, v, w, dt_));
-  return sanitize(followerStep(t, v, w, frame));
+  status_ = {};
+  const control::Command c =
+      leader_ ? leader_->step(t, pose_, v, w, dt_) : followerStep(t, v, w, frame);
+  status_.law = c.status;
+  status_.fallback_leader = fallback_leader_;
+  return sanitize(c);
 }
 
 control::Command ControllerCore::followerStep(double t, double v, double w,
@@ -98,18 +132,16 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   const bool all_visible =
       std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return visible(id, t); });
   const bool never_seen_one = std::any_of(
-      leaders_.begin(), leaders_.end(), [&](int id) { return tracks_.at(id).last_seen < -1e299; });
+      leaders_.begin(), leaders_.end(), [&](int id) { return !tracks_.at(id).last_seen; });
   if (leaders_.size() == 2 && !all_visible && never_seen_one && t < kAcquireTimeout) {
     fallback_.reset();
-    fallback_leader_ = -1;
-    mode_ = "acquiring";
+    fallback_leader_.reset();
+    mode_ = Mode::Acquiring;
     // A never-seen leader's view is invalid, so the spec's law is already
     // slowing down safely ("leader lost"): keep its command.
-    control::Command c = primary;
-    c.status = "looking for both leaders";
-    return c;
+    return primary;
   }
-  int alternative = -1;
+  std::optional<int> alternative;
   if (!all_visible) {
     if (declared_fallback_ && visible(*declared_fallback_, t)) {
       alternative = *declared_fallback_;
@@ -118,27 +150,27 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
         if (visible(id, t)) alternative = id;  // Remark 5.1.5: keep the leader still in view
     }
   }
-  if (alternative < 0) {
+  if (!alternative) {
     fallback_.reset();
-    fallback_leader_ = -1;
-    mode_ = all_visible ? (leaders_.size() == 2 ? "2lf" : "lf") : "stopped";
+    fallback_leader_.reset();
+    mode_ = all_visible ? (leaders_.size() == 2 ? Mode::TwoLf : Mode::Lf) : Mode::Stopped;
     if (!all_visible)
       if (auto turn = turnToLook(t, v, primary)) return *turn;
     return primary;  // the law itself slows down safely while a leader is not seen
   }
-  if (!fallback_ || fallback_leader_ != alternative) {
+  if (!fallback_ || fallback_leader_ != *alternative) {
     // Take the follower's designed place relative to the leader it still sees
     // (the formation's shape, from the scenario every robot reads): from there
     // the lost leader is where the spec put it, in view. Holding the relative
     // position it happens to have instead can hold the lost leader hidden
     // behind the other one for good. Without a designed place: hold that.
-    const auto& view = tracks_[alternative].view;
+    const auto& view = tracks_[*alternative].view;
     control::FollowerSpec spec;
     spec.mode_leaders = 1;
     spec.ell_d = view.ell;
     spec.second_d = view.alpha;
     if (const auto place =
-            formation::designedLfSpec(shape_, alternative, robot_.id, robot_.limits.d)) {
+            formation::designedLfSpec(shape_, *alternative, robot_.id, robot_.limits.d)) {
       spec.ell_d = place->ell;
       spec.second_d = place->alpha;
     }
@@ -147,12 +179,9 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
     fallback_leader_ = alternative;
   }
   control::FollowerSample fs = sample;
-  fs.leaders = {tracks_[alternative].view, control::LeaderView{}};
-  mode_ = "lf-fallback";
-  control::Command c = fallback_->step(fs, dt_);
-  c.status =
-      "fallback to robot" + std::to_string(alternative) + (c.status == "ok" ? "" : ": " + c.status);
-  return c;
+  fs.leaders = {tracks_[*alternative].view, control::LeaderView{}};
+  mode_ = Mode::LfFallback;
+  return fallback_->step(fs, dt_);
 }
 
 std::optional<control::Command> ControllerCore::turnToLook(double t, double v,
@@ -161,9 +190,9 @@ std::optional<control::Command> ControllerCore::turnToLook(double t, double v,
   const Track* last = nullptr;
   for (int id : leaders_) {
     const Track& tr = tracks_.at(id);
-    if (tr.last_seen > -1e299 && (!last || tr.last_seen > last->last_seen)) last = &tr;
+    if (tr.last_seen && (!last || *tr.last_seen > *last->last_seen)) last = &tr;
   }
-  if (!last || t - last->last_seen < kTurnToLookAfter || std::abs(v) >= kTurnToLookBelow ||
+  if (!last || t - *last->last_seen < kTurnToLookAfter || std::abs(v) >= kTurnToLookBelow ||
       turned_ >= 2.0 * M_PI)
     return std::nullopt;
   // Its bearing now, had it stood still: the own turn since moves it the other way.
@@ -173,8 +202,7 @@ std::optional<control::Command> ControllerCore::turnToLook(double t, double v,
   control::Command c = law;  // its v: the safe stop
   c.w = std::copysign(std::min(kTurnToLookRate, robot_.limits.wmax), beta);
   turned_ += std::abs(c.w) * dt_;
-  mode_ = "turning";
-  c.status = "turning toward the leader lost behind";
+  mode_ = Mode::Turning;
   return c;
 }
 
@@ -184,14 +212,14 @@ control::Command ControllerCore::sanitize(control::Command c) {
     ++corrections_;
     c.v = 0.0;
     c.w = 0.0;
-    c.status = "non-finite command replaced by a stop";
+    status_.replaced = true;
     return c;
   }
   if (std::abs(c.v) > lim.vmax || std::abs(c.w) > lim.wmax) {
     ++corrections_;
     c.v = std::clamp(c.v, -lim.vmax, lim.vmax);
     c.w = std::clamp(c.w, -lim.wmax, lim.wmax);
-    c.status += " (clamped)";
+    status_.clamped = true;
   }
   return c;
 }

@@ -23,6 +23,36 @@
 
 namespace visform::controller {
 
+// What a robot's controller is doing.
+enum class Mode {
+  Leader,      // a formation leader: its reference trajectory
+  Lf,          // a follower of one leader, in view
+  TwoLf,       // a follower of two leaders, both in view
+  LfFallback,  // a two-leader follower that lost one leader (Remark 5.1.5), or a
+               // follower whose leader is lost but its declared fallback is in
+               // view: lf on that one, at its designed place
+  Acquiring,   // a two-leader follower that has not yet seen one of its leaders:
+               // it slows down and looks (kAcquireTimeout)
+  Stopped,     // a follower with no leader in view: slowing down to a stop
+  Turning,     // stopped, and turning in place toward a leader lost behind it
+};
+// "leader", "lf", "2lf", "lf-fallback", "acquiring", "stopped", "turning":
+// the words of the status topic and the logs.
+const char* toString(Mode mode);
+
+// Why a tick's command is what it is, beyond the mode.
+struct TickStatus {
+  control::CommandStatus law = control::CommandStatus::Ok;  // the law that ran
+  std::optional<int> fallback_leader;  // Mode::LfFallback: the robot followed
+  bool clamped = false;   // the law's command exceeded the robot's limits
+  bool replaced = false;  // it was not finite: replaced by a stop
+  bool operator==(const TickStatus&) const = default;
+};
+// The tick's status in words: "ok", the law's status ("leader lost"), the
+// mode's ("looking for both leaders", "turning toward the leader lost
+// behind", "fallback to robot2[: <law's status>]"), " (clamped)" appended.
+std::string toString(Mode mode, const TickStatus& status);
+
 // One robot seen in one frame (from visform::msg::RobotObservation).
 struct Seen {
   int id = 0;
@@ -39,12 +69,10 @@ class ControllerCore {
                         const std::optional<std::vector<Seen>>& frame);
 
   bool isLeader() const { return leader_ != nullptr; }
-  // "leader", "lf", "2lf", "lf-fallback" (a two-leader follower that lost one
-  // leader, Remark 5.1.5: lf on the other, at its designed place), "acquiring" (a two-leader
-  // follower that has not yet seen one of its leaders: it slows down and looks, see
-  // kAcquireTimeout), "stopped" (a follower with no leader in view),
-  // "turning" (stopped, and turning in place toward a leader lost behind it).
-  const std::string& mode() const { return mode_; }
+  Mode mode() const { return mode_; }
+  // Of the last step().
+  const TickStatus& status() const { return status_; }
+  std::string statusText() const { return toString(mode_, status_); }
   // Commands that had to be clamped or replaced (NaN) so far.
   int corrections() const { return corrections_; }
   const core::Pose2& deadReckoned() const { return pose_; }
@@ -61,7 +89,7 @@ class ControllerCore {
   std::unique_ptr<control::FollowerController> fallback_;  // 2lf lost one leader: lf on the other
   struct Track {
     control::LeaderView view;   // from the last frame (valid = seen in it)
-    double last_seen = -1e300;  // [s]
+    std::optional<double> last_seen;  // [s]; unset: never seen
     double last_beta = 0.0;     // eq 5.4 bearing beta = alpha + theta when last seen [rad]
     double heading_seen = 0.0;  // own dead-reckoned heading then [rad]
     std::unique_ptr<estimation::LeaderVelocityDukf> dukf;  // PSFB only
@@ -70,7 +98,7 @@ class ControllerCore {
 
   std::vector<int> leaders_;                    // i (and j) of the spec
   std::optional<int> declared_fallback_;        // formation::Spec::fallback
-  int fallback_leader_ = -1;                    // the robot fallback_ follows
+  std::optional<int> fallback_leader_;          // the robot fallback_ follows
   std::map<int, Track> tracks_;                 // leaders and the declared fallback
   std::map<int, formation::ShapePoint> shape_;  // the designed formation (fallback places)
   bool needs_leader_velocity_ = false;
@@ -79,7 +107,8 @@ class ControllerCore {
   std::optional<control::Command> turnToLook(double t, double v, const control::Command& law);
   double turned_ = 0.0;  // [rad] turned in place since every leader was last seen
   core::Pose2 pose_;     // dead-reckoned from odometry (leader waypoints)
-  std::string mode_;
+  Mode mode_ = Mode::Leader;
+  TickStatus status_;
   int corrections_ = 0;
 };
 

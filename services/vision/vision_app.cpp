@@ -6,10 +6,20 @@
 #include <stdexcept>
 
 #include "frame_check.hpp"
+#include "visform/messages/observation.hpp"
 
 namespace visform::vision_service {
 
 using Clock = std::chrono::steady_clock;
+
+const char* toString(VisionMode mode) {
+  switch (mode) {
+    case VisionMode::Waiting: return "waiting";
+    case VisionMode::Searching: return "searching";
+    case VisionMode::Tracking: return "tracking";
+  }
+  return "?";
+}
 
 VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
                      const dds::ShutdownSignal& shutdown)
@@ -27,8 +37,7 @@ VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
           dds::topics::observations(options.robot), dds::qos::observations())),
       pan_cmd_(participant_.makeWriter<visform::msg::PanPubSubType>(
           dds::topics::panCommand(options.robot), dds::qos::pan())),
-      status_(participant_.makeWriter<visform::msg::ServiceStatusPubSubType>(
-          dds::topics::status(options.robot), dds::qos::status())) {
+      status_(participant_, options.robot, "vision") {
   if (!opt_.log_path.empty()) {
     log_.open(opt_.log_path);
     if (!log_) throw std::runtime_error("cannot write " + opt_.log_path);
@@ -171,40 +180,9 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
   out.stamp(frame.header().stamp());
   out.observer(static_cast<std::uint32_t>(opt_.robot));
   out.frame_seq(frames_ - 1);
-  for (const auto& o : seen) {
-    visform::msg::RobotObservation r;
-    r.robot_id(static_cast<std::uint32_t>(o.robot));
-    r.ell(o.vars.ell);
-    r.alpha(o.vars.alpha);
-    r.theta(o.vars.theta);
-    r.theta_t(o.vars.thetaT);
-    r.theta_m(o.vars.thetaM);
-    r.xc(o.vars.pc.x());
-    r.yc(o.vars.pc.y());
-    r.zc(o.vars.pc.z());
-    std::array<double, 9> cov{};
-    for (int i = 0; i < 9; ++i) cov[static_cast<std::size_t>(i)] = o.covariance(i / 3, i % 3);
-    r.covariance(cov);
-    std::vector<std::uint32_t> faces;
-    for (int f : o.faces)
-      if (faces.size() < 8) faces.push_back(static_cast<std::uint32_t>(f));
-    r.faces(faces);
-    r.reprojection_error(o.reprojRms);
-    out.robots().push_back(r);
-  }
+  for (const auto& o : seen) out.robots().push_back(messages::toMessage(o));
   observations_.write(out);
   logFrame(static_cast<double>(stamp_ns) * 1e-9, pan, cmd.command(), seen);
-}
-
-void VisionApp::publishStatus(std::int64_t stamp_ns, const std::string& message) {
-  visform::msg::ServiceStatus s;
-  s.stamp(dds::toTime(stamp_ns));
-  s.robot(static_cast<std::uint32_t>(opt_.robot));
-  s.service("vision");
-  s.mode(frames_ == 0 ? "waiting" : last_seen_ == 0 ? "searching" : "tracking");
-  s.message(message);
-  s.heartbeat(++heartbeat_);
-  status_.write(s);
 }
 
 int VisionApp::run() {
@@ -212,31 +190,22 @@ int VisionApp::run() {
             << ", domain " << participant_.domain() << std::endl;
   image_.onData([this] { pump_.kick(); });
   pan_state_.onData([this] { pump_.kick(); });
-  auto stopCallbacks = [this] {  // each waits for a running call
-    image_.onData({});
-    pan_state_.onData({});
-  };
-  auto next_status = Clock::now();
-  try {
-    while (!shutdown_.requested()) {
-      pump_.kick();            // samples from before the callbacks were set; pan timeouts
-      pump_.rethrowFailure();  // what handling a frame threw
-      pump_.locked([&] {
-        if (Clock::now() >= next_status) {
-          publishStatus(last_stamp_, std::to_string(frames_) + " frames, " +
-                                         std::to_string(processing_ms_) + " ms/frame");
-          next_status = Clock::now() + std::chrono::milliseconds(500);
-          if (log_.is_open()) log_.flush();  // a killed service loses at most 0.5 s of its log
-        }
+  // The main thread's kicks serve the pan timeouts (pump() says why).
+  dds::serve(
+      pump_, shutdown_, status_,
+      [this] {
+        if (log_.is_open()) log_.flush();  // a killed service loses at most a status period
+        const VisionMode mode = frames_ == 0      ? VisionMode::Waiting
+                                : last_seen_ == 0 ? VisionMode::Searching
+                                                  : VisionMode::Tracking;
+        return dds::ServiceState{last_stamp_, toString(mode),
+                                 std::to_string(frames_) + " frames, " +
+                                     std::to_string(processing_ms_) + " ms/frame"};
+      },
+      [this] {  // each waits for a running call
+        image_.onData({});
+        pan_state_.onData({});
       });
-      shutdown_.waitFor(std::chrono::milliseconds(100));
-    }
-  } catch (...) {
-    stopCallbacks();  // no callback may outlive this object
-    throw;
-  }
-  stopCallbacks();
-  pump_.locked([&] { publishStatus(last_stamp_, "shutting down"); });
   std::cout << "vision robot" << opt_.robot << ": " << frames_ << " frames (" << core_.wholeFrames()
             << " searched whole, " << core_.windowFrames()
             << " read out in a window around the leaders), " << processing_ms_ << " ms/frame"

@@ -7,7 +7,6 @@
 #include <sensor_msgs/msg/ImagePubSubTypes.h>
 #include <visform/msg/ObservationsPubSubTypes.h>
 #include <visform/msg/PanPubSubTypes.h>
-#include <visform/msg/ServiceStatusPubSubTypes.h>
 
 #include <chrono>
 #include <cstdint>
@@ -22,6 +21,15 @@
 #include "vision_core.hpp"
 
 namespace visform::vision_service {
+
+// What the service is doing, for its status topic.
+enum class VisionMode {
+  Waiting,    // no frame yet
+  Searching,  // the last frame showed no robot
+  Tracking,   // the last frame showed at least one
+};
+// "waiting", "searching", "tracking": the words on the status topic.
+const char* toString(VisionMode mode);
 
 struct VisionOptions {
   int robot = 0;
@@ -47,7 +55,6 @@ class VisionApp {
   // state: unset when the frame's own did not come (its window is unknown).
   void handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan,
                    const std::optional<PanState>& state);
-  void publishStatus(std::int64_t stamp_ns, const std::string& message);
   void logFrame(double t, double pan, double pan_cmd,
                 const std::vector<vision::RobotObservation>& seen);
 
@@ -60,7 +67,7 @@ class VisionApp {
   dds::Reader<visform::msg::PanPubSubType> pan_state_;
   dds::Writer<visform::msg::ObservationsPubSubType> observations_;
   dds::Writer<visform::msg::PanPubSubType> pan_cmd_;
-  dds::Writer<visform::msg::ServiceStatusPubSubType> status_;
+  dds::StatusWriter status_;
   // Runs pump() on Fast DDS's receive threads, and on run()'s for pan
   // timeouts; its mutex, held while pump() runs, guards everything below.
   dds::Pump pump_{[this] { pump(); }};
@@ -70,7 +77,7 @@ class VisionApp {
   std::map<std::int64_t, PanState> pan_by_stamp_;  // world's pan state per tick
   double last_pan_ = 0.0;
   bool pan_states_ = false;  // any pan state came (only then can a frame be a window)
-  std::uint64_t frames_ = 0, heartbeat_ = 0, bad_frames_ = 0;
+  std::uint64_t frames_ = 0, bad_frames_ = 0;
   double processing_ms_ = 0.0;  // running mean
   std::size_t last_seen_ = 0;
   bool have_info_ = false;

@@ -25,7 +25,7 @@ struct Robot {
   control::Command cmd;
   control::FollowerSample held;  // last measurement (zero-order hold between samples)
   core::Rng rng{0};
-  std::string status = "ok";
+  control::CommandStatus status = control::CommandStatus::Ok;
 };
 
 model::SpeedLimits speedLimits(const control::RobotLimits& l) { return {l.vmax, l.wmax}; }
@@ -129,7 +129,7 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
         r.cmd = r.follower->step(smp, h_ctrl);
       }
       if (r.cmd.status != r.status) {
-        run.events.push_back({t, "status", {id}, r.cmd.status});
+        run.events.push_back({t, "status", {id}, control::toString(r.cmd.status)});
         r.status = r.cmd.status;
       }
     }

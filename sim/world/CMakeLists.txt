@@ -26,4 +26,4 @@ visform_program(visform-world
   SOURCES app/main.cpp app/world_app.cpp app/scenario_setup.cpp app/camera_stage.cpp
           app/frame_pipeline.cpp app/robot_io.cpp
   DEPS visform::world visform::scenario visform::scenario_markers visform::metrics visform::dds
-       visform::render visform::cli)
+       visform::messages visform::render visform::cli)

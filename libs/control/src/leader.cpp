@@ -67,7 +67,7 @@ Command LeaderController::step(double t, const core::Pose2& pose, double v, doub
   }
   Command c;
   if (!std::isfinite(v) || !std::isfinite(w) || !pose.isFinite() || !(dt > 0)) {
-    c.status = "non-finite input: braking";
+    c.status = CommandStatus::NonFiniteBraking;
     c.F = std::clamp(-cfg_.accel_gain * (std::isfinite(v) ? v : 0.0), -limits_.Fmax, limits_.Fmax);
     return c;
   }
@@ -79,7 +79,7 @@ Command LeaderController::step(double t, const core::Pose2& pose, double v, doub
   c.T = std::clamp(cfg_.accel_gain * (wref - w) + r.dw, -limits_.Tmax, limits_.Tmax);
   c.v = std::clamp(v + c.F * dt, -limits_.vmax, limits_.vmax);
   c.w = std::clamp(w + c.T * dt, -limits_.wmax, limits_.wmax);
-  if (finished_) c.status = "waypoints done: stopping";
+  if (finished_) c.status = CommandStatus::WaypointsDone;
   return c;
 }
 

@@ -67,9 +67,9 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
   for (int i = 0; i < n; ++i) finite = finite && finiteView(sample.leaders[i]);
   if (!finite) {
     backstep_.reset();
-    if (std::isfinite(dt) && dt > 0 && u_k.allFinite()) return stop(u_k, dt, "non-finite input");
+    if (std::isfinite(dt) && dt > 0 && u_k.allFinite()) return stop(u_k, dt, CommandStatus::NonFiniteInput);
     Command c;
-    c.status = "non-finite input";
+    c.status = CommandStatus::NonFiniteInput;
     return c;
   }
 
@@ -80,7 +80,7 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
     if (!sample.leaders[i].valid) {
       backstep_.reset();
       if (string_) string_->reset();
-      return slowDown(u_k, dt, "leader lost");
+      return slowDown(u_k, dt, CommandStatus::LeaderLost);
     }
   }
 
@@ -99,12 +99,12 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
   for (int i = 0; i < n; ++i) {
     if (!(ls[i].x.ell >= cfg_.ell_min)) {
       backstep_.reset();
-      return stop(u_k, dt, "ell below ell_min (collision guard)");
+      return stop(u_k, dt, CommandStatus::CollisionGuard);
     }
   }
   if (n == 2 && std::abs(std::sin(ls[1].x.beta - ls[0].x.beta)) < cfg_.sin_delta_min) {
     backstep_.reset();
-    return slowDown(u_k, dt, "two-leader singular: sin(delta) ~ 0 (Remark 5.1.5)");
+    return slowDown(u_k, dt, CommandStatus::TwoLeaderSingular);
   }
   return lawCommand(ls, u_k, dt);
 }
@@ -198,7 +198,7 @@ Command SpecFollower::lawCommand(const std::array<LeaderState, 2>& ls, const Eig
   const Eigen::Vector2d ubar = auxiliaryInput(cfg_, es);
   const Eigen::Vector2d input = transform * ubar;
 
-  std::string status = "ok";
+  CommandStatus status = CommandStatus::Ok;
   double F = input(0);
   double T = input(1);
   if (d0) {
@@ -207,13 +207,13 @@ Command SpecFollower::lawCommand(const std::array<LeaderState, 2>& ls, const Eig
     T = backstep_.torque(omega_d, u_k(1), es.e, es.e_dot, g.col(1), dt);
     F = std::clamp(F, -self_.Fmax, self_.Fmax);
     F = std::max(F, std::min(self_.Fmax, (cfg_.vmin - u_k(0)) / dt));  // v stays >= vmin
-    if (u_k(0) < cfg_.vmin) status = "v below vmin (Remark 5.1.4): accelerating";
+    if (u_k(0) < cfg_.vmin) status = CommandStatus::BelowVmin;
   }
-  return finish(F, T, u_k, dt, std::move(status));
+  return finish(F, T, u_k, dt, status);
 }
 
 Command SpecFollower::finish(double F, double T, const Eigen::Vector2d& u_k, double dt,
-                             std::string status) {
+                             CommandStatus status) {
   F = std::clamp(F, -self_.Fmax, self_.Fmax);
   T = std::clamp(T, -self_.Tmax, self_.Tmax);
   Command c;
@@ -222,21 +222,21 @@ Command SpecFollower::finish(double F, double T, const Eigen::Vector2d& u_k, dou
   // (F, T) consistent with (v, w) after the velocity limits.
   c.F = std::clamp((c.v - u_k(0)) / dt, -self_.Fmax, self_.Fmax);
   c.T = std::clamp((c.w - u_k(1)) / dt, -self_.Tmax, self_.Tmax);
-  c.status = std::move(status);
+  c.status = status;
   if (!(std::isfinite(c.v) && std::isfinite(c.w) && std::isfinite(c.F) && std::isfinite(c.T))) {
-    c = Command{0.0, 0.0, 0.0, 0.0, "internal non-finite value: stopped"};
+    c = Command{0.0, 0.0, 0.0, 0.0, CommandStatus::InternalNonFinite};
   }
   last_accel_ = Eigen::Vector2d(c.F, c.T);
   return c;
 }
 
-Command SpecFollower::slowDown(const Eigen::Vector2d& u_k, double dt, std::string status) {
+Command SpecFollower::slowDown(const Eigen::Vector2d& u_k, double dt, CommandStatus status) {
   const double F = -sgn(u_k(0)) * std::min(cfg_.safe_decel, std::abs(u_k(0)) / dt);
-  return finish(F, -u_k(1) / dt, u_k, dt, std::move(status));
+  return finish(F, -u_k(1) / dt, u_k, dt, status);
 }
 
-Command SpecFollower::stop(const Eigen::Vector2d& u_k, double dt, std::string status) {
-  return finish(-u_k(0) / dt, -u_k(1) / dt, u_k, dt, std::move(status));
+Command SpecFollower::stop(const Eigen::Vector2d& u_k, double dt, CommandStatus status) {
+  return finish(-u_k(0) / dt, -u_k(1) / dt, u_k, dt, status);
 }
 
 }  // namespace visform::control

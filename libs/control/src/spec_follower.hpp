@@ -52,11 +52,11 @@ class SpecFollower final : public FollowerController {
   Command lawCommand(const std::array<LeaderState, 2>& ls, const Eigen::Vector2d& u_k, double dt);
 
   // Safe modes. slowDown: decelerate at safe_decel and stop turning; stop: brake now.
-  Command slowDown(const Eigen::Vector2d& u_k, double dt, std::string status);
-  Command stop(const Eigen::Vector2d& u_k, double dt, std::string status);
+  Command slowDown(const Eigen::Vector2d& u_k, double dt, CommandStatus status);
+  Command stop(const Eigen::Vector2d& u_k, double dt, CommandStatus status);
   // Saturates (F, T) and fills the consistent velocity command.
   // Records them as the input applied over the next period.
-  Command finish(double F, double T, const Eigen::Vector2d& u_k, double dt, std::string status);
+  Command finish(double F, double T, const Eigen::Vector2d& u_k, double dt, CommandStatus status);
   // Known part of (ell'', alpha'', theta'') of leader i over the last period (HGO model).
   Eigen::Vector3d modelAccel(int i) const;
 

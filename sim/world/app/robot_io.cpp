@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "visform/messages/observation.hpp"
 #include "visform/world/oracle.hpp"
 
 namespace visform::world {
@@ -84,19 +85,9 @@ visform::msg::Observations oracleObservations(int observer, const std::vector<in
     const RobotTruth& l = find(leader);
     if (!l.alive) continue;  // a dead leader's process is gone: treat as not seen
     const OracleObservation o = oracleObservation(leader, l.pose, self.pose, camera_d, self.pan);
-    visform::msg::RobotObservation r;
-    r.robot_id(static_cast<std::uint32_t>(leader));
-    r.ell(o.ell);
-    r.alpha(o.alpha);
-    r.theta(o.theta);
-    r.theta_t(o.theta_t);
-    r.theta_m(o.theta_m);
-    r.xc(o.xc);
-    r.yc(o.yc);
-    r.zc(o.zc);
-    r.covariance({0, 0, 0, 0, 0, 0, 0, 0, 0});
-    r.reprojection_error(0.0);
-    msg.robots().push_back(r);
+    msg.robots().push_back(messages::toMessage(
+        leader, {.pc = {o.xc, o.yc, o.zc}, .thetaM = o.theta_m, .thetaT = o.theta_t,
+                 .ell = o.ell, .alpha = o.alpha, .theta = o.theta}));
   }
   return msg;
 }

@@ -55,7 +55,7 @@ TEST(TwoLeaderLoop, EveryLawSettlesOnLineAndCircle) {
           EXPECT_LT(tr.settleTime(0.05), 8.0);
           EXPECT_LT(tr.rms(10.0).maxCoeff(), 0.02);
           EXPECT_LE(tr.max_abs_v, 1.6);
-          EXPECT_EQ(tr.cmd.back().status, "ok");
+          EXPECT_EQ(tr.cmd.back().status, CommandStatus::Ok);
         }
       }
     }

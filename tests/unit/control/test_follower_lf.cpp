@@ -60,7 +60,7 @@ void expectAccepted(const LoopTrace& tr, double settle_by, double vmax) {
   EXPECT_LT(rms(0), 0.02);
   EXPECT_LT(rms(1), 0.02);
   EXPECT_LE(tr.max_abs_v, vmax + 1e-12);
-  EXPECT_EQ(tr.cmd.back().status, "ok");
+  EXPECT_EQ(tr.cmd.back().status, CommandStatus::Ok);
   // errors() reports the spec errors of the measured state.
   EXPECT_NEAR(tr.e.back()(0), tr.e_true.back()(0), 0.02);
   EXPECT_NEAR(tr.e.back()(1), tr.e_true.back()(1), 0.02);

@@ -69,7 +69,7 @@ TEST(FollowerSafety, LeaderLostSlowsDownThenReacquires) {
     for (std::size_t i = 0; i < tr.t.size(); ++i) {
       const double t = tr.t[i] - s.dt;  // time of the sample
       if (t >= 6.0 && t < 7.0) {
-        ASSERT_EQ(tr.cmd[i].status, "leader lost") << t;
+        ASSERT_EQ(tr.cmd[i].status, CommandStatus::LeaderLost) << t;
         if (t > 6.0) {
           // decelerating at safe_decel, not turning
           ASSERT_NEAR(tr.follower[i].v, std::max(0.0, prev_v - s.law.safe_decel * s.dt), 1e-9);
@@ -80,7 +80,7 @@ TEST(FollowerSafety, LeaderLostSlowsDownThenReacquires) {
     }
     // It slowed down, fell behind, and recovered the formation after reacquiring.
     EXPECT_LT(tr.follower[699].v, tr.follower[599].v - 0.9);
-    EXPECT_EQ(tr.cmd.back().status, "ok");
+    EXPECT_EQ(tr.cmd.back().status, CommandStatus::Ok);
     EXPECT_LT(tr.rms(12.0).maxCoeff(), 0.02);
   }
 }
@@ -93,7 +93,7 @@ TEST(FollowerSafety, EllBelowMinimumStops) {
     smp.w = 0.2;
     smp.leaders[0] = seen(0.2, 0.1, 0.0);
     const Command c = ctrl->step(smp, 0.01);
-    EXPECT_EQ(c.status, "ell below ell_min (collision guard)");
+    EXPECT_EQ(c.status, CommandStatus::CollisionGuard);
     EXPECT_DOUBLE_EQ(c.F, -10.0);  // braking at Fmax
     EXPECT_NEAR(c.v, 0.4, 1e-12);
     EXPECT_NEAR(c.w, 0.0, 1e-12);
@@ -110,7 +110,7 @@ TEST(FollowerSafety, TwoLeaderSingularSinDelta) {
     smp.leaders[0] = seen(1.0, 0.0, 0.0);
     smp.leaders[1] = seen(2.0, 0.0, 0.0);
     const Command c = ctrl->step(smp, 0.01);
-    EXPECT_EQ(c.status, "two-leader singular: sin(delta) ~ 0 (Remark 5.1.5)");
+    EXPECT_EQ(c.status, CommandStatus::TwoLeaderSingular);
     EXPECT_TRUE(finiteCommand(c));
     EXPECT_NEAR(c.v, 0.99, 1e-12);  // slowing at safe_decel = 1 m/s^2
     EXPECT_NEAR(ctrl->errors()(0), 0.5, 1e-12);
@@ -125,12 +125,12 @@ TEST(FollowerSafety, NonFiniteInputGivesSafeStop) {
   smp.v = 0.8;
   smp.leaders[0] = seen(nan, 0.0, 0.0);
   Command c = ctrl->step(smp, 0.01);
-  EXPECT_EQ(c.status, "non-finite input");
+  EXPECT_EQ(c.status, CommandStatus::NonFiniteInput);
   EXPECT_TRUE(finiteCommand(c));
   EXPECT_NEAR(c.v, 0.7, 1e-12);  // braking at Fmax
   smp.leaders[0] = seen(2.0, 0.0, 0.0);
   smp.leaders[0].rates = Eigen::Vector2d(std::numeric_limits<double>::infinity(), 0.0);
-  EXPECT_EQ(ctrl->step(smp, 0.01).status, "non-finite input");
+  EXPECT_EQ(ctrl->step(smp, 0.01).status, CommandStatus::NonFiniteInput);
   smp.leaders[0].rates.reset();
   smp.v = nan;
   c = ctrl->step(smp, 0.01);
@@ -153,7 +153,7 @@ TEST(FollowerSafety, DZeroKeepsSpeedAboveVmin) {
   const Command c = ctrl->step(smp, 0.01);
   EXPECT_TRUE(finiteCommand(c));
   EXPECT_GE(c.v, LawConfig{}.vmin - 1e-12);
-  EXPECT_EQ(c.status, "v below vmin (Remark 5.1.4): accelerating");
+  EXPECT_EQ(c.status, CommandStatus::BelowVmin);
 }
 
 TEST(FollowerSafety, RejectsBadConfiguration) {
@@ -174,4 +174,18 @@ TEST(FollowerSafety, RejectsBadConfiguration) {
   EXPECT_THROW(makeFollowerController(bad, RobotLimits{}, FollowerSpec{}), core::InputError);
   bad.hgo_alpha = {3.0, 3.0, 1.0};  // relative degree 3 works too
   EXPECT_NO_THROW(makeFollowerController(bad, RobotLimits{}, FollowerSpec{}));
+}
+
+// Logs and the ideal simulator's events keep the words the statuses had as strings.
+TEST(CommandStatus, PrintsAsItsWords) {
+  EXPECT_EQ(toString(CommandStatus::Ok), "ok");
+  EXPECT_EQ(toString(CommandStatus::LeaderLost), "leader lost");
+  EXPECT_EQ(toString(CommandStatus::CollisionGuard), "ell below ell_min (collision guard)");
+  EXPECT_EQ(toString(CommandStatus::TwoLeaderSingular),
+            "two-leader singular: sin(delta) ~ 0 (Remark 5.1.5)");
+  EXPECT_EQ(toString(CommandStatus::BelowVmin), "v below vmin (Remark 5.1.4): accelerating");
+  EXPECT_EQ(toString(CommandStatus::NonFiniteInput), "non-finite input");
+  EXPECT_EQ(toString(CommandStatus::NonFiniteBraking), "non-finite input: braking");
+  EXPECT_EQ(toString(CommandStatus::InternalNonFinite), "internal non-finite value: stopped");
+  EXPECT_EQ(toString(CommandStatus::WaypointsDone), "waypoints done: stopping");
 }

@@ -52,7 +52,7 @@ world::WorldSetup setupOf(const scenario::Scenario& sc) {
 // seen)` can blind a camera. Returns the final spec errors |e| per follower.
 template <class Hide>
 std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hide hide,
-                                std::map<int, std::string>* modes = nullptr) {
+                                std::map<int, controller::Mode>* modes = nullptr) {
   world::World w(setupOf(sc));
   std::map<int, controller::ControllerCore> cores;
   for (const auto& r : sc.robots) cores.emplace(r.id, controller::ControllerCore(sc, r.id));
@@ -98,7 +98,7 @@ TEST(ControllerCore, LeaderTracksItsTrajectory) {
   const auto sc = scenario::parseScenario(kThree);
   controller::ControllerCore leader(sc, 1);
   EXPECT_TRUE(leader.isLeader());
-  EXPECT_EQ(leader.mode(), "leader");
+  EXPECT_EQ(leader.mode(), controller::Mode::Leader);
   control::Command c;
   for (int n = 0; n < 100; ++n) c = leader.step(n * 0.01, 0.3, 0.1, std::nullopt);
   EXPECT_NEAR(c.v, 0.3, 1e-6);
@@ -110,52 +110,52 @@ TEST(ControllerCore, LeaderTracksItsTrajectory) {
 
 TEST(ControllerCore, FollowersConvergeThroughThePhysicsWithOracleFrames) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, std::string> modes;
+  std::map<int, controller::Mode> modes;
   const auto err = closeLoop(
       sc, 8.0, [](double, int, int) { return false; }, &modes);
   EXPECT_LT(err.at(2), 0.05) << "lf follower";
   EXPECT_LT(err.at(3), 0.05) << "2lf follower";
-  EXPECT_EQ(modes.at(2), "lf");
-  EXPECT_EQ(modes.at(3), "2lf");
+  EXPECT_EQ(modes.at(2), controller::Mode::Lf);
+  EXPECT_EQ(modes.at(3), controller::Mode::TwoLf);
 }
 
 TEST(ControllerCore, TwoLeaderFollowerFallsBackWhenOneLeaderIsLost) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, std::string> modes;
+  std::map<int, controller::Mode> modes;
   // From t = 4 s robot 3 no longer sees robot 2.
   closeLoop(
       sc, 6.0,
       [](double t, int observer, int seen) { return t > 4.0 && observer == 3 && seen == 2; },
       &modes);
-  EXPECT_EQ(modes.at(3), "lf-fallback");
-  EXPECT_EQ(modes.at(2), "lf");
+  EXPECT_EQ(modes.at(3), controller::Mode::LfFallback);
+  EXPECT_EQ(modes.at(2), controller::Mode::Lf);
 }
 
 TEST(ControllerCore, TwoLeaderFollowerWaitsUntilItHasSeenBothLeaders) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, std::string> modes_early, modes;
+  std::map<int, controller::Mode> modes_early, modes;
   // Robot 3 sees robot 2 only from t = 2 s on: until then it looks (and slows
   // down) instead of following robot 1 alone; then it takes its 2lf place.
   auto hide = [](double t, int observer, int seen) {
     return t < 2.0 && observer == 3 && seen == 2;
   };
   closeLoop(sc, 1.5, hide, &modes_early);
-  EXPECT_EQ(modes_early.at(3), "acquiring");
+  EXPECT_EQ(modes_early.at(3), controller::Mode::Acquiring);
   const auto err = closeLoop(sc, 10.0, hide, &modes);
-  EXPECT_EQ(modes.at(3), "2lf");
+  EXPECT_EQ(modes.at(3), controller::Mode::TwoLf);
   EXPECT_LT(err.at(3), 0.05);
 }
 
 TEST(ControllerCore, FallbackTakesTheDesignedPlaceNotTheCurrentOne) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, std::string> modes;
+  std::map<int, controller::Mode> modes;
   // Robot 3 never sees robot 2: after the acquisition timeout it follows
   // robot 1 alone, at its designed place (formation::designedShape). As robot
   // 2 holds its own place, robot 3's 2lf spec is then met as well; holding
   // its start offset (ell 1.58 to robot 1) would miss it by ~0.4 m.
   const auto err = closeLoop(
       sc, 16.0, [](double, int observer, int seen) { return observer == 3 && seen == 2; }, &modes);
-  EXPECT_EQ(modes.at(3), "lf-fallback");
+  EXPECT_EQ(modes.at(3), controller::Mode::LfFallback);
   EXPECT_LT(err.at(3), 0.1);
 }
 
@@ -171,8 +171,35 @@ TEST(ControllerCore, FollowerWithoutLeaderStopsSafely) {
     ASSERT_TRUE(std::isfinite(c.v) && std::isfinite(c.w));
     v = c.v;
   }
-  EXPECT_EQ(f.mode(), "stopped");
+  EXPECT_EQ(f.mode(), controller::Mode::Stopped);
+  EXPECT_EQ(f.statusText(), "leader lost");
   EXPECT_NEAR(c.v, 0.0, 0.05);
+}
+
+// The status topic and the logs keep the words they had as strings.
+TEST(ControllerCore, ModesAndStatusesPrintAsTheirWords) {
+  using controller::Mode;
+  using controller::TickStatus;
+  using controller::toString;
+  const std::map<Mode, std::string> words{
+      {Mode::Leader, "leader"},         {Mode::Lf, "lf"},
+      {Mode::TwoLf, "2lf"},             {Mode::LfFallback, "lf-fallback"},
+      {Mode::Acquiring, "acquiring"},   {Mode::Stopped, "stopped"},
+      {Mode::Turning, "turning"}};
+  for (const auto& [mode, word] : words) EXPECT_EQ(toString(mode), word);
+  TickStatus s;
+  EXPECT_EQ(toString(Mode::Lf, s), "ok");
+  s.law = control::CommandStatus::LeaderLost;
+  EXPECT_EQ(toString(Mode::Stopped, s), "leader lost");
+  EXPECT_EQ(toString(Mode::Acquiring, s), "looking for both leaders");
+  EXPECT_EQ(toString(Mode::Turning, s), "turning toward the leader lost behind");
+  s.fallback_leader = 1;
+  EXPECT_EQ(toString(Mode::LfFallback, s), "fallback to robot1: leader lost");
+  s.law = control::CommandStatus::Ok;
+  s.clamped = true;
+  EXPECT_EQ(toString(Mode::LfFallback, s), "fallback to robot1 (clamped)");
+  s.replaced = true;
+  EXPECT_EQ(toString(Mode::LfFallback, s), "non-finite command replaced by a stop");
 }
 
 // Robot 2 sees its leader once at beta = alpha + theta (eq 5.4), then never
@@ -220,7 +247,7 @@ TEST(ControllerCore, TurnsInPlaceTowardALeaderLostBehindItForOneFullTurn) {
   EXPECT_NEAR(turned, 2.9, 0.1);
   EXPECT_NEAR((last - first + 1) * 0.01 * rate, 2.0 * M_PI, 0.05);
   EXPECT_LT(std::abs(c.back().w), 0.05);
-  EXPECT_EQ(f.mode(), "stopped");
+  EXPECT_EQ(f.mode(), controller::Mode::Stopped);
 }
 
 TEST(ControllerCore, DoesNotTurnForALeaderLostInFront) {
@@ -228,7 +255,7 @@ TEST(ControllerCore, DoesNotTurnForALeaderLostInFront) {
   controller::ControllerCore f(sc, 2);
   const auto c = loseLeaderAt(f, 0.2, 0.1);
   for (std::size_t n = 50; n < c.size(); ++n) EXPECT_LT(std::abs(c[n].w), 0.05) << n;
-  EXPECT_EQ(f.mode(), "stopped");
+  EXPECT_EQ(f.mode(), controller::Mode::Stopped);
 }
 
 TEST(ControllerCore, PsfbWithDualUkfLeaderVelocitiesConverges) {

@@ -35,12 +35,27 @@ struct FollowerSample {
   double w = 0.0;     // own angular velocity (odometry)
 };
 
+// Ok, or why a law's command is a safe mode's rather than the law's own.
+enum class CommandStatus {
+  Ok,
+  LeaderLost,         // a leader not seen this sample: slowing down
+  CollisionGuard,     // ell below ell_min: stopping
+  TwoLeaderSingular,  // sin(delta) ~ 0 (Remark 5.1.5): slowing down
+  BelowVmin,          // d = 0 below vmin (Remark 5.1.4): accelerating
+  NonFiniteInput,     // a follower's sample: stopping
+  NonFiniteBraking,   // a leader's odometry or pose: braking
+  InternalNonFinite,  // the law computed a non-finite value: stopped
+  WaypointsDone,      // a leader past its last waypoint: stopping
+};
+// The words of logs and events ("ok", "leader lost", ...).
+std::string toString(CommandStatus status);
+
 struct Command {
   double v = 0.0;  // velocity command [m/s], within limits, always finite
   double w = 0.0;  // [rad/s]
   double F = 0.0;  // force / torque the law asks of a dynamic plant (eq 2.1, m = J = 1);
   double T = 0.0;  // consistent with (v, w): v = v_own + F dt, w tracked by backstepping
-  std::string status = "ok";  // "ok" or why the law is in a safe mode (e.g. "leader lost")
+  CommandStatus status = CommandStatus::Ok;
 };
 
 class FollowerController {

@@ -8,6 +8,7 @@
 #include "visform/dds/pump.hpp"
 #include "visform/dds/qos.hpp"
 #include "visform/dds/reader.hpp"
+#include "visform/dds/service.hpp"
 #include "visform/dds/shutdown_signal.hpp"
 #include "visform/dds/time.hpp"
 #include "visform/dds/topics.hpp"
