@@ -13,10 +13,10 @@ namespace {
 
 // The controller's readers receive over UDP (dds::TransportOptions::
 // receiveOverUdp). Best-effort odometry to a reader with shared-memory and
-// UDP locators went over both (Fast DDS 2.9's stateless writers send to
-// every locator; strace: each sample a sendto and an SHM push, taken twice
-// by two listener threads), and a vision service killed inside the
-// controller's SHM port lock can no longer stall its odometry.
+// UDP locators goes over both (Fast DDS 2.9's stateless writers send to
+// every locator: each sample a sendto and an SHM push, taken twice by two
+// listener threads), and a vision service killed inside the controller's
+// SHM port lock cannot stall its odometry.
 dds::ParticipantOptions controllerParticipant(int robot) {
   dds::ParticipantOptions o = dds::robotOptions(robot, "controller");
   o.transport.receiveOverUdp = true;
@@ -28,8 +28,7 @@ dds::ParticipantOptions controllerParticipant(int robot) {
 
 ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions options,
                              const dds::ShutdownSignal& shutdown)
-    : sc_(sc),
-      opt_(options),
+    : opt_(options),
       shutdown_(shutdown),
       core_(sc, options.robot),
       dt_ns_(std::llround(sc.time.dt * 1e9)),
@@ -125,8 +124,8 @@ int ControllerApp::run() {
   cmd_.emplace(participant_.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
       dds::topics::cmdVel(opt_.robot), dds::qos::cmdVel()));
   // Each odometry sample is answered on the reader's own receive thread: a
-  // thread of ours waking for it cost a context switch per control tick
-  // (this VM's most expensive operation); the observations reader has a
+  // thread of ours waking for it would cost a context switch per control
+  // tick (the swarm's main cost on few cores); the observations reader has a
   // receive thread of its own (receiveThreadPerReader), so frameFor may wait
   // there. This thread only writes the status.
   odom_.onData([this] { pump_.kick(); });
@@ -153,12 +152,10 @@ void ControllerApp::waitForVision() {
   // Before cmd_vel exists: the vision service's writer, so that the first
   // frame's observations are not missed (lockstep determinism). The world's
   // start-up check waits for every robot's cmd_vel writer, so this
-  // discovery is part of start-up: when it was done at the first answer
-  // instead, a slow match (1 run in ~15 at 15 robots) stalled the run's
-  // first tick by ~10 s (RTF 0.45 for an 8 s run). At most
-  // dds::qos::kFirstAnswerWait, in slices that see a shutdown (a SIGTERM
-  // during this wait once left a controller alive 5 s later, SIGKILLed by
-  // the launcher).
+  // discovery is part of start-up, not of the run's first tick (a slow
+  // match there would stall the run). At most dds::qos::kFirstAnswerWait,
+  // in slices that see a shutdown (a SIGTERM must end the service at once,
+  // before the launcher's SIGKILL).
   const auto start = Clock::now();
   bool said = false;
   while (!observations_.waitForWriters(1, std::chrono::milliseconds(100))) {

@@ -46,7 +46,6 @@ class ControllerApp {
   void waitForVision();  // before cmd_vel exists (see there)
   void answer(const dds::OdometryMsg& odom);
 
-  const scenario::Scenario& sc_;
   ControllerOptions opt_;
   const dds::ShutdownSignal& shutdown_;
   ControllerCore core_;

@@ -72,7 +72,7 @@ void VisionApp::logFrame(double t, double pan, double pan_cmd,
 void VisionApp::pump() {
   // Runs on Fast DDS's receive threads whenever a frame or a pan state comes
   // (dds::Reader::onData), so no thread of ours wakes per frame (a thread
-  // hand-off per message is this VM's most expensive operation), and on
+  // hand-off per message is the swarm's main cost on few cores), and on
   // run()'s thread every 100 ms for the pan timeout. It never waits: the pan
   // state of a frame's tick may come on the other receive thread, or after
   // the frame.
@@ -94,8 +94,8 @@ void VisionApp::pump() {
     // A frame uses the world's pan state of its own tick (lockstep: once it
     // has come, or after pan_timeout the newest; realtime: the newest, but a
     // readout window waits for its own, which says where the window lies:
-    // the world sends it before the frame, yet on another writer, and 1 %
-    // of realtime frames came first).
+    // the world sends it before the frame, yet on another writer, so the
+    // frame can come first).
     const auto& front = frames_waiting_.front();
     const std::int64_t stamp_ns = dds::toNanoseconds(front.header().stamp());
     const auto it = pan_by_stamp_.find(stamp_ns);

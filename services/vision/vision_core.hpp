@@ -77,7 +77,6 @@ class VisionCore {
   cv::Size fullFrame() const { return full_; }
   void setIntrinsics(const Eigen::Matrix3d& K) { camera_.K = K; }
   const vision::CameraModel& camera() const { return camera_; }
-  const std::vector<int>& leaders() const { return leaders_; }
 
  private:
   // The frame's detections: in the region around the last frame's leaders

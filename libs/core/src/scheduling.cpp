@@ -29,7 +29,7 @@ std::atomic<int> g_demotions{0};
 
 // Where the first demoted threads were when the limit hit: thread id and
 // instruction pointer, for the note at the process's end (which library and
-// function spun: the question session 8 left open).
+// function spun).
 constexpr int kRemembered = 4;
 std::array<std::atomic<long>, kRemembered> g_tids{};
 std::array<std::atomic<std::uintptr_t>, kRemembered> g_pcs{};

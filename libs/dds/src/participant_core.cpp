@@ -248,12 +248,10 @@ void applyEndpoint(EntityQos& q, const Qos& qos) {
   if (qos.livelinessLease.count() > 0) {
     // Manual by topic: each write asserts the writer, and only its matched
     // readers track the lease. Automatic liveliness is asserted by every
-    // participant's built-in WLP writer to every other participant: with a
-    // 1 s lease at 15 robots each process received ~60 WLP messages a
-    // second from its 30 peers (N², and each one a thread wake) though no
-    // one reads the status topic in a swarm. CPU s per simulated s, 15
-    // robots back to back: 3.30/3.13 -> 2.96/2.59. It also tells more: a
-    // service whose loop stalls looks dead, not only one whose process died.
+    // participant's built-in WLP writer to every other participant (N²
+    // messages, each a thread wake) though no one reads the status topic in
+    // a swarm. It also tells more: a service whose loop stalls looks dead,
+    // not only one whose process died.
     q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = toDuration(qos.livelinessLease);
     q.liveliness().announcement_period = toDuration(qos.livelinessLease / 2);
@@ -269,13 +267,12 @@ fdds::DataWriterQos writerQos(const Qos& qos) {
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   // NACK suppression 200 ms instead of 0. Fast DDS starts a writer's
   // suppression timer when it sends a sample, unless the timer is already
-  // running; with a zero duration it never is, so each write woke the event
-  // thread (gdb: ResourceEvent::notify from ReaderProxy::from_unsent_to_status,
-  // once per reliable write), and at 15 robots (a frame every ~45 ms of wall
-  // time) 50 ms still expired between frames. A NACK within 200 ms of a
-  // sample's first sending is ignored; the next heartbeat asks again.
-  // 7-robot bench run: 130k -> 106-110k context switches with 50 ms,
-  // 104-105k with 200 ms.
+  // running; with a zero duration it never is, so each reliable write would
+  // wake the event thread (ResourceEvent::notify from
+  // ReaderProxy::from_unsent_to_status). 200 ms outlasts the wall time
+  // between a big swarm's frames, so the timer keeps running. A NACK within
+  // 200 ms of a sample's first sending is ignored; the next heartbeat asks
+  // again.
   q.reliable_writer_qos().times.nackSupressionDuration = toDuration(std::chrono::milliseconds(200));
   return q;
 }
@@ -288,8 +285,7 @@ fdds::DataReaderQos readerQos(const Qos& qos) {
   // reader's response timer anew (an event-thread wake to arm it, another
   // when it fired, then an ACKNACK). With 50 ms, heartbeats of the next
   // samples find it running, and one ACKNACK answers them all; a lost sample
-  // is asked for 50 ms later. 7-robot bench run (with the 200 ms NACK
-  // suppression): 104-105k -> 98-99k context switches.
+  // is asked for 50 ms later.
   q.reliable_reader_qos().times.heartbeatResponseDelay = toDuration(std::chrono::milliseconds(50));
   return q;
 }

@@ -30,13 +30,13 @@ Qos cameraInfo() {
 
 Qos pan() { return make(kReliable, 5); }
 // Odometry and cmd_vel, one each per robot and control tick: best effort.
-// Reliable, each sample carried a heartbeat (a KEEP_LAST history is always
-// full, and Fast DDS then piggybacks one on every DATA) that the reader
-// answered with an ACKNACK from its event thread: two more messages and
-// about three more thread wakes per sample. Lockstep stays lossless: the
-// world sends a tick's odometry again while its command is missing, and the
-// controller answers a repeated tick with the same command (docs/architecture.md §3).
-// Context switches of a 7-robot bench run 194k -> 147k.
+// Reliable, each sample would carry a heartbeat (a KEEP_LAST history is
+// always full, and Fast DDS then piggybacks one on every DATA) that the
+// reader answers with an ACKNACK from its event thread: two more messages
+// and about three more thread wakes per sample, the most frequent samples
+// of the swarm. Lockstep stays lossless: the world sends a tick's odometry
+// again while its command is missing, and the controller answers a repeated
+// tick with the same command (docs/architecture.md §3).
 Qos odom() { return make(Qos::Reliability::BestEffort, 10); }
 Qos observations() { return make(kReliable, 10); }
 Qos cmdVel() { return make(Qos::Reliability::BestEffort, 1); }

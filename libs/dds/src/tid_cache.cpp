@@ -3,12 +3,9 @@
 // Why: Debian 12's libfastrtps 2.9.1 is built without NDEBUG, so the asserts
 // of WriterProxy (`get_mutex_owner() == get_thread_id()`) run, and each calls
 // syscall(SYS_gettid): about five times per received sample, heartbeat and
-// fragment. On this VM kind a syscall costs about 10 µs (perf trace -s: gettid
-// 13 µs on average), and a 15-robot swarm made 30 000 gettid calls per second,
-// more than all its other syscalls together. A thread's id never changes, so
-// the answer is cached; every other call is forwarded.
-// Measured back to back with scripts/swarm_bench (cpu/sim-s, 10 s runs):
-// 15 robots 3.32/3.05 -> 2.89/2.49, 7 robots 1.09/1.01 -> 1.03/0.94.
+// fragment. In a big swarm these are more syscalls than all the others
+// together, and a syscall is expensive on a virtual machine. A thread's id
+// never changes, so the answer is cached; every other call is forwarded.
 //
 // The executable defines `syscall` and libfastrtps.so references it, so the
 // dynamic linker binds libfastrtps's calls here (the executable comes first

@@ -47,9 +47,8 @@ int main(int argc, char** argv) {
 
   // llvmpipe rasterizes on the thread that draws: the world draws on threads
   // of its own (FramePipeline, one per core), and handing each frame's tiles
-  // to llvmpipe's own rasterizer threads cost more in wake-ups than it
-  // parallelised (15-robot bench, 4 interleaved rounds: RTF +8 %, CPU per
-  // simulated s -10 %, context switches -13 %). Set before any thread starts
+  // to llvmpipe's own rasterizer threads costs more in wake-ups than it
+  // parallelises. Set before any thread starts
   // (setenv is not thread-safe) and before EGL opens its display; a value
   // the user set wins.
   setenv("LP_NUM_THREADS", "0", 0);

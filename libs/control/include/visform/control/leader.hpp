@@ -36,7 +36,6 @@ class LeaderController {
   // pose: the leader's own pose estimate (waypoints only); v, w: odometry.
   Command step(double t, const core::Pose2& pose, double v, double w, double dt);
   Reference reference(double t, const core::Pose2& pose) const;
-  bool finished() const { return finished_; }
 
  private:
   TrajectoryConfig cfg_;

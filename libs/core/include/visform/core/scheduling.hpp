@@ -2,29 +2,28 @@
 // Scheduling of the lockstep swarm's processes.
 //
 // In lockstep nobody waits on wall time, only on each other, so the swarm is
-// a throughput job, and on this VM kind its cost is thread hand-offs: every
-// sample a process sends wakes a thread elsewhere. VISFORM_SCHED chooses:
+// a throughput job, and on a machine of few cores its cost is thread
+// hand-offs: every sample a process sends wakes a thread elsewhere.
+// VISFORM_SCHED chooses:
 //
 // - batch (the default; no privileges needed): SCHED_BATCH, so a woken
-//   thread does not preempt the running one. With wakeup preemption about
-//   half of the world's odometry sends switched it out on the spot (7-robot
-//   bench: 102k -> 66k context switches).
+//   thread does not preempt the running one: with wakeup preemption a
+//   sender (the world, sending each robot's odometry) is switched out on the
+//   spot by the thread its sample woke, and switched back for the next send.
 // - fifo (root or RLIMIT_RTPRIO; else batch): SCHED_FIFO priority 1. The
 //   kernel pushes a woken real-time thread at once to a CPU running nothing
-//   real-time, where the fair class balances lazily (this VM kind exposes no
-//   cache topology, so the kernel may not search the other CPU on a
-//   wake-up): a woken fair thread queues behind the running one while the
-//   other CPU idles (~13 % idle at 15 robots under batch). Interleaved bench runs: 15 robots RTF 0.96 -> 1.11, 7 robots
-//   1.87 -> 2.35. The price: while the swarm runs, every other process of
-//   the machine shares the kernel's 5 % reserve (a shell command takes
-//   seconds); for benchmarks and unattended runs.
+//   real-time, where the fair class balances lazily (on a virtual machine
+//   that exposes no cache topology the kernel may not search the other CPU
+//   on a wake-up): a woken fair thread can queue behind the running one
+//   while the other CPU idles. The price: while the swarm runs, every other
+//   process of the machine shares the kernel's 5 % reserve (a shell command
+//   takes seconds); for benchmarks and unattended runs.
 // - normal: the policy is left alone.
 //
 // fifo is guarded by the kernel. A real-time thread that spins turns into a
-// livelock of the whole machine: once, before this guard, two vision
-// services had two threads each at 100 % at the start of a 15-robot run, the
-// world never started, and the rest of the machine had the 5 % reserve for
-// half an hour. So fifo also sets RLIMIT_RTTIME: a thread that runs
+// livelock of the whole machine: the swarm never gets going, and everything
+// else shares the 5 % reserve for as long as the spin lasts. So fifo also
+// sets RLIMIT_RTTIME: a thread that runs
 // `realtimeWatchdog()` of CPU time without blocking gets SIGXCPU, whose
 // handler moves that thread to SCHED_BATCH (it carries on, no longer able to
 // starve anyone), and `realtimeDemotions()` counts it. Lockstep threads block

@@ -56,9 +56,8 @@ struct ParticipantOptions {
   int domain = kDefaultDomain;
   // Participant lease: a kill -9'd peer is dropped after this, not Fast
   // DDS's 20 s (PLATFORM-NOTES). Every participant sends its announcement to
-  // every other one (N^2: at 15 robots, 31 participants, each process woke
-  // ~30 times a second for them with 1 s announcements); every 3 s cut a
-  // 15-robot bench run's context switches by 12 % (210k -> 184k). Nothing in
+  // every other one (N², each a thread wake in every process), so they come
+  // every 3 s rather than every second. Nothing in
   // the swarm waits for the lease: the world declares a robot dead by its
   // command timeout, the launcher sees a process end by its exit.
   std::chrono::milliseconds lease{10000};

@@ -25,8 +25,6 @@ struct Effects {
   double blurSigma = 0.0;
   // Additive Gaussian noise, standard deviation in grey levels (0 = off).
   double noiseStddev = 0.0;
-
-  bool needsRng() const { return noiseStddev > 0.0; }
 };
 
 }  // namespace visform::render
