@@ -5,7 +5,7 @@
 #include <iostream>
 #include <stdexcept>
 
-namespace visform::controller {
+namespace visform::controller_service {
 
 using Clock = std::chrono::steady_clock;
 
@@ -210,4 +210,4 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
     trace_ << stamp_ns << ',' << *used_frame_ns_ << '\n';
 }
 
-}  // namespace visform::controller
+}  // namespace visform::controller_service

@@ -17,7 +17,7 @@
 #include "controller_core.hpp"
 #include "visform/dds/dds.hpp"
 
-namespace visform::controller {
+namespace visform::controller_service {
 
 struct ControllerOptions {
   int robot = 0;
@@ -73,4 +73,4 @@ class ControllerApp {
   Mode last_mode_ = Mode::Leader;
 };
 
-}  // namespace visform::controller
+}  // namespace visform::controller_service

@@ -6,7 +6,7 @@
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 
-namespace visform::controller {
+namespace visform::controller_service {
 
 const char* toString(Mode mode) {
   switch (mode) {
@@ -224,4 +224,4 @@ control::Command ControllerCore::sanitize(control::Command c) {
   return c;
 }
 
-}  // namespace visform::controller
+}  // namespace visform::controller_service

@@ -21,7 +21,7 @@
 #include "visform/formation/shape.hpp"
 #include "visform/scenario/scenario.hpp"
 
-namespace visform::controller {
+namespace visform::controller_service {
 
 // What a robot's controller is doing.
 enum class Mode {
@@ -135,4 +135,4 @@ inline constexpr double kTurnToLookBeyond = 1.5;  // [rad]
 inline constexpr double kTurnToLookBelow = 0.05;  // [m/s]
 inline constexpr double kTurnToLookRate = 2.0;    // [rad/s]
 
-}  // namespace visform::controller
+}  // namespace visform::controller_service

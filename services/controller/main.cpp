@@ -33,14 +33,14 @@ int main(int argc, char** argv) {
     dds::ShutdownSignal shutdown;
     const scenario::Scenario sc = scenario::loadScenario(scenario_path);
     sc.robot(robot);  // unknown id: InputError naming it
-    visform::controller::ControllerOptions opt;
+    visform::controller_service::ControllerOptions opt;
     opt.robot = robot;
     opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
     program.schedule(opt.lockstep);
     opt.observation_timeout = obs_timeout;
     opt.verbose = verbose;
     opt.trace_path = trace_path;
-    visform::controller::ControllerApp service(sc, opt, shutdown);
+    visform::controller_service::ControllerApp service(sc, opt, shutdown);
     return service.run();
   });
 }

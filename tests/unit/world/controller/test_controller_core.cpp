@@ -52,16 +52,16 @@ world::WorldSetup setupOf(const scenario::Scenario& sc) {
 // seen)` can blind a camera. Returns the final spec errors |e| per follower.
 template <class Hide>
 std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hide hide,
-                                std::map<int, controller::Mode>* modes = nullptr) {
+                                std::map<int, controller_service::Mode>* modes = nullptr) {
   world::World w(setupOf(sc));
-  std::map<int, controller::ControllerCore> cores;
-  for (const auto& r : sc.robots) cores.emplace(r.id, controller::ControllerCore(sc, r.id));
+  std::map<int, controller_service::ControllerCore> cores;
+  for (const auto& r : sc.robots) cores.emplace(r.id, controller_service::ControllerCore(sc, r.id));
   const int ticks = static_cast<int>(std::lround(seconds / sc.time.dt));
   for (int n = 0; n < ticks; ++n) {
     const double t = n * sc.time.dt;
     const auto truth = w.truth();
     for (auto& [id, core] : cores) {
-      std::optional<std::vector<controller::Seen>> frame;
+      std::optional<std::vector<controller_service::Seen>> frame;
       if (n % 3 == 0) {
         frame.emplace();
         for (const auto& other : truth) {
@@ -96,9 +96,9 @@ std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hi
 
 TEST(ControllerCore, LeaderTracksItsTrajectory) {
   const auto sc = scenario::parseScenario(kThree);
-  controller::ControllerCore leader(sc, 1);
+  controller_service::ControllerCore leader(sc, 1);
   EXPECT_TRUE(leader.isLeader());
-  EXPECT_EQ(leader.mode(), controller::Mode::Leader);
+  EXPECT_EQ(leader.mode(), controller_service::Mode::Leader);
   control::Command c;
   for (int n = 0; n < 100; ++n) c = leader.step(n * 0.01, 0.3, 0.1, std::nullopt);
   EXPECT_NEAR(c.v, 0.3, 1e-6);
@@ -110,77 +110,77 @@ TEST(ControllerCore, LeaderTracksItsTrajectory) {
 
 TEST(ControllerCore, FollowersConvergeThroughThePhysicsWithOracleFrames) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, controller::Mode> modes;
+  std::map<int, controller_service::Mode> modes;
   const auto err = closeLoop(
       sc, 8.0, [](double, int, int) { return false; }, &modes);
   EXPECT_LT(err.at(2), 0.05) << "lf follower";
   EXPECT_LT(err.at(3), 0.05) << "2lf follower";
-  EXPECT_EQ(modes.at(2), controller::Mode::Lf);
-  EXPECT_EQ(modes.at(3), controller::Mode::TwoLf);
+  EXPECT_EQ(modes.at(2), controller_service::Mode::Lf);
+  EXPECT_EQ(modes.at(3), controller_service::Mode::TwoLf);
 }
 
 TEST(ControllerCore, TwoLeaderFollowerFallsBackWhenOneLeaderIsLost) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, controller::Mode> modes;
+  std::map<int, controller_service::Mode> modes;
   // From t = 4 s robot 3 no longer sees robot 2.
   closeLoop(
       sc, 6.0,
       [](double t, int observer, int seen) { return t > 4.0 && observer == 3 && seen == 2; },
       &modes);
-  EXPECT_EQ(modes.at(3), controller::Mode::LfFallback);
-  EXPECT_EQ(modes.at(2), controller::Mode::Lf);
+  EXPECT_EQ(modes.at(3), controller_service::Mode::LfFallback);
+  EXPECT_EQ(modes.at(2), controller_service::Mode::Lf);
 }
 
 TEST(ControllerCore, TwoLeaderFollowerWaitsUntilItHasSeenBothLeaders) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, controller::Mode> modes_early, modes;
+  std::map<int, controller_service::Mode> modes_early, modes;
   // Robot 3 sees robot 2 only from t = 2 s on: until then it looks (and slows
   // down) instead of following robot 1 alone; then it takes its 2lf place.
   auto hide = [](double t, int observer, int seen) {
     return t < 2.0 && observer == 3 && seen == 2;
   };
   closeLoop(sc, 1.5, hide, &modes_early);
-  EXPECT_EQ(modes_early.at(3), controller::Mode::Acquiring);
+  EXPECT_EQ(modes_early.at(3), controller_service::Mode::Acquiring);
   const auto err = closeLoop(sc, 10.0, hide, &modes);
-  EXPECT_EQ(modes.at(3), controller::Mode::TwoLf);
+  EXPECT_EQ(modes.at(3), controller_service::Mode::TwoLf);
   EXPECT_LT(err.at(3), 0.05);
 }
 
 TEST(ControllerCore, FallbackTakesTheDesignedPlaceNotTheCurrentOne) {
   const auto sc = scenario::parseScenario(kThree);
-  std::map<int, controller::Mode> modes;
+  std::map<int, controller_service::Mode> modes;
   // Robot 3 never sees robot 2: after the acquisition timeout it follows
   // robot 1 alone, at its designed place (formation::designedShape). As robot
   // 2 holds its own place, robot 3's 2lf spec is then met as well; holding
   // its start offset (ell 1.58 to robot 1) would miss it by ~0.4 m.
   const auto err = closeLoop(
       sc, 16.0, [](double, int observer, int seen) { return observer == 3 && seen == 2; }, &modes);
-  EXPECT_EQ(modes.at(3), controller::Mode::LfFallback);
+  EXPECT_EQ(modes.at(3), controller_service::Mode::LfFallback);
   EXPECT_LT(err.at(3), 0.1);
 }
 
 TEST(ControllerCore, FollowerWithoutLeaderStopsSafely) {
   const auto sc = scenario::parseScenario(kThree);
-  controller::ControllerCore f(sc, 2);
+  controller_service::ControllerCore f(sc, 2);
   control::Command c;
   double v = 0.3;
   for (int n = 0; n < 300; ++n) {
-    std::optional<std::vector<controller::Seen>> frame;
+    std::optional<std::vector<controller_service::Seen>> frame;
     if (n % 3 == 0) frame.emplace();  // frames arrive, but they are empty
     c = f.step(n * 0.01, v, 0.0, frame);
     ASSERT_TRUE(std::isfinite(c.v) && std::isfinite(c.w));
     v = c.v;
   }
-  EXPECT_EQ(f.mode(), controller::Mode::Stopped);
+  EXPECT_EQ(f.mode(), controller_service::Mode::Stopped);
   EXPECT_EQ(f.statusText(), "leader lost");
   EXPECT_NEAR(c.v, 0.0, 0.05);
 }
 
 // The status topic and the logs keep the words they had as strings.
 TEST(ControllerCore, ModesAndStatusesPrintAsTheirWords) {
-  using controller::Mode;
-  using controller::TickStatus;
-  using controller::toString;
+  using controller_service::Mode;
+  using controller_service::TickStatus;
+  using controller_service::toString;
   const std::map<Mode, std::string> words{
       {Mode::Leader, "leader"},         {Mode::Lf, "lf"},
       {Mode::TwoLf, "2lf"},             {Mode::LfFallback, "lf-fallback"},
@@ -205,12 +205,12 @@ TEST(ControllerCore, ModesAndStatusesPrintAsTheirWords) {
 // Robot 2 sees its leader once at beta = alpha + theta (eq 5.4), then never
 // again; the odometry reports what it commands (an ideal robot). Returns the
 // commands of 6 s.
-std::vector<control::Command> loseLeaderAt(controller::ControllerCore& f, double alpha,
+std::vector<control::Command> loseLeaderAt(controller_service::ControllerCore& f, double alpha,
                                            double theta) {
   std::vector<control::Command> out;
   double v = 0.0, w = 0.0;
   for (int n = 0; n < 600; ++n) {
-    std::optional<std::vector<controller::Seen>> frame;
+    std::optional<std::vector<controller_service::Seen>> frame;
     if (n % 3 == 0) frame.emplace();
     if (n == 0) frame->push_back({1, 1.2, alpha, theta});
     const control::Command c = f.step(n * 0.01, v, w, frame);
@@ -223,10 +223,10 @@ std::vector<control::Command> loseLeaderAt(controller::ControllerCore& f, double
 
 TEST(ControllerCore, TurnsInPlaceTowardALeaderLostBehindItForOneFullTurn) {
   const auto sc = scenario::parseScenario(kThree);
-  controller::ControllerCore f(sc, 2);
+  controller_service::ControllerCore f(sc, 2);
   // Seen behind on its left (beta = 2.9 rad), then lost: the law stops it.
   const auto c = loseLeaderAt(f, 2.5, 0.4);
-  const double rate = controller::kTurnToLookRate;
+  const double rate = controller_service::kTurnToLookRate;
   int first = -1, last = -1;
   for (int n = 0; n < static_cast<int>(c.size()); ++n)
     if (std::abs(c[n].w) == rate) {
@@ -234,12 +234,12 @@ TEST(ControllerCore, TurnsInPlaceTowardALeaderLostBehindItForOneFullTurn) {
       last = n;
     }
   ASSERT_GE(first, 0) << "it never turned";
-  EXPECT_GE(first, static_cast<int>(std::lround(controller::kTurnToLookAfter / 0.01)));
+  EXPECT_GE(first, static_cast<int>(std::lround(controller_service::kTurnToLookAfter / 0.01)));
   EXPECT_LT(std::abs(c[first - 1].w), 0.05) << "stopped first";
   EXPECT_GT(c[first].w, 0.0) << "counter-clockwise, toward it";
   double turned = 0.0;
   for (int n = first; n <= last; ++n) {
-    EXPECT_LT(std::abs(c[n].v), controller::kTurnToLookBelow) << n;  // in place
+    EXPECT_LT(std::abs(c[n].v), controller_service::kTurnToLookBelow) << n;  // in place
     turned += c[n].w * 0.01;
   }
   // Toward where it was (2.9 rad away), then about that bearing: the net
@@ -247,15 +247,15 @@ TEST(ControllerCore, TurnsInPlaceTowardALeaderLostBehindItForOneFullTurn) {
   EXPECT_NEAR(turned, 2.9, 0.1);
   EXPECT_NEAR((last - first + 1) * 0.01 * rate, 2.0 * M_PI, 0.05);
   EXPECT_LT(std::abs(c.back().w), 0.05);
-  EXPECT_EQ(f.mode(), controller::Mode::Stopped);
+  EXPECT_EQ(f.mode(), controller_service::Mode::Stopped);
 }
 
 TEST(ControllerCore, DoesNotTurnForALeaderLostInFront) {
   const auto sc = scenario::parseScenario(kThree);
-  controller::ControllerCore f(sc, 2);
+  controller_service::ControllerCore f(sc, 2);
   const auto c = loseLeaderAt(f, 0.2, 0.1);
   for (std::size_t n = 50; n < c.size(); ++n) EXPECT_LT(std::abs(c[n].w), 0.05) << n;
-  EXPECT_EQ(f.mode(), controller::Mode::Stopped);
+  EXPECT_EQ(f.mode(), controller_service::Mode::Stopped);
 }
 
 TEST(ControllerCore, PsfbWithDualUkfLeaderVelocitiesConverges) {
