@@ -1,0 +1,1 @@
+visform_test(test_messages SOURCES test_observation.cpp DEPS visform::messages)
