@@ -21,8 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(GTest REQUIRED)
 
-# Pure libraries, in dependency order (docs/architecture.md §4). A folder that does not exist
-# yet is skipped, so the tree builds while pieces are being added.
+# Pure libraries, in dependency order (docs/architecture.md §4).
 set(VISFORM_LIBS core cli model estimation control formation markers render vision scenario metrics dds messages)
 # Working on one part: -DVISFORM_ONLY="core;formation;scenario;sim/ideal" configures
 # just those folders (libraries, their tests and programs). Empty: everything.
@@ -36,27 +35,27 @@ function(visform_wanted name out)
 endfunction()
 foreach(lib IN LISTS VISFORM_LIBS)
   visform_wanted(${lib} _want)
-  if(_want AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/libs/${lib}/CMakeLists.txt)
+  if(_want)
     add_subdirectory(libs/${lib})
   endif()
 endforeach()
 
 foreach(dir IN ITEMS sim/ideal sim/world services/vision services/controller tools/markers tools/detect tools/vision_bench tools/audit tools/scenario_info)
   visform_wanted(${dir} _want)
-  if(_want AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(_want)
     add_subdirectory(${dir})
   endif()
 endforeach()
 
 foreach(lib IN LISTS VISFORM_LIBS)
   visform_wanted(${lib} _want)
-  if(_want AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/unit/${lib}/CMakeLists.txt)
+  if(_want)
     add_subdirectory(tests/unit/${lib})
   endif()
 endforeach()
 foreach(dir IN ITEMS tests/unit/world tests/integration tests/system)
   visform_wanted(${dir} _want)
-  if(_want AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(_want)
     add_subdirectory(${dir})
   endif()
 endforeach()
