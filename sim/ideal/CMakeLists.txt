@@ -6,5 +6,5 @@ visform_program(visform-sim SOURCES main.cpp DEPS visform_ideal_sim visform::cli
 target_compile_definitions(visform-sim PRIVATE VISFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 visform_program(visform-eps-sweep SOURCES eps_sweep.cpp DEPS visform_ideal_sim visform::cli)
 target_compile_definitions(visform-eps-sweep PRIVATE VISFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-visform_program(visform-string-report SOURCES string_report.cpp DEPS visform::metrics CLI11::CLI11)
+visform_program(visform-string-report SOURCES string_report.cpp DEPS visform::metrics visform::cli)
 target_compile_definitions(visform-string-report PRIVATE VISFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

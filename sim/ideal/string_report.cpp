@@ -7,8 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include <CLI/CLI.hpp>
-
+#include "visform/cli/program.hpp"
 #include "visform/core/error.hpp"
 #include "visform/metrics/run_log.hpp"
 #include "visform/metrics/string_report.hpp"
@@ -17,20 +16,18 @@ using namespace visform;
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
-  CLI::App app{"visform-string-report: each link's peak and RMS error over its leader's, from run folders.\n"
-               "Writes <run>/string.json; --plot draws every run's error against chain depth."};
+  cli::Program program(
+      "visform-string-report",
+      "visform-string-report: each link's peak and RMS error over its leader's, from run folders.\n"
+      "Writes <run>/string.json; --plot draws every run's error against chain depth.");
+  CLI::App& app = program.app();
   std::vector<std::string> runs;
   double from = 0.0;
   std::string plot;
   app.add_option("runs", runs, "run folders")->required()->check(CLI::ExistingDirectory);
-  app.add_option("--from", from, "start of the window [s] (default 0)")->check(CLI::NonNegativeNumber);
+  app.add_option("--from", from, "start of the window [s] (default 0)")->check(cli::nonNegative());
   app.add_option("--plot", plot, "PNG of error against chain depth for all the runs");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
+  return program.run(argc, argv, [&] {
     std::vector<std::string> jsons;
     for (const auto& dir : runs) {
       const auto sc = scenario::loadScenario((fs::path(dir) / "scenario.yaml").string());
@@ -52,16 +49,10 @@ int main(int argc, char** argv) {
         cmd += " '" + fs::path(runs[i]).filename().string() + "=" + jsons[i] + "'";
       if (std::system(cmd.c_str()) != 0) {
         std::fprintf(stderr, "visform-string-report: plotting failed: %s\n", cmd.c_str());
-        return 1;
+        return cli::kExitFailure;
       }
       std::printf("plot: %s\n", plot.c_str());
     }
-    return 0;
-  } catch (const core::InputError& e) {
-    std::fprintf(stderr, "visform-string-report: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "visform-string-report: error: %s\n", e.what());
-    return 1;
-  }
+    return cli::kExitOk;
+  });
 }

@@ -15,9 +15,11 @@ namespace visform::control {
 struct ErrorSystem {
   Eigen::Vector2d e = Eigen::Vector2d::Zero();      // s_d − s (angle rows wrapped)
   Eigen::Vector2d e_dot = Eigen::Vector2d::Zero();  // s_d' − s', exact or estimated
-  Eigen::Vector2d sd_ddot = Eigen::Vector2d::Zero();  // s_d'' (0 for a constant spec)
   Eigen::Vector2d g0bar = Eigen::Vector2d::Zero();  // s rows of g0 (known drift)
   Eigen::Vector2d gvV = Eigen::Vector2d::Zero();    // s rows of g_v V (PSFB only)
+  // s_d'' (0 for a constant spec). Last, so that {e, e_dot, g0bar, gvV} still
+  // means what it says.
+  Eigen::Vector2d sd_ddot = Eigen::Vector2d::Zero();
 };
 
 // eq 5.41 (sign) or eq 5.43 (tanh(e / eps0)), times beta = diag(beta1, beta2).
