@@ -26,11 +26,11 @@ std::vector<std::string> allPartitions(const scenario::Scenario& sc) {
 
 // Every robot's services send to the world: it receives over UDP so that a
 // service killed inside the world's shared-memory port lock cannot stall the
-// whole swarm (dds::TransportOptions::receiveOverUdp). An XML profile
+// whole swarm (dds::TransportOptions::receive_over_udp). An XML profile
 // (VISFORM_DDS_PROFILE) decides transports and locators itself.
 dds::ParticipantOptions worldParticipantOptions(const scenario::Scenario& sc) {
   dds::ParticipantOptions o = dds::namedOptions("world", allPartitions(sc));
-  o.transport.receiveOverUdp = true;
+  o.transport.receive_over_udp = true;
   return o;
 }
 
@@ -418,13 +418,19 @@ int WorldApp::run() {
     }
     drainEvents();
     const auto now = Clock::now();
-    if (now >= next_progress) {
+    // status.json also at every whole simulated second: a run faster than
+    // real time would otherwise pass whole seconds of sim time unreported,
+    // and launchers and tests that act at a sim time watch this file.
+    const bool sim_second = ((n + 1) * dt_ns) % 1'000'000'000 == 0;
+    if (now >= next_progress || sim_second) {
       const double wall = std::chrono::duration<double>(now - wall_start_).count();
       const double rtf = wall > 0 ? world.time() / wall : 0.0;
-      log("world: t=" + fmt(world.time(), 2) + " s / " + fmt(sc_.time.duration, 1) +
-          " s, real-time factor " + fmt(rtf, 2));
       writeStatus(metrics::RunState::Running, rtf);
-      next_progress = now + std::chrono::milliseconds(std::llround(opt_.progress_period * 1e3));
+      if (now >= next_progress) {
+        log("world: t=" + fmt(world.time(), 2) + " s / " + fmt(sc_.time.duration, 1) +
+            " s, real-time factor " + fmt(rtf, 2));
+        next_progress = now + std::chrono::milliseconds(std::llround(opt_.progress_period * 1e3));
+      }
     }
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start_).count();
