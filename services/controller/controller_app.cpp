@@ -12,15 +12,15 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 // The controller's readers receive over UDP (dds::TransportOptions::
-// receiveOverUdp). Best-effort odometry to a reader with shared-memory and
+// receive_over_udp). Best-effort odometry to a reader with shared-memory and
 // UDP locators goes over both (Fast DDS 2.9's stateless writers send to
 // every locator: each sample a sendto and an SHM push, taken twice by two
 // listener threads), and a vision service killed inside the controller's
 // SHM port lock cannot stall its odometry.
 dds::ParticipantOptions controllerParticipant(int robot) {
   dds::ParticipantOptions o = dds::robotOptions(robot, "controller");
-  o.transport.receiveOverUdp = true;
-  o.transport.receiveThreadPerReader = true;  // ControllerApp::run says why
+  o.transport.receive_over_udp = true;
+  o.transport.receive_thread_per_reader = true;  // ControllerApp::run says why
   return o;
 }
 
@@ -126,7 +126,7 @@ int ControllerApp::run() {
   // Each odometry sample is answered on the reader's own receive thread: a
   // thread of ours waking for it would cost a context switch per control
   // tick (the swarm's main cost on few cores); the observations reader has a
-  // receive thread of its own (receiveThreadPerReader), so frameFor may wait
+  // receive thread of its own (receive_thread_per_reader), so frameFor may wait
   // there. This thread only writes the status.
   odom_.onData([this] { pump_.kick(); });
   dds::serve(

@@ -64,7 +64,7 @@ void VisionApp::logFrame(double t, double pan, double pan_cmd,
     }
     char row[192];
     std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.6f,%s,%.4f,%lld\n", o.robot, o.vars.ell,
-                  o.vars.alpha, o.vars.theta, o.vars.thetaT, faces.c_str(), o.reprojRms, mono);
+                  o.vars.alpha, o.vars.theta, o.vars.theta_t, faces.c_str(), o.reproj_rms, mono);
     log_ << head << row;
   }
 }

@@ -128,7 +128,7 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
   std::vector<double> bearings;
   for (int id : leaders_)
     for (const auto& o : seen)
-      if (o.robot == id) bearings.push_back(o.vars.thetaT);
+      if (o.robot == id) bearings.push_back(o.vars.theta_t);
   if (bearings.empty()) {
     target_bearing_.reset();
     ++unseen_frames_;

@@ -67,7 +67,7 @@ std::vector<Violation> DiscoveryMonitor::violations() const {
   std::lock_guard lock(mutex_);
   std::vector<Violation> out;
   for (const auto& [guid, e] : endpoints_) {
-    const auto p = participants_.find(e.participantGuid);
+    const auto p = participants_.find(e.participant_guid);
     // Endpoints are announced after their participant; an unknown owner is
     // judged by the name "?" (unrestricted) until its participant shows up.
     const std::string name = p != participants_.end() ? p->second.name : "?";
@@ -90,7 +90,7 @@ nlohmann::json DiscoveryMonitor::report() const {
   for (const auto& [prefix, rec] : participants_) {
     nlohmann::json writers = nlohmann::json::array(), readers = nlohmann::json::array();
     for (const auto& [guid, e] : endpoints_) {
-      if (e.participantGuid != prefix) continue;
+      if (e.participant_guid != prefix) continue;
       (e.kind == "writer" ? writers : readers).push_back({{"topic", e.topic}, {"type", e.type},
                                                            {"partitions", e.partitions}});
     }

@@ -12,7 +12,7 @@
 namespace visform::audit {
 
 struct Endpoint {
-  std::string participantGuid;  // GUID prefix of the owning participant
+  std::string participant_guid;  // GUID prefix of the owning participant
   std::string topic;
   std::string type;
   std::string kind;  // "writer" | "reader"

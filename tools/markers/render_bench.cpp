@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
                 "p99 ms", "cpu ms", "cpu/whole");
     render::CameraSpec cam;
     cam.intrinsics = render::Intrinsics::fromFov(width, height, core::deg2rad(hfovDeg));
-    cam.worldFromCamera = render::cameraWorldPose(core::Pose2{}, render::CameraMount{}, 0.0);
+    cam.world_from_camera = render::cameraWorldPose(core::Pose2{}, render::CameraMount{}, 0.0);
     for (int n : {1, 3, 7, 15}) {
       const render::Scene scene = makeScene(n);
       for (render::PixelFormat fmt : {render::PixelFormat::Mono8, render::PixelFormat::Rgb8}) {

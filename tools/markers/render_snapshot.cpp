@@ -85,10 +85,10 @@ int main(int argc, char** argv) {
       ->check(cli::inRange(1.0, 170.0));
   app.add_flag("--rgb", rgb, "rgb8 instead of mono8");
   app.add_flag("--no-floor", noFloor, "leave the floor out");
-  app.add_option("--fog", fx.fogDensity, "fog density, 1/m")->check(cli::nonNegative());
-  app.add_option("--noise", fx.noiseStddev, "pixel noise sigma, grey levels")
+  app.add_option("--fog", fx.fog_density, "fog density, 1/m")->check(cli::nonNegative());
+  app.add_option("--noise", fx.noise_stddev, "pixel noise sigma, grey levels")
       ->check(cli::nonNegative());
-  app.add_option("--blur", fx.blurSigma, "blur sigma, px")->check(cli::nonNegative());
+  app.add_option("--blur", fx.blur_sigma, "blur sigma, px")->check(cli::nonNegative());
   app.add_option("--gain", fx.gain, "lighting gain")->check(cli::positive());
   app.add_option("--offset", fx.offset, "lighting offset, grey levels");
   app.add_option("--seed", seed, "noise seed");
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     render::Renderer renderer(config);
     render::CameraSpec cam;
     cam.intrinsics = render::Intrinsics::fromFov(width, height, core::deg2rad(hfovDeg));
-    cam.worldFromCamera = render::cameraWorldPose(self, mount, pan);
+    cam.world_from_camera = render::cameraWorldPose(self, mount, pan);
     cam.format = rgb ? render::PixelFormat::Rgb8 : render::PixelFormat::Mono8;
     core::Rng rng(seed);
     cv::Mat img = renderer.render(scene, cam, fx, rng);

@@ -50,7 +50,7 @@ int frameIndex = 0;
 void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::BenchCamera& cam,
            const vision::Detections& det, const std::vector<vision::RobotObservation>& obs,
            double frameMs) {
-  m.msAll.push_back(frameMs);
+  m.ms_all.push_back(frameMs);
   if (s.layout == bench::Layout::Three) m.ms3.push_back(frameMs);
   for (const auto& d : det.markers) {
     ++m.detections;
@@ -59,7 +59,7 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
       if (p.id == d.robot) r = &p;
     }
     if (!r || !bench::faceTowardsCamera(*r, d.face, cam)) {
-      ++m.wrongIds;
+      ++m.wrong_ids;
       if (verbose) {
         std::cerr << "wrong id: frame " << frameIndex << " " << m.name << " robot " << d.robot
                   << " face " << d.face << (r ? " (face turned away)" : " (robot not in scene)")
@@ -72,9 +72,9 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
   const bench::PlacedRobot& r = s.robots.front();
   const int c = static_cast<int>(s.condition);
   const int b = bench::distanceBin(r.range);
-  const bool spec = r.range <= kSpecMaxRange && std::abs(r.relativeHeading) <= kSpecMaxHeading;
+  const bool spec = r.range <= kSpecMaxRange && std::abs(r.relative_heading) <= kSpecMaxHeading;
   ++m.present[c][b];
-  if (spec) ++m.specPresent[c];
+  if (spec) ++m.spec_present[c];
   bool found = false;
   for (const auto& o : obs) {
     if (o.robot != r.id) continue;
@@ -83,16 +83,16 @@ void score(bench::MethodStats& m, const bench::BenchScene& s, const bench::Bench
     const double ell = 100.0 * std::abs(o.vars.ell - r.ell) / r.ell;
     const double alpha = core::rad2deg(std::abs(core::angleDiff(o.vars.alpha, r.alpha)));
     const double theta = core::rad2deg(std::abs(core::angleDiff(o.vars.theta, r.theta)));
-    if (s.condition == bench::Condition::Clean) m.binErrors[b].add(ell, alpha, theta);
+    if (s.condition == bench::Condition::Clean) m.bin_errors[b].add(ell, alpha, theta);
     if (spec) {
-      ++m.specDetected[c];
-      m.specErrors[c].add(ell, alpha, theta);
+      ++m.spec_detected[c];
+      m.spec_errors[c].add(ell, alpha, theta);
     }
     break;
   }
   if (verbose && !found && spec) {
     std::cerr << "missed: frame " << frameIndex << " " << m.name << " robot " << r.id << " range "
-              << r.range << " heading " << core::rad2deg(r.relativeHeading) << " markers "
+              << r.range << " heading " << core::rad2deg(r.relative_heading) << " markers "
               << det.markers.size();
     for (const auto& d : det.markers)
       std::cerr << " " << d.robot << "/" << d.face << " " << d.corners[0] << d.corners[2];
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     const markers::OctagonGeometry geometry;
     auto observer = [&geometry](vision::PoseMethod m, markers::Family f) {
       return vision::RobotObserver(
-          geometry, vision::ObserverConfig{.method = m, .seedFrames = 0, .family = f});
+          geometry, vision::ObserverConfig{.method = m, .seed_frames = 0, .family = f});
     };
     vision::Detector visform;
     bench::AprilTagDetector april1(1.0), april2(2.0);
@@ -158,9 +158,9 @@ int main(int argc, char** argv) {
       frameIndex = k;
       render::CameraSpec spec;
       spec.intrinsics = cam.intrinsics;
-      spec.worldFromCamera = render::cameraWorldPose(cam.follower, cam.mount, cam.pan);
+      spec.world_from_camera = render::cameraWorldPose(cam.follower, cam.mount, cam.pan);
       auto draw = [&](markers::Family f) {
-        core::Rng noise(s.noiseSeed);  // the same sensor noise for every family
+        core::Rng noise(s.noise_seed);  // the same sensor noise for every family
         return renderer.render(bench::toRenderScene(s, f), spec, s.effects, noise);
       };
       const cv::Mat imgV = draw(markers::Family::Visform);

@@ -58,20 +58,20 @@ nlohmann::json toJson(const std::vector<MethodStats>& methods, int frames) {
     nlohmann::json o;
     o["median_ms"] = num(percentile(m.ms3, 0.5));
     o["p99_ms"] = num(percentile(m.ms3, 0.99));
-    o["median_ms_all_frames"] = num(percentile(m.msAll, 0.5));
+    o["median_ms_all_frames"] = num(percentile(m.ms_all, 0.5));
     o["median_ratio_to_visform"] = num(percentile(m.ms3, 0.5) / base);
-    o["wrong_ids"] = m.wrongIds;
+    o["wrong_ids"] = m.wrong_ids;
     o["detections"] = m.detections;
     o["max_range_m"] = maxRange(m);
     for (int c = 0; c < kConditionCount; ++c) {
-      const ErrorSet& e = m.specErrors[c];
+      const ErrorSet& e = m.spec_errors[c];
       o[conditionName(static_cast<Condition>(c))] = {
-          {"detection_rate", num(rate(m.specDetected[c], m.specPresent[c]))},
-          {"robots", m.specPresent[c]},
-          {"range_err_pct_median", num(percentile(e.ellPct, 0.5))},
-          {"range_err_pct_p95", num(percentile(e.ellPct, 0.95))},
-          {"bearing_err_deg_median", num(percentile(e.alphaDeg, 0.5))},
-          {"heading_err_deg_median", num(percentile(e.thetaDeg, 0.5))}};
+          {"detection_rate", num(rate(m.spec_detected[c], m.spec_present[c]))},
+          {"robots", m.spec_present[c]},
+          {"range_err_pct_median", num(percentile(e.ell_pct, 0.5))},
+          {"range_err_pct_p95", num(percentile(e.ell_pct, 0.95))},
+          {"bearing_err_deg_median", num(percentile(e.alpha_deg, 0.5))},
+          {"heading_err_deg_median", num(percentile(e.theta_deg, 0.5))}};
     }
     j["methods"][m.name] = o;
   }
@@ -86,20 +86,20 @@ void printTables(const std::vector<MethodStats>& methods, int frames) {
               "x visf", "wrongID", "reach m");
   for (const auto& m : methods) {
     std::printf("%-14s %9.3f %9.3f %9.3f %8.2f %8ld %9.1f\n", m.name.c_str(),
-                percentile(m.ms3, 0.5), percentile(m.ms3, 0.99), percentile(m.msAll, 0.5),
-                percentile(m.ms3, 0.5) / base, m.wrongIds, maxRange(m));
+                percentile(m.ms3, 0.5), percentile(m.ms3, 0.99), percentile(m.ms_all, 0.5),
+                percentile(m.ms3, 0.5) / base, m.wrong_ids, maxRange(m));
   }
   std::printf("\nIn spec (one robot fully in view, 0.3-3 m, |heading| <= 80 deg):\n");
   std::printf("%-14s %-9s %7s %6s %9s %9s %9s %9s\n", "method", "condition", "robots", "det %",
               "ell% med", "ell% p95", "alpha med", "theta med");
   for (const auto& m : methods) {
     for (int c = 0; c < kConditionCount; ++c) {
-      const ErrorSet& e = m.specErrors[c];
+      const ErrorSet& e = m.spec_errors[c];
       std::printf("%-14s %-9s %7ld %6.2f %9.3f %9.3f %9.3f %9.3f\n", m.name.c_str(),
-                  conditionName(static_cast<Condition>(c)), m.specPresent[c],
-                  100.0 * rate(m.specDetected[c], m.specPresent[c]), percentile(e.ellPct, 0.5),
-                  percentile(e.ellPct, 0.95), percentile(e.alphaDeg, 0.5),
-                  percentile(e.thetaDeg, 0.5));
+                  conditionName(static_cast<Condition>(c)), m.spec_present[c],
+                  100.0 * rate(m.spec_detected[c], m.spec_present[c]), percentile(e.ell_pct, 0.5),
+                  percentile(e.ell_pct, 0.95), percentile(e.alpha_deg, 0.5),
+                  percentile(e.theta_deg, 0.5));
     }
   }
   std::printf(
@@ -116,7 +116,7 @@ void printTables(const std::vector<MethodStats>& methods, int frames) {
   std::printf("\nMedian |ell error| %% per distance bin (clean):\n");
   for (const auto& m : methods) {
     std::printf("%-14s", m.name.c_str());
-    for (int b = 0; b < kBins; ++b) std::printf(" %9.3f", percentile(m.binErrors[b].ellPct, 0.5));
+    for (int b = 0; b < kBins; ++b) std::printf(" %9.3f", percentile(m.bin_errors[b].ell_pct, 0.5));
     std::printf("\n");
   }
 }
@@ -145,13 +145,13 @@ void writeCsv(const std::vector<MethodStats>& methods, const std::filesystem::pa
       }
     }
     for (int b = 0; b < kBins; ++b) {
-      const ErrorSet& e = m.binErrors[b];
-      pose << m.name << "," << b * kBinWidth << "," << (b + 1) * kBinWidth << "," << e.ellPct.size()
-           << "," << percentile(e.ellPct, 0.5) << "," << percentile(e.ellPct, 0.95) << ","
-           << percentile(e.alphaDeg, 0.5) << "," << percentile(e.thetaDeg, 0.5) << "\n";
+      const ErrorSet& e = m.bin_errors[b];
+      pose << m.name << "," << b * kBinWidth << "," << (b + 1) * kBinWidth << "," << e.ell_pct.size()
+           << "," << percentile(e.ell_pct, 0.5) << "," << percentile(e.ell_pct, 0.95) << ","
+           << percentile(e.alpha_deg, 0.5) << "," << percentile(e.theta_deg, 0.5) << "\n";
     }
     timing << m.name << "," << percentile(m.ms3, 0.5) << "," << percentile(m.ms3, 0.99) << ","
-           << percentile(m.msAll, 0.5) << "," << percentile(m.ms3, 0.5) / base << "," << m.wrongIds
+           << percentile(m.ms_all, 0.5) << "," << percentile(m.ms3, 0.5) / base << "," << m.wrong_ids
            << "," << maxRange(m) << "\n";
   }
 }
@@ -250,7 +250,7 @@ void writePlots(const std::vector<MethodStats>& methods, const std::filesystem::
     std::vector<double> d(kBins), e(kBins);
     for (int b = 0; b < kBins; ++b) {
       d[b] = 100.0 * rate(m.detected[0][b], m.present[0][b]);
-      e[b] = percentile(m.binErrors[b].ellPct, 0.5);
+      e[b] = percentile(m.bin_errors[b].ell_pct, 0.5);
     }
     det.push_back(d);
     ell.push_back(e);

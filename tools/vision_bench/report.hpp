@@ -16,24 +16,24 @@ inline constexpr double kBinWidth = 0.5;
 int distanceBin(double range);
 
 struct ErrorSet {
-  std::vector<double> ellPct, alphaDeg, thetaDeg;
+  std::vector<double> ell_pct, alpha_deg, theta_deg;
   void add(double ell, double alpha, double theta) {
-    ellPct.push_back(ell), alphaDeg.push_back(alpha), thetaDeg.push_back(theta);
+    ell_pct.push_back(ell), alpha_deg.push_back(alpha), theta_deg.push_back(theta);
   }
 };
 
 struct MethodStats {
   std::string name;
   std::vector<double> ms3;    // frames with three robots in view
-  std::vector<double> msAll;  // every frame
-  long wrongIds = 0;
+  std::vector<double> ms_all;  // every frame
+  long wrong_ids = 0;
   long detections = 0;
   // Single-robot frames: [condition][bin].
   std::array<std::array<long, kBins>, kConditionCount> present{}, detected{};
-  std::array<ErrorSet, kBins> binErrors;  // clean single-robot frames
+  std::array<ErrorSet, kBins> bin_errors;  // clean single-robot frames
   // In spec (fully in view, 0.3–3 m, |relative heading| <= 80 deg), per condition.
-  std::array<long, kConditionCount> specPresent{}, specDetected{};
-  std::array<ErrorSet, kConditionCount> specErrors;
+  std::array<long, kConditionCount> spec_present{}, spec_detected{};
+  std::array<ErrorSet, kConditionCount> spec_errors;
 };
 
 double percentile(std::vector<double> v, double p);

@@ -51,10 +51,10 @@ PlacedRobot place(int id, double range, double bearing, double rel, const BenchC
   PlacedRobot r;
   r.id = id;
   r.range = range;
-  r.relativeHeading = rel;
+  r.relative_heading = rel;
   const double th = core::wrapAngle(cam.follower.theta + rel);
-  // The octagon axis sits at x = centreX of the robot frame.
-  const Eigen::Vector2d axle = centre - g.centreX * Eigen::Vector2d(std::cos(th), std::sin(th));
+  // The octagon axis sits at x = centre_x of the robot frame.
+  const Eigen::Vector2d axle = centre - g.centre_x * Eigen::Vector2d(std::cos(th), std::sin(th));
   r.pose = core::Pose2{axle.x(), axle.y(), th};
   const double dx = axle.x() - pc.x(), dy = axle.y() - pc.y();
   r.ell = std::hypot(dx, dy);
@@ -79,7 +79,7 @@ double footprintRadius() {
   double r = g.apothem / std::cos(core::kPi / 8.0);  // octagon circumradius
   for (const double sx : {-0.5, 0.5}) {
     for (const double sy : {-0.5, 0.5}) {
-      r = std::max(r, std::hypot(body.centreX + sx * body.length - g.centreX, sy * body.width));
+      r = std::max(r, std::hypot(body.centre_x + sx * body.length - g.centre_x, sy * body.width));
     }
   }
   return r;
@@ -88,7 +88,7 @@ double footprintRadius() {
 }  // namespace
 
 Eigen::Vector2d octagonAxis(const PlacedRobot& r) {
-  const double cx = markers::OctagonGeometry{}.centreX;
+  const double cx = markers::OctagonGeometry{}.centre_x;
   return {r.pose.x + cx * std::cos(r.pose.theta), r.pose.y + cx * std::sin(r.pose.theta)};
 }
 
@@ -123,15 +123,15 @@ BenchScene makeScene(int frame, core::Rng& rng, const BenchCamera& cam, int idRa
                                        Layout::Seven};
   s.layout = kCycle[frame % 4];
   s.condition = static_cast<Condition>((frame / 4) % kConditionCount);
-  s.noiseSeed = rng.engine()();
+  s.noise_seed = rng.engine()();
   switch (s.condition) {
     case Condition::Clean:
       break;
     case Condition::Noise5:
-      s.effects.noiseStddev = 5.0;
+      s.effects.noise_stddev = 5.0;
       break;
     case Condition::Fog:
-      s.effects.fogDensity = kFogDensity;
+      s.effects.fog_density = kFogDensity;
       break;
     case Condition::Lighting:
       s.effects.gain = rng.uniform(0.5, 1.5);

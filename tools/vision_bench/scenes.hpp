@@ -24,7 +24,7 @@ struct PlacedRobot {
   int id = 0;
   core::Pose2 pose;
   double range = 0.0;                    // camera to the octagon's nearest face plane (m)
-  double relativeHeading = 0;            // theta_i - theta_k (rad)
+  double relative_heading = 0;            // theta_i - theta_k (rad)
   double ell = 0, alpha = 0, theta = 0;  // eq 5.1–5.3 ground truth
 };
 
@@ -33,7 +33,7 @@ struct BenchScene {
   Condition condition = Condition::Clean;
   std::vector<PlacedRobot> robots;
   render::Effects effects;
-  std::uint64_t noiseSeed = 0;
+  std::uint64_t noise_seed = 0;
 };
 
 struct BenchCamera {

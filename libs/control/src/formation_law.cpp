@@ -23,7 +23,7 @@ Eigen::Vector2d auxiliaryInput(const LawConfig& cfg, const ErrorSystem& es) {
   Eigen::Vector2d ubar = es.sd_ddot + 2.0 * k.cwiseProduct(es.e_dot) +
                          k.cwiseProduct(k).cwiseProduct(es.e) - es.g0bar;
   if (cfg.kind == LawKind::Psfb) {
-    ubar -= es.gvV;  // eq 5.38
+    ubar -= es.gv_v;  // eq 5.38
   } else {
     ubar += robustTerm(cfg, es.e);  // eq 5.40 / 5.52 with 5.41 or 5.43
   }

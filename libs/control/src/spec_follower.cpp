@@ -86,7 +86,7 @@ Command SpecFollower::step(const FollowerSample& sample, double dt) {
 
   std::array<LeaderState, 2> ls;
   for (int i = 0; i < n; ++i) ls[i] = leaderState(i, sample.leaders[i], u_k);
-  errors_ = specErrors(ls);
+  errors_ = spec_errors(ls);
   if (string_) {
     // The leader's heading and turn rate in the own odometry frame (eq 5.3).
     const LeaderState& L = ls[0];
@@ -144,7 +144,7 @@ SpecFollower::LeaderState SpecFollower::leaderState(int i, const LeaderView& vie
   return s;
 }
 
-Eigen::Vector2d SpecFollower::specErrors(const std::array<LeaderState, 2>& ls) const {
+Eigen::Vector2d SpecFollower::spec_errors(const std::array<LeaderState, 2>& ls) const {
   if (leaderCount() == 1) {  // eq 5.31, alpha wrapped
     return {spec_.ell_d - ls[0].x.ell, core::angleDiff(spec_.second_d, ls[0].x.alpha)};
   }
@@ -179,7 +179,7 @@ Command SpecFollower::lawCommand(const std::array<LeaderState, 2>& ls, const Eig
                                       : model::lfSecondOrder(L.x, L.rates, u_k, d);
     g = m.g;
     es.g0bar = m.g0;
-    es.gvV = m.gv1 * L.u + m.gv2 * L.du;
+    es.gv_v = m.gv1 * L.u + m.gv2 * L.du;
     transform = model::lfInputTransform(L.x.ell, L.x.beta, c);  // eq 5.13 / 5.16
   } else {
     es.e_dot = -Eigen::Vector2d(ls[0].rates.ell_dot, ls[1].rates.ell_dot);
@@ -192,7 +192,7 @@ Command SpecFollower::lawCommand(const std::array<LeaderState, 2>& ls, const Eig
     dU << ls[0].du, ls[1].du;
     g = m.gS();
     es.g0bar = m.g0S();
-    es.gvV = (m.gv1 * U + m.gv2 * dU).head<2>();
+    es.gv_v = (m.gv1 * U + m.gv2 * dU).head<2>();
     transform = model::tlfInputTransform(x.ik.beta, x.jk.beta, c);  // eq 5.24 / 5.27
   }
   const Eigen::Vector2d ubar = auxiliaryInput(cfg_, es);

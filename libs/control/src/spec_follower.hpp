@@ -48,7 +48,7 @@ class SpecFollower final : public FollowerController {
   int leaderCount() const { return spec_.mode_leaders == 2 ? 2 : 1; }
   double omegaBound() const { return std::min(self_.wmax, cfg_.omega_max); }
   LeaderState leaderState(int i, const LeaderView& view, const Eigen::Vector2d& u_k) const;
-  Eigen::Vector2d specErrors(const std::array<LeaderState, 2>& ls) const;
+  Eigen::Vector2d spec_errors(const std::array<LeaderState, 2>& ls) const;
   Command lawCommand(const std::array<LeaderState, 2>& ls, const Eigen::Vector2d& u_k, double dt);
 
   // Safe modes. slowDown: decelerate at safe_decel and stop turning; stop: brake now.

@@ -37,7 +37,7 @@ ParticipantOptions robotOptions(int robot, const std::string& service) {
   o.name = topics::robotParticipantName(robot, service);
   o.partitions = {topics::robotPartition(robot)};
   o.domain = domainFromEnv();
-  o.profileFile = profileFromEnv();
+  o.profile_file = profileFromEnv();
   return o;
 }
 
@@ -46,7 +46,7 @@ ParticipantOptions namedOptions(const std::string& name, std::vector<std::string
   o.name = name;
   o.partitions = std::move(partitions);
   o.domain = domainFromEnv();
-  o.profileFile = profileFromEnv();
+  o.profile_file = profileFromEnv();
   return o;
 }
 

@@ -127,10 +127,10 @@ ReaderCore::ReaderCore(std::shared_ptr<ParticipantCore> participant, const std::
   auto* t = p.topic(topic, type);
   impl_->subscriber = p.subscriber(partitions);
   fdds::DataReaderQos rq = readerQos(qos);
-  if (!p.readerUdpAddress.empty())
-    rq.endpoint().unicast_locator_list.push_back(freeUdpLocator(p.readerUdpAddress));
-  else if (!p.readerUnicast.empty())
-    rq.endpoint().unicast_locator_list = p.readerUnicast;
+  if (!p.reader_udp_address.empty())
+    rq.endpoint().unicast_locator_list.push_back(freeUdpLocator(p.reader_udp_address));
+  else if (!p.reader_unicast.empty())
+    rq.endpoint().unicast_locator_list = p.reader_unicast;
   impl_->reader = impl_->subscriber->create_datareader(
       t, rq, &impl_->listener,
       fdds::StatusMask::subscription_matched() << fdds::StatusMask::liveliness_changed());

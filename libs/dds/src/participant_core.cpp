@@ -44,27 +44,27 @@ void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) 
   // the machine): never (PLATFORM-NOTES, docs/architecture.md §6).
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
-  if (t.sharedMemory) {
+  if (t.shared_memory) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(t.shmSegmentSize);
-    shm->max_message_size(t.shmSegmentSize);
+    shm->segment_size(t.shm_segment_size);
+    shm->max_message_size(t.shm_segment_size);
     qos.transport().user_transports.push_back(shm);
   }
   if (t.udp) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->interfaceWhiteList = t.udpWhitelist;
-    udp->maxMessageSize = t.udpMaxMessageSize;
-    udp->sendBufferSize = t.udpSocketBuffer;
-    udp->receiveBufferSize = t.udpSocketBuffer;
+    udp->interfaceWhiteList = t.udp_whitelist;
+    udp->maxMessageSize = t.udp_max_message_size;
+    udp->sendBufferSize = t.udp_socket_buffer;
+    udp->receiveBufferSize = t.udp_socket_buffer;
     qos.transport().user_transports.push_back(udp);
   }
   if (qos.transport().user_transports.empty()) throw DdsError("no transport enabled");
-  if (t.receiveOverUdp && !t.udp) throw DdsError("receiveOverUdp needs the UDPv4 transport");
+  if (t.receive_over_udp && !t.udp) throw DdsError("receive_over_udp needs the UDPv4 transport");
 }
 
 }  // namespace
 
-// A free UDP port on `ip` for the readers of a receiveOverUdp participant.
+// A free UDP port on `ip` for the readers of a receive_over_udp participant.
 // Fast DDS fills in port 0 only in participant-wide locator lists, so probe
 // one (bind to port 0, read it back); readers bind it right after.
 eprosima::fastrtps::rtps::Locator_t freeUdpLocator(const std::string& ip) {
@@ -132,14 +132,14 @@ fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
   applyLogLevel();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  if (!o.profileFile.empty()) {
-    const std::string profile = defaultParticipantProfile(o.profileFile);
-    if (factory->load_XML_profiles_file(o.profileFile) != ReturnCode_t::RETCODE_OK)
-      throw DdsError("cannot load XML profile file '" + o.profileFile + "'");
+  if (!o.profile_file.empty()) {
+    const std::string profile = defaultParticipantProfile(o.profile_file);
+    if (factory->load_XML_profiles_file(o.profile_file) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("cannot load XML profile file '" + o.profile_file + "'");
     if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
-      throw DdsError("'" + o.profileFile + "': cannot use participant profile '" + profile + "'");
+      throw DdsError("'" + o.profile_file + "': cannot use participant profile '" + profile + "'");
     if (qos.transport().use_builtin_transports)
-      throw DdsError("'" + o.profileFile + "': profile '" + profile +
+      throw DdsError("'" + o.profile_file + "': profile '" + profile +
                      "' keeps the builtin transports (multicast on every interface); "
                      "set useBuiltinTransports false");
   } else {
@@ -148,7 +148,7 @@ fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
   qos.name(o.name);
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = toDuration(o.lease);
-  discovery.leaseDuration_announcementperiod = toDuration(o.announcementPeriod);
+  discovery.leaseDuration_announcementperiod = toDuration(o.announcement_period);
   return qos;
 }
 
@@ -172,12 +172,12 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::Domain
   if (impl_->participant == nullptr)
     throw DdsError("cannot create participant '" + options.name + "' on domain " + std::to_string(options.domain));
   const auto& t = options.transport;
-  if (t.receiveOverUdp && options.profileFile.empty()) {
-    const std::string ip = t.udpWhitelist.empty() ? "127.0.0.1" : t.udpWhitelist.front();
-    if (t.receiveThreadPerReader)
-      impl_->readerUdpAddress = ip;
+  if (t.receive_over_udp && options.profile_file.empty()) {
+    const std::string ip = t.udp_whitelist.empty() ? "127.0.0.1" : t.udp_whitelist.front();
+    if (t.receive_thread_per_reader)
+      impl_->reader_udp_address = ip;
     else
-      impl_->readerUnicast.push_back(freeUdpLocator(ip));
+      impl_->reader_unicast.push_back(freeUdpLocator(ip));
   }
 }
 
@@ -245,7 +245,7 @@ void applyEndpoint(EntityQos& q, const Qos& qos) {
   q.data_sharing().off();
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = qos.depth;
-  if (qos.livelinessLease.count() > 0) {
+  if (qos.liveliness_lease.count() > 0) {
     // Manual by topic: each write asserts the writer, and only its matched
     // readers track the lease. Automatic liveliness is asserted by every
     // participant's built-in WLP writer to every other participant (N²
@@ -253,8 +253,8 @@ void applyEndpoint(EntityQos& q, const Qos& qos) {
     // a swarm. It also tells more: a service whose loop stalls looks dead,
     // not only one whose process died.
     q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = toDuration(qos.livelinessLease);
-    q.liveliness().announcement_period = toDuration(qos.livelinessLease / 2);
+    q.liveliness().lease_duration = toDuration(qos.liveliness_lease);
+    q.liveliness().announcement_period = toDuration(qos.liveliness_lease / 2);
   }
 }
 

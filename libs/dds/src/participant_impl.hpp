@@ -27,11 +27,11 @@ struct ParticipantCore::Impl {
   std::mutex mutex;
   std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> publishers;
   std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> subscribers;
-  // TransportOptions::receiveOverUdp: the readers' UDPv4 unicast locator;
-  // empty: the participant's defaults. With receiveThreadPerReader each
-  // reader gets a port of its own on readerUdpAddress instead.
-  eprosima::fastrtps::rtps::LocatorList_t readerUnicast;
-  std::string readerUdpAddress;
+  // TransportOptions::receive_over_udp: the readers' UDPv4 unicast locator;
+  // empty: the participant's defaults. With receive_thread_per_reader each
+  // reader gets a port of its own on reader_udp_address instead.
+  eprosima::fastrtps::rtps::LocatorList_t reader_unicast;
+  std::string reader_udp_address;
 
   // Registers the type (once) and finds or creates the topic; owns newType.
   eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TopicDataType* newType);

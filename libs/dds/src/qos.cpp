@@ -43,7 +43,7 @@ Qos cmdVel() { return make(Qos::Reliability::BestEffort, 1); }
 
 Qos status() {
   Qos q = make(kReliable, 1);
-  q.livelinessLease = std::chrono::milliseconds(1000);  // docs/architecture.md §2
+  q.liveliness_lease = std::chrono::milliseconds(1000);  // docs/architecture.md §2
   return q;
 }
 

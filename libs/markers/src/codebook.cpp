@@ -55,8 +55,8 @@ Codebook Codebook::generate(const CodebookSpec& spec) {
   require(spec.layout.cols > 0 && spec.layout.rows > 0, "layout", "cols and rows must be positive");
   require(n <= kMaxGeneratedBits, "layout", "more than 24 cells");
   require(spec.dmin >= 1 && spec.dmin <= n, "dmin", "must be in 1..cells");
-  require(spec.minWeight >= 0 && 2 * spec.minWeight <= n, "minWeight", "must be in 0..cells/2");
-  require(spec.facesPerRobot >= 1, "facesPerRobot", "must be positive");
+  require(spec.min_weight >= 0 && 2 * spec.min_weight <= n, "min_weight", "must be in 0..cells/2");
+  require(spec.faces_per_robot >= 1, "faces_per_robot", "must be positive");
 
   const std::uint32_t count = std::uint32_t{1} << n;
   // Error patterns of weight < dmin: x is too close to c iff x ^ c is one of them.
@@ -68,14 +68,14 @@ Codebook Codebook::generate(const CodebookSpec& spec) {
   std::vector<Bits> words;
   for (std::uint32_t x = 0; x < count; ++x) {
     const int w = std::popcount(x);
-    if (w < spec.minWeight || w > n - spec.minWeight || forbidden[x]) continue;
+    if (w < spec.min_weight || w > n - spec.min_weight || forbidden[x]) continue;
     const Bits r = rotate180(x, spec.layout);
     // d(rot x, c) = d(x, rot c): both are covered by marking the balls around
     // c and rot c below; what remains is the word against its own rotation.
-    if (spec.rejectRotated180 && hamming(x, r) < spec.dmin) continue;
+    if (spec.reject_rotated180 && hamming(x, r) < spec.dmin) continue;
     words.push_back(x);
     for (Bits e : ball) forbidden[x ^ e] = 1;
-    if (spec.rejectRotated180) {
+    if (spec.reject_rotated180) {
       for (Bits e : ball) forbidden[r ^ e] = 1;
     }
   }
@@ -83,15 +83,15 @@ Codebook Codebook::generate(const CodebookSpec& spec) {
 }
 
 Bits Codebook::bits(int robot, int face) const {
-  if (face < 0 || face >= spec_.facesPerRobot) {
+  if (face < 0 || face >= spec_.faces_per_robot) {
     throw core::InputError("Codebook::bits: face " + std::to_string(face) + " outside 0.." +
-                           std::to_string(spec_.facesPerRobot - 1));
+                           std::to_string(spec_.faces_per_robot - 1));
   }
   if (robot < 0 || robot >= robotCapacity()) {
     throw core::InputError("Codebook::bits: robot " + std::to_string(robot) + " outside 0.." +
                            std::to_string(robotCapacity() - 1) + " (codebook capacity)");
   }
-  return words_[static_cast<std::size_t>(robot * spec_.facesPerRobot + face)];
+  return words_[static_cast<std::size_t>(robot * spec_.faces_per_robot + face)];
 }
 
 int Codebook::nearestDistance(Bits read) const {
@@ -101,7 +101,7 @@ int Codebook::nearestDistance(Bits read) const {
 }
 
 std::optional<Match> Codebook::match(Bits read) const {
-  const int usable = robotCapacity() * spec_.facesPerRobot;
+  const int usable = robotCapacity() * spec_.faces_per_robot;
   int bestIndex = -1;
   int best = spec_.layout.bitCount() + 1;
   for (int i = 0; i < usable; ++i) {
@@ -112,7 +112,7 @@ std::optional<Match> Codebook::match(Bits read) const {
     }
   }
   if (bestIndex < 0 || 2 * best >= spec_.dmin) return std::nullopt;  // accept d < dmin/2
-  return Match{bestIndex / spec_.facesPerRobot, bestIndex % spec_.facesPerRobot, best};
+  return Match{bestIndex / spec_.faces_per_robot, bestIndex % spec_.faces_per_robot, best};
 }
 
 }  // namespace visform::markers

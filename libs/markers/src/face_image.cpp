@@ -82,7 +82,7 @@ cv::Mat renderFace(int robot, int face, int pxPerCell, const OctagonGeometry& g,
                    const Codebook& book) {
   if (pxPerCell <= 0) throw core::InputError("renderFace: pxPerCell must be positive");
   const int w = g.layout.totalCols() * pxPerCell;
-  const int h = static_cast<int>(std::lround(w * g.faceHeight / g.faceWidth));
+  const int h = static_cast<int>(std::lround(w * g.face_height / g.face_width));
   return codeImage(book.bits(robot, face), book.layout(), cv::Size(w, h));
 }
 

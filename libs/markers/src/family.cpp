@@ -21,7 +21,7 @@ FamilyInfo familyInfo(Family family) {
   switch (family) {
     case Family::Visform: {
       const Codebook& book = Codebook::standard();
-      return {book.robotCapacity() * book.spec().facesPerRobot, 0, book.spec().facesPerRobot};
+      return {book.robotCapacity() * book.spec().faces_per_robot, 0, book.spec().faces_per_robot};
     }
     case Family::AprilTag36h11:
       return {kTag36h11Ids / kOctagonSides * kOctagonSides, 0, kOctagonSides};
@@ -53,10 +53,10 @@ Family parseFamily(std::string_view name) {
 
 std::optional<int> tagId(Family family, int robot, int face) {
   const FamilyInfo info = familyInfo(family);
-  if (robot < 0 || face < info.firstFace || face >= info.firstFace + info.faceCount) {
+  if (robot < 0 || face < info.first_face || face >= info.first_face + info.face_count) {
     return std::nullopt;
   }
-  const int id = robot * info.faceCount + (face - info.firstFace);
+  const int id = robot * info.face_count + (face - info.first_face);
   if (id >= info.capacity) return std::nullopt;
   return id;
 }
@@ -64,12 +64,12 @@ std::optional<int> tagId(Family family, int robot, int face) {
 std::optional<FaceId> faceFromTagId(Family family, int id) {
   const FamilyInfo info = familyInfo(family);
   if (id < 0 || id >= info.capacity) return std::nullopt;
-  return FaceId{id / info.faceCount, info.firstFace + id % info.faceCount};
+  return FaceId{id / info.face_count, info.first_face + id % info.face_count};
 }
 
 Eigen::Vector2d markerSize(Family family, const OctagonGeometry& g) {
-  if (family == Family::Visform) return {g.faceWidth, g.faceHeight};
-  return {g.faceWidth, g.faceWidth};
+  if (family == Family::Visform) return {g.face_width, g.face_height};
+  return {g.face_width, g.face_width};
 }
 
 std::array<Eigen::Vector2d, 4> markerCorners2d(Family family, const OctagonGeometry& g) {

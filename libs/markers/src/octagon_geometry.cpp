@@ -25,14 +25,14 @@ bool OctagonGeometry::hasFace(int side) const {
 }
 
 void OctagonGeometry::validate() const {
-  require(faceWidth > 0.0 && std::isfinite(faceWidth), "faceWidth", "must be positive");
-  require(faceHeight > 0.0 && std::isfinite(faceHeight), "faceHeight", "must be positive");
+  require(face_width > 0.0 && std::isfinite(face_width), "face_width", "must be positive");
+  require(face_height > 0.0 && std::isfinite(face_height), "face_height", "must be positive");
   require(apothem > 0.0 && std::isfinite(apothem), "apothem", "must be positive");
-  require(std::isfinite(centreX), "centreX", "must be finite");
-  require(faceBottom >= 0.0 && std::isfinite(faceBottom), "faceBottom", "must be >= 0");
-  require(panelMargin >= 0.0 && panelMargin <= faceBottom, "panelMargin",
+  require(std::isfinite(centre_x), "centre_x", "must be finite");
+  require(face_bottom >= 0.0 && std::isfinite(face_bottom), "face_bottom", "must be >= 0");
+  require(panel_margin >= 0.0 && panel_margin <= face_bottom, "panel_margin",
           "must be >= 0 and not reach below the floor");
-  require(faceWidth <= sideLength(), "faceWidth",
+  require(face_width <= sideLength(), "face_width",
           "wider than an octagon side (" + std::to_string(sideLength()) + " m)");
   require(layout.cols > 0 && layout.rows > 0 && layout.bitCount() <= 32, "layout",
           "cols*rows must be in 1..32");
@@ -58,13 +58,13 @@ FaceFrame faceFrame(const OctagonGeometry& g, int side) {
   f.normal = {c, s, 0.0};
   f.right = {-s, c, 0.0};  // viewer looks along -normal; right = (-normal) × z
   f.up = {0.0, 0.0, 1.0};
-  f.centre = {g.centreX + g.apothem * c, g.apothem * s, g.faceCentreHeight()};
+  f.centre = {g.centre_x + g.apothem * c, g.apothem * s, g.faceCentreHeight()};
   return f;
 }
 
 std::array<Eigen::Vector2d, 4> faceCorners2d(const OctagonGeometry& g) {
-  const double hw = 0.5 * g.faceWidth;
-  const double hh = 0.5 * g.faceHeight;
+  const double hw = 0.5 * g.face_width;
+  const double hh = 0.5 * g.face_height;
   return {Eigen::Vector2d(-hw, hh), Eigen::Vector2d(hw, hh), Eigen::Vector2d(hw, -hh),
           Eigen::Vector2d(-hw, -hh)};
 }
@@ -85,8 +85,8 @@ std::vector<Eigen::Vector2d> cellCentres2d(const OctagonGeometry& g) {
   out.reserve(L.bitCount());
   for (int r = 0; r < L.rows; ++r) {
     for (int c = 0; c < L.cols; ++c) {
-      out.emplace_back(-0.5 * g.faceWidth + (L.border + c + 0.5) * cw,
-                       0.5 * g.faceHeight - (L.border + r + 0.5) * ch);
+      out.emplace_back(-0.5 * g.face_width + (L.border + c + 0.5) * cw,
+                       0.5 * g.face_height - (L.border + r + 0.5) * ch);
     }
   }
   return out;
@@ -102,7 +102,7 @@ std::vector<Eigen::Vector3d> cellCentres(const OctagonGeometry& g, int side) {
 std::array<Eigen::Vector3d, 4> panelCorners(const OctagonGeometry& g, int side) {
   const FaceFrame f = faceFrame(g, side);
   const double hw = 0.5 * g.sideLength();
-  const double hh = 0.5 * g.faceHeight + g.panelMargin;
+  const double hh = 0.5 * g.face_height + g.panel_margin;
   return {f.toRobot(-hw, hh), f.toRobot(hw, hh), f.toRobot(hw, -hh), f.toRobot(-hw, -hh)};
 }
 

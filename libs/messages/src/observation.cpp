@@ -12,8 +12,8 @@ visform::msg::RobotObservation toMessage(int robot, const vision::FormationVaria
   r.ell(vars.ell);
   r.alpha(vars.alpha);
   r.theta(vars.theta);
-  r.theta_t(vars.thetaT);
-  r.theta_m(vars.thetaM);
+  r.theta_t(vars.theta_t);
+  r.theta_m(vars.theta_m);
   r.xc(vars.pc.x());
   r.yc(vars.pc.y());
   r.zc(vars.pc.z());
@@ -31,7 +31,7 @@ visform::msg::RobotObservation toMessage(const vision::RobotObservation& seen) {
   for (int f : seen.faces)
     if (faces.size() < 8) faces.push_back(static_cast<std::uint32_t>(f));
   r.faces(faces);
-  r.reprojection_error(seen.reprojRms);
+  r.reprojection_error(seen.reproj_rms);
   return r;
 }
 

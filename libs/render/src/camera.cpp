@@ -46,15 +46,15 @@ Eigen::Isometry3d cameraWorldPose(const core::Pose2& robot, const CameraMount& m
 }
 
 std::optional<Eigen::Vector2d> project(const Intrinsics& k,
-                                       const Eigen::Isometry3d& worldFromCamera,
+                                       const Eigen::Isometry3d& world_from_camera,
                                        const Eigen::Vector3d& p) {
-  const Eigen::Vector3d c = worldFromCamera.inverse() * p;  // eq 4.17
+  const Eigen::Vector3d c = world_from_camera.inverse() * p;  // eq 4.17
   if (c.z() <= 0.0) return std::nullopt;
   return Eigen::Vector2d(k.fx * c.x() / c.z() + k.cx, k.fy * c.y() / c.z() + k.cy);  // eq 4.18
 }
 
-Eigen::Matrix4d glProjection(const Intrinsics& k, int width, int height, double nearClip,
-                             double farClip) {
+Eigen::Matrix4d glProjection(const Intrinsics& k, int width, int height, double near_clip,
+                             double far_clip) {
   // Window x = u + 0.5 (pixel i spans [i, i+1] in GL window coordinates) and
   // ndc = 2·window/size − 1. Rows: v = 0 must land in the first row that
   // glReadPixels returns (window y in [0, 1]), so ndc_y grows with v; the
@@ -68,8 +68,8 @@ Eigen::Matrix4d glProjection(const Intrinsics& k, int width, int height, double 
   p(0, 2) = 2.0 * (k.cx + 0.5) / w - 1.0;
   p(1, 1) = 2.0 * k.fy / h;
   p(1, 2) = 2.0 * (k.cy + 0.5) / h - 1.0;
-  p(2, 2) = (farClip + nearClip) / (farClip - nearClip);
-  p(2, 3) = -2.0 * farClip * nearClip / (farClip - nearClip);
+  p(2, 2) = (far_clip + near_clip) / (far_clip - near_clip);
+  p(2, 3) = -2.0 * far_clip * near_clip / (far_clip - near_clip);
   p(3, 2) = 1.0;
   return p;
 }

@@ -144,7 +144,7 @@ struct Renderer::Impl {
 
   detail::MarkerTextures& texturesOf(markers::Family family) {
     auto& slot = markerTex[family];
-    if (!slot) slot = std::make_unique<detail::MarkerTextures>(family, config.markerPxPerCell);
+    if (!slot) slot = std::make_unique<detail::MarkerTextures>(family, config.marker_px_per_cell);
     return *slot;
   }
 
@@ -167,16 +167,16 @@ struct Renderer::Impl {
   }
 
   void draw(const Scene& scene, const CameraSpec& cam, const Effects& fx, cv::Mat& out) {
-    const Eigen::Vector3d origin = cam.worldFromCamera.translation();
+    const Eigen::Vector3d origin = cam.world_from_camera.translation();
     const detail::Mesh mesh = detail::buildMesh(
         scene, cam, origin,
         [this](const detail::MarkerKey& k) { return texturesOf(k.family).layerOf(k); });
 
     // View: camera from (world − origin), i.e. only the rotation part.
     Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
-    view.topLeftCorner<3, 3>() = cam.worldFromCamera.linear().transpose();
+    view.topLeftCorner<3, 3>() = cam.world_from_camera.linear().transpose();
     const Eigen::Matrix4f viewProj =
-        (glProjection(cam.intrinsics, config.width, config.height, cam.nearClip, cam.farClip) *
+        (glProjection(cam.intrinsics, config.width, config.height, cam.near_clip, cam.far_clip) *
          view)
             .cast<float>();
 
@@ -188,15 +188,15 @@ struct Renderer::Impl {
     glBindVertexArray(vao);
     glActiveTexture(GL_TEXTURE0);
 
-    const bool fog = fx.fogDensity > 0.0;
+    const bool fog = fx.fog_density > 0.0;
     const bool gradient = fx.gradient.x() != 0.0 || fx.gradient.y() != 0.0;
     const bool lighting = fx.gain != 1.0 || fx.offset != 0.0 || gradient;
     auto useVariant = [&](int kind) {
       use(detail::ShaderVariant{kind, fog, lighting, mono});
       glUniformMatrix4fv(uniform("uViewProj"), 1, GL_FALSE, viewProj.data());
       if (fog) {
-        glUniform1f(uniform("uFogDensity"), static_cast<float>(fx.fogDensity));
-        glUniform1f(uniform("uFogGrey"), static_cast<float>(fx.fogGrey));
+        glUniform1f(uniform("uFogDensity"), static_cast<float>(fx.fog_density));
+        glUniform1f(uniform("uFogGrey"), static_cast<float>(fx.fog_grey));
       }
       if (lighting) {
         glUniform1f(uniform("uGain"), static_cast<float>(fx.gain));
@@ -211,9 +211,9 @@ struct Renderer::Impl {
     };
 
     // Background: a clear to its final colour (fog at infinite distance leaves
-    // fogGrey; gain and offset applied here), or with a gradient a full-screen
+    // fog_grey; gain and offset applied here), or with a gradient a full-screen
     // pass through the shader, which costs a frame's worth of fragments.
-    Eigen::Vector3d bg = fog ? Eigen::Vector3d::Constant(fx.fogGrey) : scene.background;
+    Eigen::Vector3d bg = fog ? Eigen::Vector3d::Constant(fx.fog_grey) : scene.background;
     bg = (fx.gain * bg).array() + fx.offset / 255.0;
     if (mono) bg = Eigen::Vector3d::Constant(bg.y());
     bg = bg.cwiseMax(0.0).cwiseMin(1.0);
@@ -320,8 +320,8 @@ struct Renderer::Impl {
     cv::Mat d(readRect.height, readRect.width, CV_32FC1);
     glReadPixels(readRect.x, readRect.y, readRect.width, readRect.height, GL_DEPTH_COMPONENT,
                  GL_FLOAT, d.data);
-    const double n = lastCamera.nearClip;
-    const double f = lastCamera.farClip;
+    const double n = lastCamera.near_clip;
+    const double f = lastCamera.far_clip;
     for (int y = 0; y < d.rows; ++y) {
       float* row = d.ptr<float>(y);
       for (int x = 0; x < d.cols; ++x) {

@@ -70,8 +70,8 @@ class Builder {
 };
 
 void addBody(Builder& b, const Eigen::Isometry3d& T, const RobotBody& body) {
-  const double x0 = body.centreX - 0.5 * body.length;
-  const double x1 = body.centreX + 0.5 * body.length;
+  const double x0 = body.centre_x - 0.5 * body.length;
+  const double x1 = body.centre_x + 0.5 * body.length;
   const double y0 = -0.5 * body.width;
   const double y1 = 0.5 * body.width;
   const double z1 = body.height;
@@ -91,8 +91,8 @@ void addBody(Builder& b, const Eigen::Isometry3d& T, const RobotBody& body) {
 
 void addOctagon(Builder& b, const Eigen::Isometry3d& T, const SceneRobot& robot) {
   const markers::OctagonGeometry& g = robot.markers;
-  const double panelBottom = g.faceBottom - g.panelMargin;
-  const double panelTop = g.faceBottom + g.faceHeight + g.panelMargin;
+  const double panelBottom = g.face_bottom - g.panel_margin;
+  const double panelTop = g.face_bottom + g.face_height + g.panel_margin;
   const double skirtBottom = std::min(robot.body.height, panelBottom);
   for (int side = 0; side < markers::kOctagonSides; ++side) {
     const auto pc = markers::panelCorners(g, side);  // TL, TR, BR, BL in the robot frame
@@ -106,13 +106,13 @@ void addOctagon(Builder& b, const Eigen::Isometry3d& T, const SceneRobot& robot)
   }
   // Top cap: a fan over the octagon's vertices.
   const double r = g.apothem / std::cos(core::kPi / 8.0);
-  const Eigen::Vector3d centre = T * Eigen::Vector3d(g.centreX, 0.0, panelTop);
+  const Eigen::Vector3d centre = T * Eigen::Vector3d(g.centre_x, 0.0, panelTop);
   const Eigen::Vector3d up = T.linear() * Eigen::Vector3d::UnitZ();
   for (int i = 0; i < markers::kOctagonSides; ++i) {
     const double a0 = (i - 0.5) * core::kPi / 4.0;
     const double a1 = (i + 0.5) * core::kPi / 4.0;
-    const Eigen::Vector3d p0(g.centreX + r * std::cos(a0), r * std::sin(a0), panelTop);
-    const Eigen::Vector3d p1(g.centreX + r * std::cos(a1), r * std::sin(a1), panelTop);
+    const Eigen::Vector3d p0(g.centre_x + r * std::cos(a0), r * std::sin(a0), panelTop);
+    const Eigen::Vector3d p1(g.centre_x + r * std::cos(a1), r * std::sin(a1), panelTop);
     b.triangle(centre, T * p0, T * p1, kStructureGrey, up);
   }
 }
@@ -137,7 +137,7 @@ Mesh buildMesh(const Scene& scene, const CameraSpec& camera, const Eigen::Vector
   Builder b(origin);
   Mesh mesh;
   for (const SceneRobot& robot : scene.robots) {
-    if (camera.hideRobot && *camera.hideRobot == robot.id) continue;
+    if (camera.hide_robot && *camera.hide_robot == robot.id) continue;
     const Eigen::Isometry3d T = robotToWorld(robot.pose);
     addBody(b, T, robot.body);
     addOctagon(b, T, robot);
@@ -145,7 +145,7 @@ Mesh buildMesh(const Scene& scene, const CameraSpec& camera, const Eigen::Vector
   mesh.draws.push_back(Draw{DrawKind::Plain, 0, b.size(), markers::Family::Visform});
   if (scene.floor.visible) {
     const double e = scene.floor.extent;
-    const double period = scene.floor.tileSize;  // uv in tiles (the floor shader)
+    const double period = scene.floor.tile_size;  // uv in tiles (the floor shader)
     const double cx = origin.x();
     const double cy = origin.y();
     std::array<Eigen::Vector3d, 4> p{
@@ -162,7 +162,7 @@ Mesh buildMesh(const Scene& scene, const CameraSpec& camera, const Eigen::Vector
        {markers::Family::Visform, markers::Family::AprilTag36h11, markers::Family::Aruco4x4_50}) {
     Draw d{DrawKind::Marker, b.size(), 0, family};
     for (const SceneRobot& robot : scene.robots) {
-      if (robot.family != family || (camera.hideRobot && *camera.hideRobot == robot.id)) continue;
+      if (robot.family != family || (camera.hide_robot && *camera.hide_robot == robot.id)) continue;
       addMarkers(b, robotToWorld(robot.pose), robot, layerOf);
     }
     d.count = b.size() - d.first;

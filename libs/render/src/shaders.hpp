@@ -46,7 +46,7 @@ void main() {
 }
 )";
 
-// Effects (effects.hpp): fog I = f·I + (1 − f)·fogGrey, f = exp(−density·distance);
+// Effects (effects.hpp): fog I = f·I + (1 − f)·fog_grey, f = exp(−density·distance);
 // lighting I = gain·I + offset + gradient·(pixel − centre).
 inline constexpr const char* kFragmentShader = R"(
 in vec3 vUv;

@@ -10,10 +10,10 @@ markers::OctagonGeometry markerGeometry(const Scenario& sc) {
   // scenario::MarkerConfig's defaults are libs/markers' defaults, so a scenario
   // without a markers section gets the geometry sized for the default camera.
   markers::OctagonGeometry g;
-  g.faceWidth = sc.markers.face_width;
-  g.faceHeight = sc.markers.face_height;
+  g.face_width = sc.markers.face_width;
+  g.face_height = sc.markers.face_height;
   g.apothem = sc.markers.radius;
-  g.faceBottom = sc.markers.mount_height;
+  g.face_bottom = sc.markers.mount_height;
   try {
     g.validate();
   } catch (const core::InputError& e) {

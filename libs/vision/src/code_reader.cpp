@@ -34,22 +34,22 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
   // Projected cell size from the shortest edges.
   const double minW = std::min((ne - nw).norm(), (se - sw).norm()) / tc;
   const double minH = std::min((sw - nw).norm(), (se - ne).norm()) / tr;
-  if (minW < config_.minCellPx || minH < config_.minCellPx) return fail(ReadFailure::TooSmall);
+  if (minW < config_.min_cell_px || minH < config_.min_cell_px) return fail(ReadFailure::TooSmall);
   const double width = 0.5 * ((ne - nw).norm() + (se - sw).norm());
   const double height = 0.5 * ((sw - nw).norm() + (se - ne).norm());
-  if (width / height < config_.minAspectRatio * config_.markerAspect) {
+  if (width / height < config_.min_aspect_ratio * config_.marker_aspect) {
     return fail(ReadFailure::Grazing);
   }
 
   const CrossRatioGrid grid(nw, ne, se, sw);
-  const int ns = std::max(1, config_.samplesPerAxis);
+  const int ns = std::max(1, config_.samples_per_axis);
   // Average of the samples around cell (c, r) in total-grid cell units.
   auto cellMean = [&](double c, double r) {
     double sum = 0.0;
     for (int i = 0; i < ns; ++i) {
       for (int j = 0; j < ns; ++j) {
-        const double du = ns == 1 ? 0.0 : config_.sampleSpread * ((i + 0.5) / ns - 0.5);
-        const double dv = ns == 1 ? 0.0 : config_.sampleSpread * ((j + 0.5) / ns - 0.5);
+        const double du = ns == 1 ? 0.0 : config_.sample_spread * ((i + 0.5) / ns - 0.5);
+        const double dv = ns == 1 ? 0.0 : config_.sample_spread * ((j + 0.5) / ns - 0.5);
         const Eigen::Vector2d q = grid.map((c + 0.5 + du) / tc, (r + 0.5 + dv) / tr);
         sum += sampleBilinear(gray, q.x(), q.y());
       }
@@ -67,7 +67,7 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
   }
   // The white panel just outside the black edge, at every edge cell.
   outside_.clear();
-  const double off = config_.quietZoneOffset;
+  const double off = config_.quiet_zone_offset;
   for (int c = 0; c < tc; ++c) {
     for (const double b : {-off, tr + off}) {
       const Eigen::Vector2d q = grid.map((c + 0.5) / tc, b / tr);
@@ -88,16 +88,16 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
   out.black = median(border_);
   out.white = median(outside_);
   out.contrast = out.white - out.black;
-  if (out.contrast < config_.minContrast) return fail(ReadFailure::LowContrast);
+  if (out.contrast < config_.min_contrast) return fail(ReadFailure::LowContrast);
   const double mid = 0.5 * (out.black + out.white);
   const auto dark =
       std::count_if(border_.begin(), border_.end(), [mid](double v) { return v < mid; });
-  if (dark < config_.minBorderDark * static_cast<double>(border_.size())) {
+  if (dark < config_.min_border_dark * static_cast<double>(border_.size())) {
     return fail(ReadFailure::NoBorder);
   }
   const auto bright =
       std::count_if(outside_.begin(), outside_.end(), [mid](double v) { return v > mid; });
-  if (bright < config_.minWhiteBright * static_cast<double>(outside_.size())) {
+  if (bright < config_.min_white_bright * static_cast<double>(outside_.size())) {
     return fail(ReadFailure::NoQuietZone);
   }
 
@@ -108,13 +108,13 @@ std::optional<CodeRead> CodeReader::read(const cv::Mat& gray, const Quad& quad,
     if (v < mid) out.bits |= markers::Bits{1} << i;
     const double m = std::abs(v - mid) / (0.5 * out.contrast);
     out.margin = std::min(out.margin, m);
-    if (m < config_.erasureMargin) ++out.erasures;
+    if (m < config_.erasure_margin) ++out.erasures;
   }
   out.match = codebook_.match(out.bits);
   if (!out.match) return fail(ReadFailure::NoMatch);
   if (2 * out.match->distance + out.erasures >= codebook_.dmin())
     return fail(ReadFailure::Uncertain);
-  if (config_.maxHamming >= 0 && out.match->distance > config_.maxHamming) {
+  if (config_.max_hamming >= 0 && out.match->distance > config_.max_hamming) {
     return fail(ReadFailure::Uncertain);
   }
   return out;

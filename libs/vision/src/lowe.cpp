@@ -32,7 +32,7 @@ Eigen::MatrixXd projectionJacobian(std::span<const Eigen::Vector3d> points3d,
 }
 
 RigidPose lowe(std::span<const Eigen::Vector3d> points3d, std::span<const Eigen::Vector2d> pixels,
-               const Eigen::Matrix3d& K, const RigidPose& initial, int maxIterations,
+               const Eigen::Matrix3d& K, const RigidPose& initial, int max_iterations,
                double tolerance, int* iterations) {
   const int n = static_cast<int>(points3d.size());
   auto residual = [&](const RigidPose& p, Eigen::VectorXd& e) {
@@ -53,7 +53,7 @@ RigidPose lowe(std::span<const Eigen::Vector3d> points3d, std::span<const Eigen:
   double sse = residual(pose, e);
   double lambda = 1e-3;
   int accepted = 0;
-  for (int it = 0; it < maxIterations && std::isfinite(sse); ++it) {
+  for (int it = 0; it < max_iterations && std::isfinite(sse); ++it) {
     const Eigen::MatrixXd J = projectionJacobian(points3d, K, pose);  // eq 4.48
     const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
     const Eigen::Matrix<double, 6, 1> Jte = J.transpose() * e;
@@ -77,7 +77,7 @@ RigidPose lowe(std::span<const Eigen::Vector3d> points3d, std::span<const Eigen:
         improved = true;
         ++accepted;
         if (rel < tolerance || gain < 1e-30) {
-          it = maxIterations;
+          it = max_iterations;
         }
         break;
       }

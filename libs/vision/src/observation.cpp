@@ -33,8 +33,8 @@ FormationVariables formationVariables(const RigidPose& leaderInCamera, const Cam
   v.theta = core::wrapAngle(std::atan2(xi.y(), xi.x()));  // theta_i - theta_k
   const double bearing = std::atan2(dy, dx);              // zeta - theta_k
   v.alpha = core::wrapAngle(bearing - v.theta);           // zeta - theta_i
-  v.thetaT = core::wrapAngle(bearing - pan);  // eq 4.2 (= atan2(-x_c, z_c) for a level camera)
-  v.thetaM =
+  v.theta_t = core::wrapAngle(bearing - pan);  // eq 4.2 (= atan2(-x_c, z_c) for a level camera)
+  v.theta_m =
       core::wrapAngle(v.theta - pan);  // so alpha = theta_t - theta_m, theta = theta_p + theta_m
   return v;
 }
@@ -91,12 +91,12 @@ std::vector<RobotObservation> RobotObserver::observe(const Detections& detection
     std::optional<RigidPose> seed;
     const auto prev = previous_.find(robot);
     if (config_.method != PoseMethod::Posit && prev != previous_.end() &&
-        frame_ - prev->second.frame <= config_.seedFrames) {
+        frame_ - prev->second.frame <= config_.seed_frames) {
       seed = prev->second.pose;
     }
     obs.pose = estimatePose(p3, p2, camera.K, config_.method, seed, config_.pose);
-    if (!obs.pose.valid || obs.pose.reprojRms > config_.maxReprojRms) continue;
-    obs.reprojRms = obs.pose.reprojRms;
+    if (!obs.pose.valid || obs.pose.reproj_rms > config_.max_reproj_rms) continue;
+    obs.reproj_rms = obs.pose.reproj_rms;
     obs.vars = formationVariables(obs.pose.pose, camera, pan);
     // Covariance of (ell, alpha, theta): numerical Jacobian of the formation
     // variables in the pose parameters (w, t) of PoseResult::covariance.
@@ -122,13 +122,13 @@ std::vector<RobotObservation> RobotObserver::observe(const Detections& detection
   // Solid robots do not interpenetrate: of two observations whose octagon
   // axes are closer than the bodies allow, the less supported one is a
   // misread (e.g. a quad spliced from faces of two robots).
-  if (config_.separationTolerance >= 0.0 && out.size() > 1) {
-    const double minDist = 2.0 * geometry_.apothem - config_.separationTolerance;
+  if (config_.separation_tolerance >= 0.0 && out.size() > 1) {
+    const double minDist = 2.0 * geometry_.apothem - config_.separation_tolerance;
     const RigidPose cr = cameraInRobot(camera, pan);
     std::vector<Eigen::Vector2d> axis;
     for (const auto& o : out) {
       const Eigen::Vector3d a =
-          o.pose.pose.R * Eigen::Vector3d(geometry_.centreX, 0.0, 0.0) + o.pose.pose.t;
+          o.pose.pose.R * Eigen::Vector3d(geometry_.centre_x, 0.0, 0.0) + o.pose.pose.t;
       axis.push_back((cr.R * a + cr.t).head<2>());
     }
     std::vector<bool> drop(out.size(), false);

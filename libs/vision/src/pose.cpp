@@ -80,7 +80,7 @@ std::vector<RigidPose> positCandidates(std::span<const Eigen::Vector3d> points3d
                                        std::span<const Eigen::Vector2d> normalized,
                                        const PoseOptions& options, int* iterations) {
   std::vector<RigidPose> c =
-      posit(points3d, normalized, options.maxIterations, options.tolerance, iterations);
+      posit(points3d, normalized, options.max_iterations, options.tolerance, iterations);
   const Eigen::Vector3d n = planeNormal(points3d);
   if (n.squaredNorm() > 0.0) {
     const std::size_t k = c.size();
@@ -95,10 +95,10 @@ namespace {
 
 Eigen::Matrix<double, 6, 6> fitCovariance(std::span<const Eigen::Vector3d> points3d,
                                           const Eigen::Matrix3d& K, const RigidPose& pose,
-                                          double rms, double pixelSigma) {
+                                          double rms, double pixel_sigma) {
   const int n = static_cast<int>(points3d.size());
   const Eigen::MatrixXd J = projectionJacobian(points3d, K, pose);
-  double sigma2 = pixelSigma * pixelSigma;
+  double sigma2 = pixel_sigma * pixel_sigma;
   if (2 * n > 6) sigma2 = std::max(rms * rms * 2.0 * n / (2.0 * n - 6.0), 1e-6 * sigma2);
   const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
   return JtJ.completeOrthogonalDecomposition().pseudoInverse() * sigma2;
@@ -166,7 +166,7 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
       for (const auto& st : starts) {
         int its = 0;
         refined.emplace_back(
-            pra(points3d, normalized, st, options.maxPraIterations, options.tolerance, &its), its);
+            pra(points3d, normalized, st, options.max_pra_iterations, options.tolerance, &its), its);
       }
       break;
     }
@@ -179,22 +179,22 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
       for (const auto& st : starts) {
         int its = 0;
         const RigidPose p =
-            lowe(points3d, points2d, K, st, options.maxIterations, options.tolerance, &its);
+            lowe(points3d, points2d, K, st, options.max_iterations, options.tolerance, &its);
         refined.emplace_back(p, its);
         // A seed that already explains the image well is kept (previous-frame tracking).
-        if (seed && reprojectionRms(points3d, points2d, K, p) < 2.0 * options.pixelSigma) break;
+        if (seed && reprojectionRms(points3d, points2d, K, p) < 2.0 * options.pixel_sigma) break;
       }
       // POSIT can stall on strong perspective (a robot 0.3 m away): when no
       // start fits, refine PRA's solution from the weak-perspective guess.
       double best = std::numeric_limits<double>::infinity();
       for (const auto& r : refined)
         best = std::min(best, reprojectionRms(points3d, points2d, K, r.first));
-      if (!(best < 2.0 * options.pixelSigma)) {
+      if (!(best < 2.0 * options.pixel_sigma)) {
         const RigidPose p0 = pra(points3d, normalized, praStart(points3d, normalized),
-                                 options.maxPraIterations, 1e-9, nullptr);
+                                 options.max_pra_iterations, 1e-9, nullptr);
         int its = 0;
         refined.emplace_back(
-            lowe(points3d, points2d, K, p0, options.maxIterations, options.tolerance, &its), its);
+            lowe(points3d, points2d, K, p0, options.max_iterations, options.tolerance, &its), its);
       }
       break;
     }
@@ -204,8 +204,8 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
     r.method = method;
     r.pose = pose;
     r.iterations = its;
-    r.reprojRms = reprojectionRms(points3d, points2d, K, pose);
-    r.valid = std::isfinite(r.reprojRms) && pose.R.allFinite() && pose.t.allFinite();
+    r.reproj_rms = reprojectionRms(points3d, points2d, K, pose);
+    r.valid = std::isfinite(r.reproj_rms) && pose.R.allFinite() && pose.t.allFinite();
     if (!r.valid) continue;
     // Drop duplicates (several starts reaching the same optimum).
     bool dup = false;
@@ -216,11 +216,11 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
       }
     }
     if (dup) continue;
-    r.covariance = fitCovariance(points3d, K, pose, r.reprojRms, options.pixelSigma);
+    r.covariance = fitCovariance(points3d, K, pose, r.reproj_rms, options.pixel_sigma);
     out.push_back(r);
   }
   std::stable_sort(out.begin(), out.end(), [](const PoseResult& a, const PoseResult& b) {
-    return a.reprojRms < b.reprojRms;
+    return a.reproj_rms < b.reproj_rms;
   });
   return out;
 }

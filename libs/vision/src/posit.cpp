@@ -49,7 +49,7 @@ struct PositBranch {
 }  // namespace
 
 std::vector<RigidPose> posit(std::span<const Eigen::Vector3d> points3d,
-                             std::span<const Eigen::Vector2d> normalized, int maxIterations,
+                             std::span<const Eigen::Vector2d> normalized, int max_iterations,
                              double tolerance, int* iterations) {
   const int n = static_cast<int>(points3d.size());
   std::vector<RigidPose> out;
@@ -90,7 +90,7 @@ std::vector<RigidPose> posit(std::span<const Eigen::Vector3d> points3d,
   std::vector<PositBranch> branches(planar ? 2 : 1);
   for (auto& b : branches) b.eps = Eigen::VectorXd::Zero(n);  // Alg. 4: start at eps = 0
   int it = 0;
-  for (; it < maxIterations; ++it) {
+  for (; it < max_iterations; ++it) {
     double change = 0.0;
     for (std::size_t bi = 0; bi < branches.size(); ++bi) {
       PositBranch& br = branches[bi];

@@ -12,7 +12,7 @@ namespace visform::vision {
 
 RigidPose pra(std::span<const Eigen::Vector3d> points3d,
               std::span<const Eigen::Vector2d> normalized, const RigidPose& initial,
-              int maxIterations, double tolerance, int* iterations) {
+              int max_iterations, double tolerance, int* iterations) {
   const int n = static_cast<int>(points3d.size());
   std::vector<Eigen::Vector3d> v(n);
   std::vector<Eigen::Matrix3d> F(n);  // projection onto ray i: v v^T
@@ -36,7 +36,7 @@ RigidPose pra(std::span<const Eigen::Vector3d> points3d,
 
   RigidPose pose = initial;
   int it = 0;
-  for (; it < maxIterations; ++it) {
+  for (; it < max_iterations; ++it) {
     // Depth approximation, eq 4.42: q_i = d_i v_i, d_i = v_i^T (R p_i + t).
     Eigen::Vector3d mu_q = Eigen::Vector3d::Zero();
     std::vector<Eigen::Vector3d> q(n);

@@ -113,7 +113,7 @@ const std::vector<Quad>& QuadDetector::detect(const cv::Mat& binary, const cv::M
   // the two-level hierarchy's top level.
   cv::findContours(binary, contours_, hierarchy_, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE, offset);
   contourCount_ = static_cast<int>(contours_.size());
-  const double maxArea = config_.maxAreaFraction * gray.rows * gray.cols;
+  const double maxArea = config_.max_area_fraction * gray.rows * gray.cols;
   // The region's edges (the image's without an offset).
   const float x0 = static_cast<float>(offset.x), y0 = static_cast<float>(offset.y);
   const float x1 = static_cast<float>(offset.x + binary.cols - 1);
@@ -124,12 +124,12 @@ const std::vector<Quad>& QuadDetector::detect(const cv::Mat& binary, const cv::M
     if (contour.size() < 4) continue;
     // Cheap rejections first: bounding box size, then perimeter and area.
     const cv::Rect box = cv::boundingRect(contour);
-    if (2.0 * (box.width + box.height) < config_.minPerimeter) continue;
+    if (2.0 * (box.width + box.height) < config_.min_perimeter) continue;
     if (static_cast<double>(box.area()) > maxArea) continue;
     const double area = std::abs(cv::contourArea(contour));
     if (area < 0.02 * box.area()) continue;
     const double eps =
-        std::max(config_.minPolyEpsilon, config_.polyEpsilon * cv::arcLength(contour, true));
+        std::max(config_.min_poly_epsilon, config_.poly_epsilon * cv::arcLength(contour, true));
     cv::approxPolyDP(contour, poly_, eps, true);
     if (poly_.size() != 4 || !cv::isContourConvex(poly_)) continue;
     Quad q;
@@ -139,20 +139,20 @@ const std::vector<Quad>& QuadDetector::detect(const cv::Mat& binary, const cv::M
     double minSide = 1e9, maxSide = 0.0;
     for (int i = 0; i < 4 && ok; ++i) {
       const cv::Point2f& p = q.corners[i];
-      if (p.x < x0 + config_.borderMarginPx || p.y < y0 + config_.borderMarginPx ||
-          p.x > x1 - config_.borderMarginPx || p.y > y1 - config_.borderMarginPx) {
+      if (p.x < x0 + config_.border_margin_px || p.y < y0 + config_.border_margin_px ||
+          p.x > x1 - config_.border_margin_px || p.y > y1 - config_.border_margin_px) {
         ok = false;
       }
       const double ang = interiorAngleDeg(q.corners[(i + 3) % 4], p, q.corners[(i + 1) % 4]);
-      if (ang < config_.minCornerAngleDeg || ang > 180.0 - config_.minCornerAngleDeg) ok = false;
+      if (ang < config_.min_corner_angle_deg || ang > 180.0 - config_.min_corner_angle_deg) ok = false;
       const cv::Point2f e = q.corners[(i + 1) % 4] - p;
       const double len = std::hypot(e.x, e.y);
       minSide = std::min(minSide, len);
       maxSide = std::max(maxSide, len);
     }
-    if (!ok || minSide < config_.minSidePx || minSide < config_.minSideRatio * maxSide) continue;
+    if (!ok || minSide < config_.min_side_px || minSide < config_.min_side_ratio * maxSide) continue;
     q.corners = orderCorners(q.corners);
-    if (config_.refineCorners && !refineByEdges(gray, q)) {
+    if (config_.refine_corners && !refineByEdges(gray, q)) {
       // Fallback: the window stays well inside the shortest side.
       const int half = std::clamp(static_cast<int>(minSide / 6.0), 2, 5);
       refine_.assign(q.corners.begin(), q.corners.end());

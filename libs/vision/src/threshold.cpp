@@ -40,23 +40,23 @@ OtsuResult otsu(const Histogram& h) {
     if (sb > best) {
       best = sb;
       r.threshold = j;
-      r.darkMean = m1;
-      r.brightMean = m2;
+      r.dark_mean = m1;
+      r.bright_mean = m2;
     }
   }
   if (best < 0.0) {  // a single grey level
     for (int i = 0; i < 256; ++i) {
-      if (h[i] > 0) r.threshold = i, r.darkMean = r.brightMean = i;
+      if (h[i] > 0) r.threshold = i, r.dark_mean = r.bright_mean = i;
     }
   }
   return r;
 }
 
 Thresholder::Thresholder(const ThresholdConfig& config) : config_(config) {
-  if (config_.histogramStep < 1)
-    throw core::InputError("ThresholdConfig.histogramStep must be >= 1");
-  if (config_.adaptiveBlockSize < 3 || config_.adaptiveBlockSize % 2 == 0) {
-    throw core::InputError("ThresholdConfig.adaptiveBlockSize must be odd and >= 3");
+  if (config_.histogram_step < 1)
+    throw core::InputError("ThresholdConfig.histogram_step must be >= 1");
+  if (config_.adaptive_block_size < 3 || config_.adaptive_block_size % 2 == 0) {
+    throw core::InputError("ThresholdConfig.adaptive_block_size must be odd and >= 3");
   }
 }
 
@@ -68,7 +68,7 @@ const cv::Mat& Thresholder::apply(const cv::Mat& gray) {
       break;
     case ThresholdMethod::Adaptive:
       cv::adaptiveThreshold(gray, binary_, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV,
-                            config_.adaptiveBlockSize, config_.adaptiveC);
+                            config_.adaptive_block_size, config_.adaptive_c);
       break;
     case ThresholdMethod::ModifiedOtsu:
       modifiedOtsu(gray);
@@ -84,7 +84,7 @@ void Thresholder::modifiedOtsu(const cv::Mat& gray) {
   // vertices (each overlaps four disjoint regions by a quarter).
   for (auto& h : hist_) h.fill(0);
   const int rows = gray.rows, cols = gray.cols;
-  const int step = config_.histogramStep;
+  const int step = config_.histogram_step;
   std::array<int, 7> xs{};
   for (int i = 0; i <= 6; ++i) xs[i] = i * cols / 6;
   for (int y = 0; y < rows; y += step) {
@@ -114,7 +114,7 @@ void Thresholder::modifiedOtsu(const cv::Mat& gray) {
 
   // Each region's vote: its Otsu threshold when it shows two classes.
   auto vote = [this](const OtsuResult& r, double& sum, int& n) {
-    if (r.count > 0 && r.brightMean - r.darkMean >= config_.minRegionContrast) {
+    if (r.count > 0 && r.bright_mean - r.dark_mean >= config_.min_region_contrast) {
       sum += r.threshold;
       ++n;
     }

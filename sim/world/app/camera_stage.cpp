@@ -39,18 +39,18 @@ struct CameraStage::Impl {
       sr.body.length = r.body.length;
       sr.body.width = r.body.width;
       sr.body.height = r.body.height;
-      sr.body.centreX = 0.0;  // the scenario's box is centred on the axle, as the physics hull
+      sr.body.centre_x = 0.0;  // the scenario's box is centred on the axle, as the physics hull
       sr.markers = geometry;
       sr.family = family;
       scene.robots.push_back(sr);
       mounts[r.id] = render::CameraMount{r.limits.d, sc.camera.mount_height, 0.0};
       rngs.emplace(r.id, base.fork(static_cast<std::uint64_t>(r.id)));
     }
-    effects.fogDensity = sc.camera.fog;
+    effects.fog_density = sc.camera.fog;
     effects.gain = sc.camera.gain;
     effects.offset = sc.camera.offset;
-    effects.blurSigma = sc.camera.blur_sigma;
-    effects.noiseStddev = sc.camera.noise_sigma;
+    effects.blur_sigma = sc.camera.blur_sigma;
+    effects.noise_stddev = sc.camera.noise_sigma;
   }
 };
 
@@ -73,9 +73,9 @@ const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
   }
   render::CameraSpec cam;
   cam.intrinsics = im.intrinsics;
-  cam.worldFromCamera = render::cameraWorldPose(self, im.mounts.at(id), pan);
+  cam.world_from_camera = render::cameraWorldPose(self, im.mounts.at(id), pan);
   cam.format = sc_.camera.rgb ? render::PixelFormat::Rgb8 : render::PixelFormat::Mono8;
-  cam.hideRobot = id;
+  cam.hide_robot = id;
   const Window w = clipWindow(window, sc_.camera.width, sc_.camera.height);
   int rows = sc_.camera.height, cols = sc_.camera.width;
   if (!w.whole()) {

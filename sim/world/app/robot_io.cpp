@@ -86,7 +86,7 @@ visform::msg::Observations oracleObservations(int observer, const std::vector<in
     if (!l.alive) continue;  // a dead leader's process is gone: treat as not seen
     const OracleObservation o = oracleObservation(leader, l.pose, self.pose, camera_d, self.pan);
     msg.robots().push_back(messages::toMessage(
-        leader, {.pc = {o.xc, o.yc, o.zc}, .thetaM = o.theta_m, .thetaT = o.theta_t,
+        leader, {.pc = {o.xc, o.yc, o.zc}, .theta_m = o.theta_m, .theta_t = o.theta_t,
                  .ell = o.ell, .alpha = o.alpha, .theta = o.theta}));
   }
   return msg;

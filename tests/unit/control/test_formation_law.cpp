@@ -49,12 +49,12 @@ TEST(FormationLaw, PsfbGivesCriticallyDampedError) {
   cfg.k1 = 5;
   cfg.k2 = 2;
   Eigen::Vector2d e(0.5, -0.3), ed(0, 0);
-  const Eigen::Vector2d g0(0.7, -1.1), gvV(-0.4, 2.0);
+  const Eigen::Vector2d g0(0.7, -1.1), gv_v(-0.4, 2.0);
   const double dt = 1e-4;
   for (int n = 0; n < 10000; ++n) {  // 1 s, semi-implicit Euler
-    ErrorSystem es{e, ed, g0, gvV};
+    ErrorSystem es{e, ed, g0, gv_v};
     const Eigen::Vector2d u = auxiliaryInput(cfg, es);
-    ed += dt * (-g0 - gvV - u);
+    ed += dt * (-g0 - gv_v - u);
     e += dt * ed;
   }
   // e(t) = e0 (1 + k t) exp(−k t) at t = 1

@@ -24,7 +24,7 @@ namespace {
 struct Seen {
   std::string policy;
   int self = -1;
-  int selfPriority = -1;
+  int self_priority = -1;
   int child = -1;
 };
 
@@ -35,7 +35,7 @@ Seen runInThread() {
     s.self = sched_getscheduler(0);
     sched_param p{};
     sched_getparam(0, &p);
-    s.selfPriority = p.sched_priority;
+    s.self_priority = p.sched_priority;
     std::thread c([&] { s.child = sched_getscheduler(0); });
     c.join();
   });
@@ -71,7 +71,7 @@ TEST_F(Scheduling, FifoForTheThreadAndItsChildrenWherePermitted) {
   if (fifoPermitted()) {
     EXPECT_EQ(s.policy, "fifo");
     EXPECT_EQ(s.self, SCHED_FIFO);
-    EXPECT_EQ(s.selfPriority, 1);
+    EXPECT_EQ(s.self_priority, 1);
     EXPECT_EQ(s.child, SCHED_FIFO);
     rlimit r{};
     ASSERT_EQ(getrlimit(RLIMIT_RTTIME, &r), 0);

@@ -23,9 +23,9 @@ const std::string kProfiles = std::string(VISFORM_SOURCE_DIR) + "/deploy/profile
 struct TransportSummary {
   bool builtin = true;
   std::uint32_t shmSegment = 0;
-  std::vector<std::string> udpWhitelist;
-  int udpCount = 0;
-  int shmCount = 0;
+  std::vector<std::string> udp_whitelist;
+  int udp_count = 0;
+  int shm_count = 0;
   std::uint32_t leaseSec = 0;
 };
 
@@ -34,11 +34,11 @@ TransportSummary summarize(const fdds::DomainParticipantQos& q) {
   s.builtin = q.transport().use_builtin_transports;
   for (const auto& t : q.transport().user_transports) {
     if (auto shm = std::dynamic_pointer_cast<rtps::SharedMemTransportDescriptor>(t)) {
-      ++s.shmCount;
+      ++s.shm_count;
       s.shmSegment = shm->segment_size();
     } else if (auto udp = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(t)) {
-      ++s.udpCount;
-      s.udpWhitelist = udp->interfaceWhiteList;
+      ++s.udp_count;
+      s.udp_whitelist = udp->interfaceWhiteList;
     }
   }
   s.leaseSec = static_cast<std::uint32_t>(q.wire_protocol().builtin.discovery_config.leaseDuration.seconds);
@@ -48,7 +48,7 @@ TransportSummary summarize(const fdds::DomainParticipantQos& q) {
 ParticipantOptions opts(int domain, const std::string& profile) {
   ParticipantOptions o = robotOptions(1, "profile_test");
   o.domain = domain;
-  o.profileFile = profile;
+  o.profile_file = profile;
   return o;
 }
 
@@ -59,13 +59,13 @@ TEST(Profiles, LocalhostXmlEqualsInCodeDefault) {
   const auto b = summarize(xml.native()->get_qos());
   EXPECT_FALSE(a.builtin);
   EXPECT_FALSE(b.builtin);
-  EXPECT_EQ(a.shmCount, 1);
-  EXPECT_EQ(b.shmCount, 1);
-  EXPECT_EQ(a.udpCount, 1);
-  EXPECT_EQ(b.udpCount, 1);
+  EXPECT_EQ(a.shm_count, 1);
+  EXPECT_EQ(b.shm_count, 1);
+  EXPECT_EQ(a.udp_count, 1);
+  EXPECT_EQ(b.udp_count, 1);
   EXPECT_EQ(a.shmSegment, b.shmSegment);
-  EXPECT_EQ(a.udpWhitelist, std::vector<std::string>{"127.0.0.1"});
-  EXPECT_EQ(b.udpWhitelist, a.udpWhitelist);
+  EXPECT_EQ(a.udp_whitelist, std::vector<std::string>{"127.0.0.1"});
+  EXPECT_EQ(b.udp_whitelist, a.udp_whitelist);
   EXPECT_EQ(a.leaseSec, 10u);
   EXPECT_EQ(b.leaseSec, 10u);
   EXPECT_EQ(xml.name(), "robot1/profile_test");
@@ -95,9 +95,9 @@ TEST(Profiles, UdpOnlyTemplateHasNoSharedMemoryNorBuiltins) {
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   const auto s = summarize(q);
   EXPECT_FALSE(s.builtin);
-  EXPECT_EQ(s.shmCount, 0);
-  EXPECT_EQ(s.udpCount, 1);
-  EXPECT_EQ(s.udpWhitelist.size(), 2u);
+  EXPECT_EQ(s.shm_count, 0);
+  EXPECT_EQ(s.udp_count, 1);
+  EXPECT_EQ(s.udp_whitelist.size(), 2u);
   EXPECT_TRUE(q.wire_protocol().builtin.metatrafficMulticastLocatorList.empty());
   EXPECT_EQ(q.wire_protocol().builtin.initialPeersList.size(), 2u);
 }

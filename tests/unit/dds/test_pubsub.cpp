@@ -26,7 +26,7 @@ constexpr auto kMatch = milliseconds(5000);
 ParticipantOptions options(const std::string& name, int robot, int domain) {
   ParticipantOptions o = robotOptions(robot, name);
   o.domain = domain;
-  o.profileFile.clear();
+  o.profile_file.clear();
   return o;
 }
 
@@ -125,7 +125,7 @@ TEST(PubSub, FullRgbFramesOverUdpOnly) {
   using ImageType = sensor_msgs::msg::dds_::Image_PubSubType;
   auto udpOnly = [](ParticipantOptions o) {
     o.domain = test::domain();
-    o.transport.sharedMemory = false;
+    o.transport.shared_memory = false;
     return o;
   };
   Participant world(udpOnly(namedOptions("world", {"world"})));

@@ -1,4 +1,4 @@
-// TransportOptions::receiveOverUdp: the participant's readers advertise UDPv4
+// TransportOptions::receive_over_udp: the participant's readers advertise UDPv4
 // unicast locators only (so peers cannot stall its reception by dying inside
 // a shared-memory port lock), while the participant keeps its shared-memory
 // default locator (without one Fast DDS also sends over UDP only); samples
@@ -87,7 +87,7 @@ class LocatorWatch : public eprosima::fastdds::dds::DomainParticipantListener {
 
 ParticipantOptions inTestDomain(ParticipantOptions o) {
   o.domain = test::domain();
-  o.profileFile.clear();
+  o.profile_file.clear();
   return o;
 }
 
@@ -95,7 +95,7 @@ TEST(ReceiveOverUdp, ReadersAdvertiseUdpOnlyAndReceive) {
   LocatorWatch watch;
   Participant observer(inTestDomain(namedOptions("observer", {"robot1"})), &watch);
   ParticipantOptions wo = inTestDomain(namedOptions("udp_receiver", {"robot1"}));
-  wo.transport.receiveOverUdp = true;
+  wo.transport.receive_over_udp = true;
   Participant world(wo);
   Participant robot(inTestDomain(robotOptions(1, "controller")));
 
@@ -122,15 +122,15 @@ TEST(ReceiveOverUdp, ReadersAdvertiseUdpOnlyAndReceive) {
   EXPECT_DOUBLE_EQ(got->twist().linear().x(), 0.25);
 }
 
-// receiveThreadPerReader: each reader its own port (so its own Fast DDS
+// receive_thread_per_reader: each reader its own port (so its own Fast DDS
 // receive thread); without it all readers share one.
 TEST(ReceiveOverUdp, ThreadPerReaderGivesEachReaderItsOwnPort) {
   for (const bool perReader : {false, true}) {
     LocatorWatch watch;
     Participant observer(inTestDomain(namedOptions("observer", {"robot1"})), &watch);
     ParticipantOptions o = inTestDomain(robotOptions(1, "controller"));
-    o.transport.receiveOverUdp = true;
-    o.transport.receiveThreadPerReader = perReader;
+    o.transport.receive_over_udp = true;
+    o.transport.receive_thread_per_reader = perReader;
     Participant p(o);
     auto a = p.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
     auto b = p.makeReader<TwistType>(topics::odom(1), qos::cmdVel());
@@ -157,8 +157,8 @@ TEST(ReceiveOverUdp, CallbackWaitsForAnotherReadersSample) {
   lib.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(lib);
   ParticipantOptions o = inTestDomain(robotOptions(1, "controller"));
-  o.transport.receiveOverUdp = true;
-  o.transport.receiveThreadPerReader = true;
+  o.transport.receive_over_udp = true;
+  o.transport.receive_thread_per_reader = true;
   Participant p(o);
   Participant peer(inTestDomain(namedOptions("world", {"robot1"})));
   auto first = p.makeReader<TwistType>(topics::odom(1), qos::cmdVel());
@@ -213,7 +213,7 @@ TEST(ReceiveOverUdp, CallbackWaitsForAnotherReadersSample) {
 
 TEST(ReceiveOverUdp, NeedsUdp) {
   ParticipantOptions o = inTestDomain(namedOptions("udp_receiver", {}));
-  o.transport.receiveOverUdp = true;
+  o.transport.receive_over_udp = true;
   o.transport.udp = false;
   EXPECT_THROW(Participant p(o), DdsError);
 }

@@ -82,7 +82,7 @@ struct WorldOdometry {
   static ParticipantOptions options(int domain) {
     ParticipantOptions o = namedOptions("world", {});
     o.domain = domain;
-    o.profileFile.clear();
+    o.profile_file.clear();
     return o;
   }
   Participant participant;

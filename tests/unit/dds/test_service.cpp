@@ -26,7 +26,7 @@ using StatusType = visform::msg::ServiceStatusPubSubType;
 ParticipantOptions options(const std::string& name, int robot) {
   ParticipantOptions o = robotOptions(robot, name);
   o.domain = test::domain();
-  o.profileFile.clear();
+  o.profile_file.clear();
   return o;
 }
 

@@ -50,7 +50,7 @@ TEST(QosPresets, MatchDesignTable) {
   EXPECT_EQ(qos::odom().reliability, Qos::Reliability::BestEffort);
   EXPECT_EQ(qos::cmdVel().reliability, Qos::Reliability::BestEffort);
   EXPECT_EQ(qos::observations().reliability, Qos::Reliability::Reliable);
-  EXPECT_EQ(qos::status().livelinessLease, std::chrono::milliseconds(1000));
+  EXPECT_EQ(qos::status().liveliness_lease, std::chrono::milliseconds(1000));
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ TEST(FaceImage, CellsMatchTheCodebookBits) {
       const cv::Mat img = renderFace(robot, face, 10, g);
       ASSERT_EQ(img.type(), CV_8UC1);
       EXPECT_EQ(img.cols, 60);
-      EXPECT_NEAR(img.rows, 60.0 * g.faceHeight / g.faceWidth, 0.5);
+      EXPECT_NEAR(img.rows, 60.0 * g.face_height / g.face_width, 0.5);
       const double cw = img.cols / 6.0;
       const double ch = img.rows / 7.0;
       std::vector<int> cells;
@@ -75,10 +75,10 @@ TEST(Family, IdMappingRoundTrips) {
 
 TEST(Family, SquareTagsShareTheFaceWidth) {
   const OctagonGeometry g;
-  EXPECT_EQ(markerSize(Family::AprilTag36h11, g), Eigen::Vector2d(g.faceWidth, g.faceWidth));
-  EXPECT_EQ(markerSize(Family::Visform, g), Eigen::Vector2d(g.faceWidth, g.faceHeight));
+  EXPECT_EQ(markerSize(Family::AprilTag36h11, g), Eigen::Vector2d(g.face_width, g.face_width));
+  EXPECT_EQ(markerSize(Family::Visform, g), Eigen::Vector2d(g.face_width, g.face_height));
   const auto c = markerCorners(Family::Aruco4x4_50, g, 4);
-  EXPECT_NEAR((c[0] - c[3]).norm(), g.faceWidth, 1e-12);
+  EXPECT_NEAR((c[0] - c[3]).norm(), g.face_width, 1e-12);
   EXPECT_NEAR(0.5 * (c[0].z() + c[3].z()), g.faceCentreHeight(), 1e-12);
 }
 

@@ -9,8 +9,8 @@ namespace {
 vision::FormationVariables vars() {
   vision::FormationVariables v;
   v.pc = {0.1, -0.2, 1.5};
-  v.thetaM = 0.3;
-  v.thetaT = -0.05;
+  v.theta_m = 0.3;
+  v.theta_t = -0.05;
   v.ell = 1.51;
   v.alpha = -0.35;
   v.theta = 0.4;
@@ -39,7 +39,7 @@ TEST(ToMessage, ASeenRobotCarriesCovarianceRowMajorAtMostEightFacesAndItsError) 
   seen.vars = vars();
   for (int i = 0; i < 9; ++i) seen.covariance(i / 3, i % 3) = 10.0 * (i / 3) + (i % 3);
   seen.faces = {2, 3, 4, 5, 6, 7, 0, 1, 2, 3};
-  seen.reprojRms = 0.42;
+  seen.reproj_rms = 0.42;
   const auto m = toMessage(seen);
   EXPECT_EQ(m.robot_id(), 7u);
   EXPECT_DOUBLE_EQ(m.theta_m(), 0.3);

@@ -65,7 +65,7 @@ class RenderTest : public ::testing::Test {
   static CameraSpec camera(PixelFormat format = PixelFormat::Mono8) {
     CameraSpec cam;
     cam.intrinsics = Intrinsics::fromFov(640, 480, core::deg2rad(60.0));
-    cam.worldFromCamera = cameraWorldPose(core::Pose2{}, CameraMount{}, 0.0);
+    cam.world_from_camera = cameraWorldPose(core::Pose2{}, CameraMount{}, 0.0);
     cam.format = format;
     return cam;
   }
@@ -91,7 +91,7 @@ class RenderTest : public ::testing::Test {
 // Pixel of a point of robot `r`'s frame.
 inline Eigen::Vector2d pixelOf(const CameraSpec& cam, const SceneRobot& r,
                                const Eigen::Vector3d& pRobot) {
-  return *project(cam.intrinsics, cam.worldFromCamera, robotToWorld(r.pose) * pRobot);
+  return *project(cam.intrinsics, cam.world_from_camera, robotToWorld(r.pose) * pRobot);
 }
 
 }  // namespace visform::render::testing

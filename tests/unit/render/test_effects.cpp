@@ -31,8 +31,8 @@ class EffectsTest : public RenderTest {
   double markerContrast(const cv::Mat& img, int i) {
     const SceneRobot& r = scene.robots[static_cast<std::size_t>(i)];
     const markers::FaceFrame f = markers::faceFrame(r.markers, 4);
-    const double border = 0.5 * r.markers.faceWidth - 0.5 * r.markers.cellWidth();
-    const double panel = 0.5 * (0.5 * r.markers.faceWidth + 0.5 * r.markers.sideLength());
+    const double border = 0.5 * r.markers.face_width - 0.5 * r.markers.cellWidth();
+    const double panel = 0.5 * (0.5 * r.markers.face_width + 0.5 * r.markers.sideLength());
     const Eigen::Vector2d b = pixelOf(camera(), r, f.toRobot(-border, 0.0));
     const Eigen::Vector2d w = pixelOf(camera(), r, f.toRobot(-panel, 0.0));
     const double dark = img.at<std::uint8_t>(int(std::lround(b.y())), int(std::lround(b.x())));
@@ -51,7 +51,7 @@ TEST_F(EffectsTest, OffByDefault) {
 
 TEST_F(EffectsTest, NoiseHasTheRequestedSigmaAndFollowsTheSeed) {
   Effects fx;
-  fx.noiseStddev = 6.0;
+  fx.noise_stddev = 6.0;
   const cv::Mat a = withEffects(fx, 11);
   cv::Mat diff;
   cv::subtract(a, clean, diff, cv::noArray(), CV_32F);
@@ -71,7 +71,7 @@ TEST_F(EffectsTest, NoiseHasTheRequestedSigmaAndFollowsTheSeed) {
 
 TEST_F(EffectsTest, BlurSmoothsEdgesAndKeepsTheMean) {
   Effects fx;
-  fx.blurSigma = 1.5;
+  fx.blur_sigma = 1.5;
   const cv::Mat b = withEffects(fx, 1);
   auto sharpness = [](const cv::Mat& m) {
     cv::Mat lap;
@@ -109,8 +109,8 @@ TEST_F(EffectsTest, GradientTiltsTheImage) {
 
 TEST_F(EffectsTest, FogLowersContrastMoreWithDepth) {
   Effects fx;
-  fx.fogDensity = 0.3;
-  fx.fogGrey = 0.8;
+  fx.fog_density = 0.3;
+  fx.fog_grey = 0.8;
   const cv::Mat img = withEffects(fx, 1);
   const double nearBefore = markerContrast(clean, 0);
   const double farBefore = markerContrast(clean, 1);

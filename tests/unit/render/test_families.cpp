@@ -32,7 +32,7 @@ TEST_F(RenderTest, VisformCodesReadBackAtTheirCellCentres) {
     for (int side : {3, 4, 5}) {
       const markers::FaceFrame f = markers::faceFrame(r.markers, side);
       const Eigen::Vector3d toCamera =
-          (robotToWorld(r.pose).inverse() * cam.worldFromCamera.translation()) - f.centre;
+          (robotToWorld(r.pose).inverse() * cam.world_from_camera.translation()) - f.centre;
       if (toCamera.normalized().dot(f.normal) < 0.5) continue;  // too oblique to read
       std::vector<int> cells;
       for (const auto& c : markers::cellCentres(r.markers, side)) {

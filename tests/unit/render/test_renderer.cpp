@@ -58,7 +58,7 @@ void checkFaceProjection(Renderer& renderer, const SceneRobot& robot, int side, 
   const auto blob =
       darkBlobAround(img, pixelOf(cam, robot,
                                   markers::faceFrame(robot.markers, side)
-                                      .toRobot(0.0, 0.5 * robot.markers.faceHeight -
+                                      .toRobot(0.0, 0.5 * robot.markers.face_height -
                                                         0.5 * robot.markers.cellHeight())));
   ASSERT_FALSE(blob.empty());
   // Pixel (i, j) is the unit square centred on (i, j): the blob's pixel
@@ -131,7 +131,7 @@ TEST_F(RenderTest, DepthBufferGivesCameraZ) {
   const markers::FaceFrame f = markers::faceFrame(s.robots[0].markers, 4);
   const Eigen::Vector3d centreWorld = robotToWorld(s.robots[0].pose) * f.centre;
   const Eigen::Vector2d uv = pixelOf(cam, s.robots[0], f.centre);
-  const double z = (cam.worldFromCamera.inverse() * centreWorld).z();
+  const double z = (cam.world_from_camera.inverse() * centreWorld).z();
   EXPECT_NEAR(depth.at<float>(int(std::lround(uv.y())), int(std::lround(uv.x()))), z, 2e-3);
   EXPECT_TRUE(std::isinf(depth.at<float>(5, 5)));  // sky: nothing drawn
 }
@@ -165,7 +165,7 @@ TEST_F(RenderTest, HiddenRobotIsNotDrawn) {
   CameraSpec cam = camera();
   const cv::Mat empty = renderer->render(plainScene(), cam);
   EXPECT_GT(cv::norm(renderer->render(s, cam), empty, cv::NORM_L1), 1e4);
-  cam.hideRobot = 1;
+  cam.hide_robot = 1;
   EXPECT_EQ(cv::norm(renderer->render(s, cam), empty, cv::NORM_INF), 0.0);
 }
 
@@ -191,8 +191,8 @@ TEST_F(RenderTest, RenderIntoFillsTheCallersBuffer) {
   Scene s;  // with the tiled floor
   s.robots = {robotAt(1, 1.5, 0.2, 0.3)};
   Effects fx;
-  fx.noiseStddev = 3.0;
-  fx.blurSigma = 0.8;
+  fx.noise_stddev = 3.0;
+  fx.blur_sigma = 0.8;
   for (const PixelFormat format : {PixelFormat::Mono8, PixelFormat::Rgb8}) {
     const int channels = format == PixelFormat::Mono8 ? 1 : 3;
     core::Rng a(7), b(7);
@@ -293,19 +293,19 @@ std::optional<double> idealPixel(const CameraSpec& cam, const SceneRobot& r, int
   const Eigen::Vector3d up = T.linear() * f.up;
   const cv::Mat grid = markers::codeImage(markers::Codebook::standard().bits(r.id, 4), g.layout,
                                           cv::Size(g.layout.totalCols(), g.layout.totalRows()));
-  const Eigen::Vector3d o = cam.worldFromCamera.translation();
+  const Eigen::Vector3d o = cam.world_from_camera.translation();
   double sum = 0.0;
   constexpr int kSub = 16;
   for (int i = 0; i < kSub; ++i) {
     for (int j = 0; j < kSub; ++j) {
       const double x = u - 0.5 + (i + 0.5) / kSub;
       const double y = v - 0.5 + (j + 0.5) / kSub;
-      const Eigen::Vector3d d = cam.worldFromCamera.linear() *
+      const Eigen::Vector3d d = cam.world_from_camera.linear() *
                                 Eigen::Vector3d((x - cam.intrinsics.cx) / cam.intrinsics.fx,
                                                 (y - cam.intrinsics.cy) / cam.intrinsics.fy, 1.0);
       const Eigen::Vector3d p = o + d * ((c - o).dot(n) / d.dot(n));
-      const double fu = (p - c).dot(right) / g.faceWidth + 0.5;  // 0..1 left to right
-      const double fv = 0.5 - (p - c).dot(up) / g.faceHeight;    // 0..1 top to bottom
+      const double fu = (p - c).dot(right) / g.face_width + 0.5;  // 0..1 left to right
+      const double fv = 0.5 - (p - c).dot(up) / g.face_height;    // 0..1 top to bottom
       if (fu < 0 || fu >= 1 || fv < 0 || fv >= 1) return std::nullopt;
       const bool w = grid.at<std::uint8_t>(int(fv * grid.rows), int(fu * grid.cols)) > 128;
       sum += w ? white : black;
@@ -330,9 +330,9 @@ TEST_F(RenderTest, DistantMarkersAverageInsteadOfAliasing) {
   const markers::FaceFrame f = markers::faceFrame(r.markers, 4);
   const Eigen::Vector2d pw =
       pixelOf(cam, nearRobot,
-              f.toRobot(0.5 * (0.5 * r.markers.faceWidth + 0.5 * r.markers.sideLength()), 0.0));
+              f.toRobot(0.5 * (0.5 * r.markers.face_width + 0.5 * r.markers.sideLength()), 0.0));
   const Eigen::Vector2d pb = pixelOf(
-      cam, nearRobot, f.toRobot(0.5 * r.markers.faceWidth - 0.5 * r.markers.cellWidth(), 0.0));
+      cam, nearRobot, f.toRobot(0.5 * r.markers.face_width - 0.5 * r.markers.cellWidth(), 0.0));
   const double white = nearImg.at<std::uint8_t>(int(std::lround(pw.y())), int(std::lround(pw.x())));
   const double black = nearImg.at<std::uint8_t>(int(std::lround(pb.y())), int(std::lround(pb.x())));
   double err = 0.0;

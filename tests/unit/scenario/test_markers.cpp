@@ -27,10 +27,10 @@ TEST(ScenarioMarkers, TheMarkerSectionBecomesTheOctagon) {
                   "family: aruco4x4_50}\n"),
       "m.yaml");
   const markers::OctagonGeometry g = scenario::markerGeometry(sc);
-  EXPECT_DOUBLE_EQ(g.faceWidth, 0.12);
-  EXPECT_DOUBLE_EQ(g.faceHeight, 0.15);
+  EXPECT_DOUBLE_EQ(g.face_width, 0.12);
+  EXPECT_DOUBLE_EQ(g.face_height, 0.15);
   EXPECT_DOUBLE_EQ(g.apothem, 0.2);
-  EXPECT_DOUBLE_EQ(g.faceBottom, 0.1);
+  EXPECT_DOUBLE_EQ(g.face_bottom, 0.1);
   EXPECT_EQ(scenario::markerFamily(sc), markers::Family::Aruco4x4_50);
 }
 
@@ -38,10 +38,10 @@ TEST(ScenarioMarkers, WithoutAMarkerSectionTheOctagonIsLibsMarkersDefault) {
   const auto sc = scenario::parseScenario(withMarkers(""), "m.yaml");
   const markers::OctagonGeometry g = scenario::markerGeometry(sc);
   const markers::OctagonGeometry d;
-  EXPECT_DOUBLE_EQ(g.faceWidth, d.faceWidth);
-  EXPECT_DOUBLE_EQ(g.faceHeight, d.faceHeight);
+  EXPECT_DOUBLE_EQ(g.face_width, d.face_width);
+  EXPECT_DOUBLE_EQ(g.face_height, d.face_height);
   EXPECT_DOUBLE_EQ(g.apothem, d.apothem);
-  EXPECT_DOUBLE_EQ(g.faceBottom, d.faceBottom);
+  EXPECT_DOUBLE_EQ(g.face_bottom, d.face_bottom);
   EXPECT_EQ(scenario::markerFamily(sc), markers::Family::Visform);
   EXPECT_EQ(scenario::markerFamily(scenario::parseScenario(
                 withMarkers("markers: {family: tag36h11}\n"), "m.yaml")),
@@ -58,7 +58,7 @@ TEST(ScenarioMarkers, AnImpossibleOctagonNamesTheScenarioFile) {
   } catch (const core::InputError& e) {
     const std::string what = e.what();
     EXPECT_EQ(what.rfind("wide.yaml: markers: ", 0), 0U) << what;
-    EXPECT_NE(what.find("faceWidth"), std::string::npos) << what;
+    EXPECT_NE(what.find("face_width"), std::string::npos) << what;
   }
 }
 

@@ -57,7 +57,7 @@ TEST(ImplausibleRobots, FormerBenchMisreadIsNotReported) {
   render::Renderer renderer(render::RendererConfig{640, 480});
   render::CameraSpec spec;
   spec.intrinsics = kIntrinsics;
-  spec.worldFromCamera = render::cameraWorldPose(core::Pose2{}, kMount, 0.0);
+  spec.world_from_camera = render::cameraWorldPose(core::Pose2{}, kMount, 0.0);
   render::Effects fx;
   fx.gain = 1.1431766573311528;
   core::Rng rng(1);
@@ -73,7 +73,7 @@ TEST(ImplausibleRobots, FormerBenchMisreadIsNotReported) {
   EXPECT_TRUE(rawMisread) << "the detector no longer misreads this scene";
 
   const CameraModel camera{kIntrinsics.K(), kMount.d, kMount.height, kMount.tilt};
-  RobotObserver observer(markers::OctagonGeometry{}, ObserverConfig{.seedFrames = 0});
+  RobotObserver observer(markers::OctagonGeometry{}, ObserverConfig{.seed_frames = 0});
   const auto seen = observer.observe(det, camera, 0.0);
   for (const RobotObservation& o : seen) {
     const auto it = std::find_if(scene.robots.begin(), scene.robots.end(),
@@ -89,7 +89,7 @@ TEST(ImplausibleRobots, FormerBenchMisreadIsNotReported) {
   // The same frame with the check off reports robot 11: the check is what
   // removes it.
   RobotObserver unchecked(markers::OctagonGeometry{},
-                          ObserverConfig{.seedFrames = 0, .separationTolerance = -1.0});
+                          ObserverConfig{.seed_frames = 0, .separation_tolerance = -1.0});
   const auto all = unchecked.observe(det, camera, 0.0);
   EXPECT_TRUE(
       std::any_of(all.begin(), all.end(), [](const RobotObservation& o) { return o.robot == 11; }));
@@ -101,12 +101,12 @@ Detections twoRobots(double gap, int second, const markers::OctagonGeometry& g) 
   render::Scene scene;
   const double axisDist = 2.0 * g.apothem + gap;
   // Heading +x: the rear faces (side 4) look at the camera at the origin.
-  scene.robots = {robotAt(2, 2.5 - g.centreX, 0.5 * axisDist, 0.0),
-                  robotAt(second, 2.5 - g.centreX, -0.5 * axisDist, 0.0)};
+  scene.robots = {robotAt(2, 2.5 - g.centre_x, 0.5 * axisDist, 0.0),
+                  robotAt(second, 2.5 - g.centre_x, -0.5 * axisDist, 0.0)};
   render::Renderer renderer(render::RendererConfig{640, 480});
   render::CameraSpec spec;
   spec.intrinsics = kIntrinsics;
-  spec.worldFromCamera = render::cameraWorldPose(core::Pose2{}, kMount, 0.0);
+  spec.world_from_camera = render::cameraWorldPose(core::Pose2{}, kMount, 0.0);
   Detector detector;
   return detector.detect(renderer.render(scene, spec));
 }
@@ -116,7 +116,7 @@ TEST(ImplausibleRobots, TouchingRobotsAreBothKept) {
   const CameraModel camera{kIntrinsics.K(), kMount.d, kMount.height, kMount.tilt};
   // 1 cm between the octagons: as close as real robots get.
   const Detections det = twoRobots(0.01, 3, g);
-  RobotObserver observer(g, ObserverConfig{.seedFrames = 0});
+  RobotObserver observer(g, ObserverConfig{.seed_frames = 0});
   const auto seen = observer.observe(det, camera, 0.0);
   EXPECT_EQ(seen.size(), 2u);
   EXPECT_TRUE(observer.lastImplausible().empty());
@@ -140,7 +140,7 @@ TEST(ImplausibleRobots, OverlappingObservationLosesToTheBetterSupportedOne) {
   Detections spliced;
   spliced.markers = two;
   spliced.markers.push_back(fake);
-  RobotObserver observer(g, ObserverConfig{.seedFrames = 0});
+  RobotObserver observer(g, ObserverConfig{.seed_frames = 0});
   const auto seen = observer.observe(spliced, camera, 0.0);
   ASSERT_EQ(seen.size(), 1u);
   EXPECT_EQ(seen.front().robot, 2);

@@ -51,12 +51,12 @@ TEST(FormationVariables, MatchControlDefinitions) {
     EXPECT_NEAR(core::angleDiff(v.alpha, t.alpha), 0.0, 1e-9);
     EXPECT_NEAR(core::angleDiff(v.theta, t.theta), 0.0, 1e-9);
     // eq 4.3 and 4.4.
-    EXPECT_NEAR(core::angleDiff(v.alpha, v.thetaT - v.thetaM), 0.0, 1e-9);
-    EXPECT_NEAR(core::angleDiff(v.theta, pan + v.thetaM), 0.0, 1e-9);
+    EXPECT_NEAR(core::angleDiff(v.alpha, v.theta_t - v.theta_m), 0.0, 1e-9);
+    EXPECT_NEAR(core::angleDiff(v.theta, pan + v.theta_m), 0.0, 1e-9);
     // eq 4.2 in the levelled camera frame (the tilt undone about camera x).
     const Eigen::Vector3d lev = Eigen::AngleAxisd(-mount.tilt, Eigen::Vector3d::UnitX()) * v.pc;
     if (lev.z() > 0) {
-      EXPECT_NEAR(core::angleDiff(v.thetaT, std::atan2(-lev.x(), lev.z())), 0.0, 1e-9);
+      EXPECT_NEAR(core::angleDiff(v.theta_t, std::atan2(-lev.x(), lev.z())), 0.0, 1e-9);
     }
   }
 }
@@ -81,7 +81,7 @@ RoundTripStats roundTrip(PoseMethod method, int frames, std::uint64_t seed) {
   const CameraModel cam{intr.K(), mount.d, mount.height, mount.tilt};
   Detector det;
   RobotObserver observer(markers::OctagonGeometry{},
-                         ObserverConfig{.method = method, .seedFrames = 0});
+                         ObserverConfig{.method = method, .seed_frames = 0});
   RoundTripStats s;
   for (int k = 0; k < frames; ++k) {
     const core::Pose2 follower{0, 0, rng.uniform(-3.1, 3.1)};
@@ -100,7 +100,7 @@ RoundTripStats roundTrip(PoseMethod method, int frames, std::uint64_t seed) {
     scene.robots.push_back(r);
     render::CameraSpec spec;
     spec.intrinsics = intr;
-    spec.worldFromCamera = render::cameraWorldPose(follower, mount, pan);
+    spec.world_from_camera = render::cameraWorldPose(follower, mount, pan);
     const cv::Mat img = renderer.render(scene, spec);
     const auto obs = observer.observe(det.detect(img), cam, pan);
     ++s.total;

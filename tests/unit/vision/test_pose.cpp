@@ -36,7 +36,7 @@ TEST_P(CleanPose, RecoversTruthToOneInAMillion) {
     const RigidPose truth = randomPose(rng, range, 1.2);
     const auto m = projectAll(K, truth, model);
     PoseOptions options;
-    options.maxPraIterations = 20000;  // PRA converges linearly; slowly for a far, flat face
+    options.max_pra_iterations = 20000;  // PRA converges linearly; slowly for a far, flat face
     const PoseResult r = estimatePose(model, m, K, method, std::nullopt, options);
     ASSERT_TRUE(r.valid);
     worstT = std::max(worstT, (r.pose.t - truth.t).norm() / truth.t.norm());
@@ -112,7 +112,7 @@ TEST(Pose, LoweFromPreviousFrameSeed) {
     const PoseResult r = estimatePose(model, m, K, PoseMethod::Lowe, seed);
     ASSERT_TRUE(r.valid);
     EXPECT_LT((r.pose.t - truth.t).norm(), 1e-8);
-    EXPECT_LT(r.reprojRms, 1e-6);
+    EXPECT_LT(r.reproj_rms, 1e-6);
   }
 }
 

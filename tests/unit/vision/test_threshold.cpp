@@ -20,8 +20,8 @@ TEST(Otsu, ThresholdLandsBetweenModes) {
     const OtsuResult r = otsu(h);
     EXPECT_GT(r.threshold, lo + 16);
     EXPECT_LT(r.threshold, hi - 16);
-    EXPECT_NEAR(r.darkMean, lo, 3);
-    EXPECT_NEAR(r.brightMean, hi, 3);
+    EXPECT_NEAR(r.dark_mean, lo, 3);
+    EXPECT_NEAR(r.bright_mean, hi, 3);
   }
 }
 
@@ -80,7 +80,7 @@ TEST(Threshold, AllMethodsSegmentAnEvenlyLitPage) {
   }
   for (auto m :
        {ThresholdMethod::ModifiedOtsu, ThresholdMethod::GlobalOtsu, ThresholdMethod::Adaptive}) {
-    Thresholder t(ThresholdConfig{.method = m, .adaptiveBlockSize = 51});
+    Thresholder t(ThresholdConfig{.method = m, .adaptive_block_size = 51});
     const double e = errorRate(t.apply(img), truth);
     // Adaptive mean thresholding misses the inside of 20 px blobs near their
     // centres only when the block is too small; with 51 px it is clean.

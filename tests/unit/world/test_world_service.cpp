@@ -63,7 +63,7 @@ dds::ParticipantOptions playedRobotsOptions(int domain) {
       dds::namedOptions("robots", {dds::topics::robotPartition(1), dds::topics::robotPartition(2),
                                    dds::topics::robotPartition(3)});
   o.domain = domain;
-  o.profileFile.clear();
+  o.profile_file.clear();
   return o;
 }
 

@@ -41,7 +41,7 @@ struct PlayedWorld {
   static dds::ParticipantOptions options(int robot, int domain) {
     dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(robot)});
     o.domain = domain;
-    o.profileFile.clear();
+    o.profile_file.clear();
     return o;
   }
   // Odometry and cmd_vel matched; best effort: the match is let settle both ways.
@@ -112,7 +112,7 @@ TEST(ControllerService, AFollowersCmdVelAppearsOnceItsVisionIsThere) {
   EXPECT_FALSE(w.cmd.waitForWriters(1, milliseconds(500)));
   dds::ParticipantOptions o = dds::namedOptions("vision", {dds::topics::robotPartition(2)});
   o.domain = w.world.domain();
-  o.profileFile.clear();
+  o.profile_file.clear();
   dds::Participant vision(o);
   auto observations = vision.makeWriter<visform::msg::ObservationsPubSubType>(
       dds::topics::observations(2), dds::qos::observations());

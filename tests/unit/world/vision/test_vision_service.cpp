@@ -37,7 +37,7 @@ constexpr int kFixedCameraDomain = 158;
 dds::ParticipantOptions playedWorldOptions(int domain) {
   dds::ParticipantOptions o = dds::namedOptions("world", {dds::topics::robotPartition(2)});
   o.domain = domain;
-  o.profileFile.clear();
+  o.profile_file.clear();
   return o;
 }
 

@@ -16,8 +16,8 @@ struct ErrorSystem {
   Eigen::Vector2d e = Eigen::Vector2d::Zero();      // s_d − s (angle rows wrapped)
   Eigen::Vector2d e_dot = Eigen::Vector2d::Zero();  // s_d' − s', exact or estimated
   Eigen::Vector2d g0bar = Eigen::Vector2d::Zero();  // s rows of g0 (known drift)
-  Eigen::Vector2d gvV = Eigen::Vector2d::Zero();    // s rows of g_v V (PSFB only)
-  // s_d'' (0 for a constant spec). Last, so that {e, e_dot, g0bar, gvV} still
+  Eigen::Vector2d gv_v = Eigen::Vector2d::Zero();    // s rows of g_v V (PSFB only)
+  // s_d'' (0 for a constant spec). Last, so that {e, e_dot, g0bar, gv_v} still
   // means what it says.
   Eigen::Vector2d sd_ddot = Eigen::Vector2d::Zero();
 };

@@ -26,13 +26,13 @@ inline constexpr int kDefaultDomain = 42;
 int domainFromEnv();
 
 struct TransportOptions {
-  bool sharedMemory = true;
+  bool shared_memory = true;
   bool udp = true;
-  std::vector<std::string> udpWhitelist{"127.0.0.1"};
+  std::vector<std::string> udp_whitelist{"127.0.0.1"};
   // 8 MB holds several 921 KB rgb8 frames in flight (PLATFORM-NOTES).
-  std::uint32_t shmSegmentSize = 8u * 1024u * 1024u;
-  std::uint32_t udpMaxMessageSize = 65500;  // fragments carry large samples
-  std::uint32_t udpSocketBuffer = 4u * 1024u * 1024u;
+  std::uint32_t shm_segment_size = 8u * 1024u * 1024u;
+  std::uint32_t udp_max_message_size = 65500;  // fragments carry large samples
+  std::uint32_t udp_socket_buffer = 4u * 1024u * 1024u;
   // The participant's readers receive over UDPv4 only (on one port of
   // their own), while its writers still send over shared memory and
   // discovery keeps its default locators. A process killed while it pushes
@@ -43,11 +43,11 @@ struct TransportOptions {
   // the participant's default locators: without a default SHM locator Fast
   // DDS 2.9 also *sends* over UDP only, every frame in 64 KB fragments.)
   // Needs udp; ignored with an XML profile.
-  bool receiveOverUdp = false;
-  // With receiveOverUdp: a UDP port, so a Fast DDS receive thread, per reader
+  bool receive_over_udp = false;
+  // With receive_over_udp: a UDP port, so a Fast DDS receive thread, per reader
   // instead of one for all of them, so that one reader's onData callback
   // may wait for another reader's samples.
-  bool receiveThreadPerReader = false;
+  bool receive_thread_per_reader = false;
 };
 
 struct ParticipantOptions {
@@ -61,9 +61,9 @@ struct ParticipantOptions {
   // the swarm waits for the lease: the world declares a robot dead by its
   // command timeout, the launcher sees a process end by its exit.
   std::chrono::milliseconds lease{10000};
-  std::chrono::milliseconds announcementPeriod{3000};
+  std::chrono::milliseconds announcement_period{3000};
   TransportOptions transport;
-  std::string profileFile;          // XML file; empty = in-code transport
+  std::string profile_file;          // XML file; empty = in-code transport
 };
 
 // Options for a robot service: name "robot<k>/<service>", partition

@@ -17,7 +17,7 @@ struct Qos {
   // asserts the writer, so a reader notices after this long a writer that
   // stopped writing, because its process died or its loop stalled
   // (docs/architecture.md §2, status topic: services write it every 0.5 s).
-  std::chrono::milliseconds livelinessLease{0};
+  std::chrono::milliseconds liveliness_lease{0};
 };
 
 namespace qos {

@@ -56,7 +56,7 @@ class Reader {
 
   // Calls `callback` on Fast DDS's receive thread whenever samples arrive
   // (take them there), instead of a thread of ours waking to wait for them:
-  // one thread hand-off fewer per sample. With receiveOverUdp each reader
+  // one thread hand-off fewer per sample. With receive_over_udp each reader
   // has a receive thread of its own, so the callback may wait (bounded) for
   // another reader's samples. An empty callback switches it off, after a
   // running call has ended. The callback must not outlive what it uses:

@@ -18,17 +18,17 @@ using Bits = std::uint32_t;
 struct CodebookSpec {
   CodeLayout layout{};
   int dmin = 6;  // §4.2.5: "dmin = 6 in our application"
-  // Words with fewer than minWeight ones or zeros are left out, so an all-white
-  // or all-black square (a blank panel, a dark body side) is at least minWeight
-  // from every codeword and is never accepted when minWeight >= dmin/2.
-  int minWeight = 6;
+  // Words with fewer than min_weight ones or zeros are left out, so an all-white
+  // or all-black square (a blank panel, a dark body side) is at least min_weight
+  // from every codeword and is never accepted when min_weight >= dmin/2.
+  int min_weight = 6;
   // Also keep every codeword's 180° rotation at distance >= dmin from every
   // codeword (itself included), so a face read upside down is rejected, never
   // taken for another face. Faces are seen upright (cameras do not roll), so
   // the decoder never has to try rotations.
-  bool rejectRotated180 = true;
-  // Codeword index = robot * facesPerRobot + face, face = octagon side 0..7.
-  int facesPerRobot = kOctagonSides;
+  bool reject_rotated180 = true;
+  // Codeword index = robot * faces_per_robot + face, face = octagon side 0..7.
+  int faces_per_robot = kOctagonSides;
 };
 
 struct Match {
@@ -53,11 +53,11 @@ class Codebook {
   const CodeLayout& layout() const { return spec_.layout; }
   int dmin() const { return spec_.dmin; }
   int size() const { return static_cast<int>(words_.size()); }
-  int robotCapacity() const { return size() / spec_.facesPerRobot; }
+  int robotCapacity() const { return size() / spec_.faces_per_robot; }
   const std::vector<Bits>& words() const { return words_; }
 
   // Code of (robot, face); throws core::InputError when robot is outside
-  // 0..robotCapacity()-1 or face outside 0..facesPerRobot-1.
+  // 0..robotCapacity()-1 or face outside 0..faces_per_robot-1.
   Bits bits(int robot, int face) const;
 
   // Nearest codeword to `read` if its distance is < dmin/2 (ties cannot

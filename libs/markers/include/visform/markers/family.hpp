@@ -2,9 +2,9 @@
 // Marker families a face can wear, so the thesis' codes can be compared with
 // AprilTag and ArUco on the same scenes, and the (robot, face) <-> id maps.
 //
-// Physical size: a visform code fills the whole faceWidth × faceHeight marker
+// Physical size: a visform code fills the whole face_width × face_height marker
 // rectangle; an AprilTag or ArUco tag is a square whose black border's outer
-// edge is faceWidth wide, centred on the same marker centre (the white panel
+// edge is face_width wide, centred on the same marker centre (the white panel
 // around it is the tag's quiet zone).
 
 #include <Eigen/Core>
@@ -29,14 +29,14 @@ struct FaceId {
 };
 
 // Which faces a family numbers and how many ids it has:
-//   id = robot * faceCount + (face - firstFace),  firstFace <= face < firstFace + faceCount.
+//   id = robot * face_count + (face - first_face),  first_face <= face < first_face + face_count.
 // Visform and tag36h11 number all 8 sides (44 and 73 robots); DICT_4X4_50 only
 // has room for the 5 rear sides 2..6 (10 robots).
 struct FamilyInfo {
   int capacity = 0;  // ids usable by the mapping
-  int firstFace = 0;
-  int faceCount = 0;
-  int robotCapacity() const { return capacity / faceCount; }
+  int first_face = 0;
+  int face_count = 0;
+  int robotCapacity() const { return capacity / face_count; }
 };
 
 FamilyInfo familyInfo(Family family);
@@ -49,8 +49,8 @@ std::optional<int> tagId(Family family, int robot, int face);
 // Inverse of tagId; nullopt for ids outside the mapping.
 std::optional<FaceId> faceFromTagId(Family family, int id);
 
-// Width and height (m) of the family's marker on a face: (faceWidth,
-// faceHeight) for visform, (faceWidth, faceWidth) for the square tags.
+// Width and height (m) of the family's marker on a face: (face_width,
+// face_height) for visform, (face_width, face_width) for the square tags.
 Eigen::Vector2d markerSize(Family family, const OctagonGeometry& g);
 
 // The marker's outer corners (black border edge) in face-plane coordinates

@@ -39,21 +39,21 @@ struct CodeLayout {
 // near face whole (0.196 m tall against a 0.26 m vertical view at 0.3 m) when
 // the camera is mounted at faceCentreHeight().
 struct OctagonGeometry {
-  double faceWidth = 0.14;  // m, outer edge of the black border, horizontal
-  double faceHeight =
+  double face_width = 0.14;  // m, outer edge of the black border, horizontal
+  double face_height =
       0.196;                 // m, outer edge of the black border, vertical (cells taller than wide)
   double apothem = 0.22;     // m, octagon centre to each side's plane
-  double centreX = -0.05;    // m, octagon axis position along robot x (behind the axle)
-  double faceBottom = 0.18;  // m, height of the marker's bottom edge above the floor
-  double panelMargin = 0.02;                 // m, white panel above and below the marker
+  double centre_x = -0.05;    // m, octagon axis position along robot x (behind the axle)
+  double face_bottom = 0.18;  // m, height of the marker's bottom edge above the floor
+  double panel_margin = 0.02;                 // m, white panel above and below the marker
   std::vector<int> faces = {2, 3, 4, 5, 6};  // sides that carry a marker: the 5 rear ones
   CodeLayout layout{};
 
   // Length of one octagon side: 2·apothem·tan(π/8).
   double sideLength() const;
-  double faceCentreHeight() const { return faceBottom + 0.5 * faceHeight; }
-  double cellWidth() const { return faceWidth / layout.totalCols(); }
-  double cellHeight() const { return faceHeight / layout.totalRows(); }
+  double faceCentreHeight() const { return face_bottom + 0.5 * face_height; }
+  double cellWidth() const { return face_width / layout.totalCols(); }
+  double cellHeight() const { return face_height / layout.totalRows(); }
   bool hasFace(int side) const;
   // Throws core::InputError naming the field when the geometry is impossible
   // (marker wider than a side, non-positive sizes, bad side index, ...).
@@ -95,7 +95,7 @@ std::vector<Eigen::Vector2d> cellCentres2d(const OctagonGeometry& g);
 std::vector<Eigen::Vector3d> cellCentres(const OctagonGeometry& g, int side);
 
 // The white panel that carries the marker (full side length, marker height
-// plus panelMargin above and below): corners in image order like faceCorners.
+// plus panel_margin above and below): corners in image order like faceCorners.
 std::array<Eigen::Vector3d, 4> panelCorners(const OctagonGeometry& g, int side);
 
 }  // namespace visform::markers

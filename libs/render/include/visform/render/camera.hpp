@@ -42,18 +42,18 @@ Eigen::Isometry3d robotToWorld(const core::Pose2& robot);
 // with pan angle `pan` (rad, positive turns left).
 Eigen::Isometry3d cameraWorldPose(const core::Pose2& robot, const CameraMount& mount, double pan);
 
-// Pixel of world point `p` seen by a camera at `worldFromCamera`; nullopt when
+// Pixel of world point `p` seen by a camera at `world_from_camera`; nullopt when
 // the point is not in front of the camera (z <= 0). Not clipped to the image.
 std::optional<Eigen::Vector2d> project(const Intrinsics& k,
-                                       const Eigen::Isometry3d& worldFromCamera,
+                                       const Eigen::Isometry3d& world_from_camera,
                                        const Eigen::Vector3d& p);
 
 // The OpenGL clip-space projection equivalent to `k` for a width×height image
 // whose rows are read back top row first (eq 4.24–4.26 with the frustum of
 // §4.3.2 replaced by K itself). Applied to OpenCV camera coordinates (x, y, z,
 // 1) it gives clip coordinates with w = z and depth in [-1, 1] over
-// [nearClip, farClip].
-Eigen::Matrix4d glProjection(const Intrinsics& k, int width, int height, double nearClip,
-                             double farClip);
+// [near_clip, far_clip].
+Eigen::Matrix4d glProjection(const Intrinsics& k, int width, int height, double near_clip,
+                             double far_clip);
 
 }  // namespace visform::render

@@ -11,20 +11,20 @@
 namespace visform::render {
 
 struct Effects {
-  // Fog: I = f·I + (1 − f)·fogGrey with f = exp(−fogDensity·distance);
+  // Fog: I = f·I + (1 − f)·fog_grey with f = exp(−fog_density·distance);
   // distance is the fragment's Euclidean distance from the camera (the depth
   // the depth buffer resolves), so contrast falls with depth.
-  double fogDensity = 0.0;  // 1/m
-  double fogGrey = 0.8;     // [0, 1]
+  double fog_density = 0.0;  // 1/m
+  double fog_grey = 0.8;     // [0, 1]
   // Lighting: I = gain·I + offset + gradient·(pixel − image centre), in grey
   // levels of 0..255 (offset) and grey levels per pixel (gradient).
   double gain = 1.0;
   double offset = 0.0;
   Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
   // Gaussian blur, sigma in pixels (0 = off).
-  double blurSigma = 0.0;
+  double blur_sigma = 0.0;
   // Additive Gaussian noise, standard deviation in grey levels (0 = off).
-  double noiseStddev = 0.0;
+  double noise_stddev = 0.0;
 };
 
 }  // namespace visform::render

@@ -35,16 +35,16 @@ struct RendererConfig {
   // MSAA samples per pixel (0 or 1 = off) for anti-aliased edges. Off by
   // default: 4 samples cost ~6 ms more CPU per 640x480 frame on llvmpipe.
   int samples = 0;
-  int markerPxPerCell = 32;  // marker texture resolution (texels per code cell)
+  int marker_px_per_cell = 32;  // marker texture resolution (texels per code cell)
 };
 
 struct CameraSpec {
   Intrinsics intrinsics;
-  Eigen::Isometry3d worldFromCamera = Eigen::Isometry3d::Identity();  // OpenCV axes
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();  // OpenCV axes
   PixelFormat format = PixelFormat::Mono8;
-  double nearClip = 0.02;        // m
-  double farClip = 100.0;        // m
-  std::optional<int> hideRobot;  // the camera's own robot, not drawn
+  double near_clip = 0.02;        // m
+  double far_clip = 100.0;        // m
+  std::optional<int> hide_robot;  // the camera's own robot, not drawn
   // Readout window (a camera's area of interest): only these pixels are
   // drawn and read, and the image is the window's size. Fragments are most
   // of a frame's cost, so a tracker that needs a part of the view asks for

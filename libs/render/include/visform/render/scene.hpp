@@ -17,7 +17,7 @@ struct RobotBody {
   double length = 0.40;                      // m along x
   double width = 0.34;                       // m along y
   double height = 0.15;                      // m, top of the box (the octagon stands on it)
-  double centreX = -0.03;                    // m, box centre along x
+  double centre_x = -0.03;                    // m, box centre along x
   Eigen::Vector3d colour{0.22, 0.26, 0.32};  // linear RGB in [0, 1]
 };
 
@@ -29,11 +29,11 @@ struct SceneRobot {
   markers::Family family = markers::Family::Visform;
 };
 
-// The floor is a plane z = 0 of square tiles, `tileSize` m, each of a fixed
+// The floor is a plane z = 0 of square tiles, `tile_size` m, each of a fixed
 // random brightness, with dark joints (drawn procedurally, shaders.hpp).
 struct Floor {
   bool visible = true;
-  double tileSize = 0.5;  // m
+  double tile_size = 0.5;  // m
   double extent = 60.0;   // m, half side of the drawn square around the camera
   Eigen::Vector3d colour{0.62, 0.55, 0.45};
 };

@@ -15,30 +15,30 @@
 namespace visform::vision {
 
 struct CodeReaderConfig {
-  int samplesPerAxis = 3;     // per cell: samplesPerAxis^2 samples (averaging filter)
-  double sampleSpread = 0.5;  // sample grid span as a fraction of the cell
-  double minContrast = 25.0;  // white panel - black border, grey levels
+  int samples_per_axis = 3;     // per cell: samples_per_axis^2 samples (averaging filter)
+  double sample_spread = 0.5;  // sample grid span as a fraction of the cell
+  double min_contrast = 25.0;  // white panel - black border, grey levels
   // Occlusion guards: a quad closed by another robot's edge has light code
   // cells where its border should be, or a dark body where its white panel
   // should be. Every border cell must be darker than the mid level, and this
   // fraction of the samples just outside the edge brighter.
-  double minBorderDark = 1.0;
-  double minWhiteBright = 0.9;
-  double quietZoneOffset = 0.35;  // outside samples this many cells beyond the edge
-  double minCellPx = 1.4;         // projected cell width/height in px; smaller: unreadable
+  double min_border_dark = 1.0;
+  double min_white_bright = 0.9;
+  double quiet_zone_offset = 0.35;  // outside samples this many cells beyond the edge
+  double min_cell_px = 1.4;         // projected cell width/height in px; smaller: unreadable
   // Grazing views: the marker's apparent width/height over its true
-  // width/height (about cos of the view angle) must reach minAspectRatio.
-  double markerAspect = 0.14 / 0.196;  // markers::OctagonGeometry{} faceWidth / faceHeight
-  double minAspectRatio = 0.3;
+  // width/height (about cos of the view angle) must reach min_aspect_ratio.
+  double marker_aspect = 0.14 / 0.196;  // markers::OctagonGeometry{} face_width / face_height
+  double min_aspect_ratio = 0.3;
   // Cells closer to the mid level than this fraction of half the contrast
   // count as erasures; a read is accepted only when
   // 2 * distance + erasures < dmin (errors and erasures both correctable).
-  double erasureMargin = 0.2;
+  double erasure_margin = 0.2;
   // Largest accepted Hamming distance. The §4.2.5 rule (< dmin/2) allows 2
   // for dmin = 6; partial occlusions by other robots produce distance-2
   // reads now and then (visform-vision-bench, 7-robot scenes), so the
   // default accepts at most 1. -1 = the plain dmin/2 rule.
-  int maxHamming = 1;
+  int max_hamming = 1;
 };
 
 struct CodeRead {

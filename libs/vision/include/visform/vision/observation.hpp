@@ -38,8 +38,8 @@ struct CameraModel {
 struct FormationVariables {
   Eigen::Vector3d pc =
       Eigen::Vector3d::Zero();  // (x_c, y_c, z_c): leader origin in the camera frame
-  double thetaM = 0.0;          // leader heading relative to the camera axis (eq 4.3–4.4)
-  double thetaT = 0.0;          // bearing in the camera's panned frame (eq 4.2)
+  double theta_m = 0.0;          // leader heading relative to the camera axis (eq 4.3–4.4)
+  double theta_t = 0.0;          // bearing in the camera's panned frame (eq 4.2)
   double ell = 0.0;             // eq 4.1 (planar, per eq 5.1)
   double alpha = 0.0;           // eq 4.3
   double theta = 0.0;           // eq 4.4
@@ -59,7 +59,7 @@ struct RobotObservation {
   // Covariance of (ell, alpha, theta) propagated from the pose fit.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   std::vector<int> faces;  // octagon sides used
-  double reprojRms = 0.0;  // px
+  double reproj_rms = 0.0;  // px
   PoseResult pose;         // the leader's robot frame in the camera frame
 };
 
@@ -67,21 +67,21 @@ struct ObserverConfig {
   PoseMethod method = PoseMethod::Lowe;
   // Lowe starts from the previous frame's pose of the same robot when it was
   // seen within this many frames (0 = always start from POSIT).
-  int seedFrames = 1;
+  int seed_frames = 1;
   // Observations whose reprojection error exceeds this are dropped (px).
-  double maxReprojRms = 3.0;
+  double max_reproj_rms = 3.0;
   PoseOptions pose{};
   // Marker family whose corners the detections carry (markers::markerCorners):
   // Visform codes fill the face, AprilTag/ArUco squares sit centred on it.
   markers::Family family = markers::Family::Visform;
   // Physical plausibility: robots are solid, so two octagon axes are never
   // closer than 2 * apothem (each octagon holds its inscribed circle). Two
-  // observations closer than 2 * apothem - separationTolerance cannot both be
+  // observations closer than 2 * apothem - separation_tolerance cannot both be
   // right; the one with less support (fewer faces, then larger Hamming
   // distance, then lower read quality) is dropped. The tolerance is far
   // above the pose error (p95 range error 0.5 %, 2.5 cm at 5 m). A negative
   // value turns the check off.
-  double separationTolerance = 0.22;  // m
+  double separation_tolerance = 0.22;  // m
 };
 
 // Joint pose per robot from all of its faces in one frame (non-coplanar

@@ -25,19 +25,19 @@ struct RigidPose {
 };
 
 struct PoseOptions {
-  int maxIterations = 100;      // POSIT / Lowe outer iterations
-  int maxPraIterations = 2000;  // PRA converges linearly
+  int max_iterations = 100;      // POSIT / Lowe outer iterations
+  int max_pra_iterations = 2000;  // PRA converges linearly
   double tolerance = 1e-12;     // relative parameter change that stops an iteration
-  double pixelSigma = 0.3;      // assumed corner noise [px] when the fit has no redundancy
+  double pixel_sigma = 0.3;      // assumed corner noise [px] when the fit has no redundancy
 };
 
 struct PoseResult {
   bool valid = false;
   RigidPose pose;
-  double reprojRms = 0.0;  // [px]
+  double reproj_rms = 0.0;  // [px]
   // Covariance of the parameter vector (w, t) of eq 4.44 (w = logMap(R)):
   // (J^T J)^-1 sigma^2 with J of eq 4.48 and sigma^2 the residual variance
-  // (PoseOptions::pixelSigma^2 when 2N <= 6 leaves no redundancy).
+  // (PoseOptions::pixel_sigma^2 when 2N <= 6 leaves no redundancy).
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   int iterations = 0;
   PoseMethod method = PoseMethod::Lowe;
@@ -66,7 +66,7 @@ std::vector<PoseResult> estimatePoseCandidates(std::span<const Eigen::Vector3d> 
 // Coplanar points give the two planar branches (Oberkampf–DeMenthon–Davis);
 // both are returned, best first.
 std::vector<RigidPose> posit(std::span<const Eigen::Vector3d> points3d,
-                             std::span<const Eigen::Vector2d> normalized, int maxIterations,
+                             std::span<const Eigen::Vector2d> normalized, int max_iterations,
                              double tolerance, int* iterations = nullptr);
 
 // PRA, eq 4.41–4.42: alternate depths d_i = v_i^T (R p_i + t) and the SVD
@@ -75,12 +75,12 @@ std::vector<RigidPose> posit(std::span<const Eigen::Vector3d> points3d,
 // leaves the fixed point unchanged and converges much faster at long range.
 RigidPose pra(std::span<const Eigen::Vector3d> points3d,
               std::span<const Eigen::Vector2d> normalized, const RigidPose& initial,
-              int maxIterations, double tolerance, int* iterations = nullptr);
+              int max_iterations, double tolerance, int* iterations = nullptr);
 
 // Lowe's method, eq 4.44–4.48, in pixels with the analytic Jacobian.
 // Returns the refined pose; `iterations` counts accepted LM steps.
 RigidPose lowe(std::span<const Eigen::Vector3d> points3d, std::span<const Eigen::Vector2d> pixels,
-               const Eigen::Matrix3d& K, const RigidPose& initial, int maxIterations,
+               const Eigen::Matrix3d& K, const RigidPose& initial, int max_iterations,
                double tolerance, int* iterations = nullptr);
 
 // Pixel projection of p under pose and K; z_c must be > 0.

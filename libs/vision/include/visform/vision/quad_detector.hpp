@@ -17,18 +17,18 @@ struct Quad {
 };
 
 struct QuadConfig {
-  double minPerimeter = 28.0;     // px; smaller outlines cannot carry a readable code
-  double maxAreaFraction = 0.6;   // of the image
-  double polyEpsilon = 0.03;      // approxPolyDP tolerance as a fraction of the perimeter
-  double minPolyEpsilon = 1.0;    // px
-  double minCornerAngleDeg = 30;  // interior angles in [min, 180 - min]
-  double minSideRatio = 0.12;     // shortest side / longest side (grazing views fail this)
-  double minSidePx = 5.0;         // shortest side in pixels
-  double borderMarginPx = 1.0;    // corners this close to the image edge: cut off, rejected
+  double min_perimeter = 28.0;     // px; smaller outlines cannot carry a readable code
+  double max_area_fraction = 0.6;   // of the image
+  double poly_epsilon = 0.03;      // approxPolyDP tolerance as a fraction of the perimeter
+  double min_poly_epsilon = 1.0;    // px
+  double min_corner_angle_deg = 30;  // interior angles in [min, 180 - min]
+  double min_side_ratio = 0.12;     // shortest side / longest side (grazing views fail this)
+  double min_side_px = 5.0;         // shortest side in pixels
+  double border_margin_px = 1.0;    // corners this close to the image edge: cut off, rejected
   // Sub-pixel corners: each side's edge located along its normal at the
   // black/white mid level, a line fitted per side, corners = intersections
   // (cornerSubPix when an edge cannot be fitted).
-  bool refineCorners = true;
+  bool refine_corners = true;
 };
 
 class QuadDetector {
@@ -39,7 +39,7 @@ class QuadDetector {
   // `binary` may cover only a region of `gray` whose top-left corner is at
   // `offset`: quads come in `gray`'s coordinates, and a quad touching the
   // region's edge is cut off and rejected as one at the image's edge is.
-  // maxAreaFraction is of `gray`. The returned vector is reused by the next call.
+  // max_area_fraction is of `gray`. The returned vector is reused by the next call.
   const std::vector<Quad>& detect(const cv::Mat& binary, const cv::Mat& gray,
                                   cv::Point offset = {});
 

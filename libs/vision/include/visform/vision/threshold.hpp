@@ -20,8 +20,8 @@ using Histogram = std::array<std::uint32_t, 256>;
 
 struct OtsuResult {
   int threshold = 127;      // t*: pixels <= t are dark (group A)
-  double darkMean = 0.0;    // M1(t*)
-  double brightMean = 0.0;  // M2(t*)
+  double dark_mean = 0.0;    // M1(t*)
+  double bright_mean = 0.0;  // M2(t*)
   std::uint64_t count = 0;  // pixels in the histogram
 };
 
@@ -33,12 +33,12 @@ struct ThresholdConfig {
   // Modified Otsu: a region whose two Otsu classes are closer than this
   // (grey levels) holds no ink and does not vote; if no region votes, the
   // global Otsu threshold is used.
-  double minRegionContrast = 30.0;
-  // Histograms are built from every `histogramStep`-th row and column.
-  int histogramStep = 2;
+  double min_region_contrast = 30.0;
+  // Histograms are built from every `histogram_step`-th row and column.
+  int histogram_step = 2;
   // Adaptive: OpenCV ADAPTIVE_THRESH_MEAN_C block size (odd) and offset C.
-  int adaptiveBlockSize = 31;
-  double adaptiveC = 7.0;
+  int adaptive_block_size = 31;
+  double adaptive_c = 7.0;
 };
 
 class Thresholder {
