@@ -40,7 +40,7 @@ foreach(lib IN LISTS VISFORM_LIBS)
   endif()
 endforeach()
 
-foreach(dir IN ITEMS sim/ideal sim/world services/vision services/controller tools/markers tools/detect tools/vision_bench tools/audit tools/scenario_info)
+foreach(dir IN ITEMS sim/ideal sim/world services/vision services/controller tools/markers tools/detect tools/vision_bench tools/audit tools/scenario_info tools/permissions)
   visform_wanted(${dir} _want)
   if(_want)
     add_subdirectory(${dir})

@@ -42,6 +42,17 @@ visform_integration_test(swarm_seven_vision swarm_seven_vision_test.py DOMAIN 66
 visform_integration_test(swarm_kill_vision swarm_kill_vision_test.py DOMAIN 67 TIMEOUT 300)
 visform_integration_test(swarm_thesis_vision swarm_thesis_vision_test.py DOMAIN 68 TIMEOUT 240)
 visform_integration_test(swarm_deep_vision swarm_deep_vision_test.py DOMAIN 69 TIMEOUT 420)
+# Secure mode (docs/security.md): the rogue participant and the five security
+# tests share DOMAIN 73 and run one after another (RESOURCE_LOCK), so that no
+# test's rogue meets another test's swarm.
+add_executable(visform-rogue security/rogue.cpp)
+target_link_libraries(visform-rogue PRIVATE visform::dds visform::msgs CLI11::CLI11 nlohmann_json::nlohmann_json
+                      visform_warnings)
+set_target_properties(visform-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+foreach(t keys no_credentials identity bad_credentials capture lockstep)
+  visform_integration_test(security_${t} security/${t}_test.py DOMAIN 73 TIMEOUT 180)
+  set_tests_properties(security_${t} PROPERTIES LABELS "integration;security" RESOURCE_LOCK visform_security)
+endforeach()
 # No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).
 visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 

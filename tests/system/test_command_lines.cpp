@@ -142,6 +142,15 @@ std::vector<ProgramCase> allPrograms() {
         {"domain_out_of_range", "--out audit.json --domain 999", "--domain"},
         {"duration_out_of_range", "--out audit.json --duration=-1", "--duration"}},
        "(default: 0)"},
+      {"visform-permissions",
+       {{"unknown_flag", "governance --no-such-flag", "--no-such-flag"},
+        {"missing_subcommand", "", "subcommand"},
+        {"missing_name", "permissions --subject CN=x --not-before 2026-01-01T00:00:00 --not-after "
+                         "2027-01-01T00:00:00", "--name"},
+        {"protection_not_a_choice", "governance --protection shout", "--protection"},
+        {"name_without_grant", "permissions --name robots --subject CN=x --not-before 2026-01-01T00:00:00 "
+                               "--not-after 2027-01-01T00:00:00", "robots"}},
+       ""},
       {"visform-vision-bench",
        {{"unknown_flag", "--no-such-flag", "--no-such-flag"},
         {"frames_out_of_range", "--frames 0", "--frames"},

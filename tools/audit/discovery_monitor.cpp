@@ -57,6 +57,14 @@ void DiscoveryMonitor::on_subscriber_discovery(eprosima::fastdds::dds::DomainPar
               str(d.guid()));
 }
 
+void DiscoveryMonitor::onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                                   rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  std::lock_guard lock(mutex_);
+  ++events_;
+  ++refused_[str(info.guid.guidPrefix)];
+}
+
 void DiscoveryMonitor::addEndpoint(Endpoint e, std::string guid) {
   std::lock_guard lock(mutex_);
   ++events_;
@@ -71,7 +79,8 @@ std::vector<Violation> DiscoveryMonitor::violations() const {
     // Endpoints are announced after their participant; an unknown owner is
     // judged by the name "?" (unrestricted) until its participant shows up.
     const std::string name = p != participants_.end() ? p->second.name : "?";
-    if (auto reason = dds::isolationViolation(name, e.topic, e.partitions))
+    const auto kind = e.kind == "writer" ? dds::EndpointKind::Writer : dds::EndpointKind::Reader;
+    if (auto reason = dds::isolationViolation(name, e.topic, e.partitions, kind))
       out.push_back({name, e.topic, e.kind, *reason});
   }
   return out;
@@ -96,6 +105,12 @@ nlohmann::json DiscoveryMonitor::report() const {
     }
     j["participants"].push_back({{"name", rec.name}, {"guid_prefix", prefix}, {"alive", rec.alive},
                                  {"writers", writers}, {"readers", readers}});
+  }
+  j["refused"] = nlohmann::json::array();
+  for (const auto& [prefix, n] : refused_) {
+    const auto p = participants_.find(prefix);
+    j["refused"].push_back({{"guid_prefix", prefix}, {"name", p != participants_.end() ? p->second.name : ""},
+                            {"refusals", n}});
   }
   return j;
 }

@@ -34,10 +34,15 @@ class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListene
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
   void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
+  // Secure mode: a participant whose authentication failed (no credentials,
+  // a foreign CA, an expired certificate, permissions not signed by the
+  // swarm's CA) is recorded as refused.
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
 
   // Violations so far; an endpoint counts once even if it later went away.
   std::vector<Violation> violations() const;
-  // {"clean", "violations": [...], "participants": [...]} (tools/audit/README).
+  // {"clean", "violations": [...], "participants": [...], "refused": [...]} (tools/audit/README).
   nlohmann::json report() const;
   // Number of discovery events so far (to write the report only on change).
   std::size_t events() const;
@@ -52,6 +57,7 @@ class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListene
   mutable std::mutex mutex_;
   std::map<std::string, ParticipantRecord> participants_;  // by GUID prefix
   std::map<std::string, Endpoint> endpoints_;              // by endpoint GUID
+  std::map<std::string, int> refused_;                     // GUID prefix -> refusals
   std::size_t events_ = 0;
 };
 

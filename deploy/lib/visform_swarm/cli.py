@@ -6,7 +6,7 @@ import signal
 import sys
 import time
 
-from . import run, scenario
+from . import run, scenario, security
 from . import state as statefile
 from .errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE, UsageError
 from .procs import utc_now
@@ -50,7 +50,7 @@ def parser():
     # subcommand without it from overwriting the value given before the command.
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--state", default=argparse.SUPPRESS, help=state_help)
-    sub = p.add_subparsers(dest="command", metavar="{up,status,down,kill}")
+    sub = p.add_subparsers(dest="command", metavar="{up,keys,status,down,kill}")
     sub.required = True
 
     up = sub.add_parser("up", help="run a scenario", parents=[common],
@@ -79,8 +79,24 @@ def parser():
     up.add_argument("--no-plots", action="store_true",
                     help="no post-processing: neither scripts/plot_run (the PNG plots) nor, for vision runs, "
                          "scripts/vision_errors (vision_errors.{csv,json,png}); run them later by hand")
+    up.add_argument("--secure", metavar="DIR",
+                    help="DDS Security with the files of `swarm keys` in DIR (checked before anything starts; "
+                         "docs/security.md)")
     up.add_argument("--dry-run", action="store_true", help="print the commands and exit")
     up.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+
+    ky = sub.add_parser("keys", help="make the DDS Security files of a scenario (openssl)", parents=[common],
+                        description="An identity CA and a permissions CA, a certificate, key and signed "
+                                    "permissions document per process of the scenario, and the signed governance "
+                                    "document, in DIR; for `swarm up --secure DIR` (docs/security.md).")
+    ky.add_argument("scenario", help="scenario YAML file")
+    ky.add_argument("--out", required=True, metavar="DIR", help="folder to write (created; must be empty or absent)")
+    ky.add_argument("--protection", choices=security.PROTECTIONS, default="sign",
+                    help="sign: discovery, liveliness and every RTPS message signed; encrypt: discovery and "
+                         "sample data encrypted as well (default %(default)s)")
+    ky.add_argument("--days", type=positive, default=365, help="validity of the certificates (default %(default)s)")
+    ky.add_argument("--build", default=os.environ.get("VISFORM_BUILD_DIR", os.path.join(run.repo_root(), "build")),
+                    help="build folder with bin/ (default: $VISFORM_BUILD_DIR or %(default)s)")
 
     st = sub.add_parser("status", help="processes and sim time of the running swarm", parents=[common],
                         description="Show the running swarm's processes (alive or not) and the world's sim time.")
@@ -193,14 +209,24 @@ def cmd_up(args):
                       build=os.path.abspath(args.build),
                       domain=args.domain if args.domain is not None else default_domain(),
                       sched=args.sched, grace=args.grace, timeout=args.timeout, audit=not args.no_audit, state_path=args.state,
-                      plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet)
+                      plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet, secure=args.secure)
     return run.up(info, opt)
+
+
+def cmd_keys(args):
+    if os.path.exists(args.out) and (not os.path.isdir(args.out) or os.listdir(args.out)):
+        raise UsageError(f"--out {args.out}: exists and is not an empty folder")
+    info = scenario.load(args.scenario, args.build)
+    m = security.make_keys(info, args.out, os.path.abspath(args.build), args.protection, int(args.days))
+    print(f"swarm: keys for {len(m['participants'])} processes of {info.name} in {args.out} "
+          f"(protection {m['protection']}, valid until {m['not_after_utc']})")
+    return EXIT_OK
 
 
 def main(argv):
     args = parser().parse_args(argv)  # bad usage: argparse prints it and exits 2
     try:
-        return {"up": cmd_up, "status": cmd_status, "down": cmd_down, "kill": cmd_kill}[args.command](args)
+        return {"up": cmd_up, "keys": cmd_keys, "status": cmd_status, "down": cmd_down, "kill": cmd_kill}[args.command](args)
     except UsageError as e:
         print(f"swarm: {e}", file=sys.stderr)
         return EXIT_USAGE

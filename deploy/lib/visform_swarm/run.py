@@ -10,7 +10,7 @@ import subprocess
 import sys
 import time
 
-from . import shm
+from . import security, shm
 from . import state as statefile
 from .errors import EXIT_CUT_SHORT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from .procs import Child, stop_all, utc_now
@@ -20,7 +20,7 @@ POLL_S = 0.2
 
 class Options:
     def __init__(self, scenario, out, mode, measure, build, domain, grace, timeout, audit, state_path,
-                 plots, dry_run, quiet, sched="batch"):
+                 plots, dry_run, quiet, sched="batch", secure=None):
         self.scenario = scenario
         self.out = out
         self.mode = mode
@@ -35,6 +35,7 @@ class Options:
         self.plots = plots
         self.dry_run = dry_run
         self.quiet = quiet
+        self.secure = secure  # folder of `swarm keys` files, or None (security.py)
 
 
 def repo_root():
@@ -138,7 +139,7 @@ class Swarm:
             procs.append(j)
         data = {"scenario": self.info.name, "scenario_path": self.info.path, "run_dir": os.path.abspath(self.run_dir),
                 "domain": self.opt.domain, "mode": self.opt.mode or self.info.mode, "measure": self.opt.measure,
-                "sched": self.opt.sched, "launcher_pid": os.getpid(), "started_utc": self.started_utc, "processes": procs}
+                "sched": self.opt.sched, "secure": bool(self.opt.secure), "launcher_pid": os.getpid(), "started_utc": self.started_utc, "processes": procs}
         if extra:
             data.update(extra)
         statefile.write(os.path.join(self.run_dir, "processes.json"), data)
@@ -321,6 +322,10 @@ def up(info, opt):
             print(f"{c.name}: {' '.join(c.command)}  > {c.log_path}{built}")
         return EXIT_OK
     children = plan(info, opt, run_dir)
+    keys = None
+    if opt.secure:  # every file checked before anything starts
+        keys = security.check_keys(opt.secure, [c.name for c in children])
+        security.apply(children, opt.secure)
     try:
         os.makedirs(os.path.join(run_dir, "logs"), exist_ok=True)
     except OSError as e:
@@ -353,6 +358,8 @@ def up(info, opt):
     result = {"ended_utc": utc_now(), "end_reason": reason,
               "world_exit_code": world.returncode, "audit_clean": audit.get("clean") if audit else None}
     swarm.write_processes(result)
+    if keys:
+        security.label_run(run_dir, opt.secure, keys)
     if swarm.stop_signal is None and opt.plots:
         post_process(run_dir, swarm.say, opt.build)
     failed = world.returncode != 0 or (opt.audit and not (audit and audit.get("clean")))
@@ -372,6 +379,7 @@ def up(info, opt):
     swarm.say(f"{verdict}: world {describe(world)}"
               + (f", audit {'clean' if audit and audit.get('clean') else 'NOT clean'}" if opt.audit else "")
               + (f", robots dead at the end {dead} (world.log says why)" if dead else "")
+              + (f", secure ({keys.get('protection')})" if keys else "")
               + f"; run folder {run_dir}")
     if swarm.stop_signal is not None:
         return EXIT_INTERRUPTED

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 #include <string_view>
 
 #include "visform/core/error.hpp"
@@ -18,7 +19,35 @@ std::string profileFromEnv() {
   return p != nullptr ? std::string(p) : std::string();
 }
 
+std::string securityFromEnv() {
+  const char* p = std::getenv("VISFORM_DDS_SECURITY");
+  return p != nullptr ? std::string(p) : std::string();
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> securityProperties(const std::string& securityDir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::absolute(securityDir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw core::InputError("VISFORM_DDS_SECURITY='" + securityDir + "': no such folder");
+  const auto file = [&](const char* name) {
+    const fs::path f = dir / name;
+    if (!fs::is_regular_file(f)) throw core::InputError(f.string() + ": missing (deploy/swarm keys makes it)");
+    return "file://" + f.lexically_normal().string();
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
+  return {{"dds.sec.auth.plugin", "builtin.PKI-DH"},
+          {auth + "identity_ca", file("identity_ca.pem")},
+          {auth + "identity_certificate", file("cert.pem")},
+          {auth + "private_key", file("key.pem")},
+          {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+          {access + "permissions_ca", file("permissions_ca.pem")},
+          {access + "governance", file("governance.p7s")},
+          {access + "permissions", file("permissions.p7s")},
+          {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"}};
+}
 
 int domainFromEnv() {
   const char* env = std::getenv("VISFORM_DOMAIN");
@@ -38,6 +67,7 @@ ParticipantOptions robotOptions(int robot, const std::string& service) {
   o.partitions = {topics::robotPartition(robot)};
   o.domain = domainFromEnv();
   o.profile_file = profileFromEnv();
+  o.security_dir = securityFromEnv();
   return o;
 }
 
@@ -47,6 +77,7 @@ ParticipantOptions namedOptions(const std::string& name, std::vector<std::string
   o.partitions = std::move(partitions);
   o.domain = domainFromEnv();
   o.profile_file = profileFromEnv();
+  o.security_dir = securityFromEnv();
   return o;
 }
 

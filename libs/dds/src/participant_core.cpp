@@ -146,6 +146,12 @@ fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
     applyTransport(qos, o.transport);
   }
   qos.name(o.name);
+  if (!o.security_dir.empty()) {
+    // Not propagated: a propagated property is announced to every peer, the
+    // private key's path included.
+    for (const auto& [key, value] : securityProperties(o.security_dir))
+      qos.properties().properties().emplace_back(key, value, false);
+  }
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = toDuration(o.lease);
   discovery.leaseDuration_announcementperiod = toDuration(o.announcement_period);

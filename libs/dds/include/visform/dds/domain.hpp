@@ -10,11 +10,16 @@
 //                        in-code transport (e.g. deploy/profiles/udp_only.xml
 //                        for multi-host). A profile that keeps the builtin
 //                        transports is refused.
+//   VISFORM_DDS_SECURITY folder of this process's DDS Security files (secure
+//                        mode, docs/security.md): identity_ca.pem, cert.pem,
+//                        key.pem, permissions_ca.pem, governance.p7s,
+//                        permissions.p7s, as `deploy/swarm keys` writes them.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace visform::dds {
@@ -64,7 +69,16 @@ struct ParticipantOptions {
   std::chrono::milliseconds announcement_period{3000};
   TransportOptions transport;
   std::string profile_file;          // XML file; empty = in-code transport
+  // DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC) from this
+  // folder's files (VISFORM_DDS_SECURITY); empty = no security. Works with
+  // either transport setting.
+  std::string security_dir;
 };
+
+// The dds.sec.* participant properties of a security folder (file:// URIs of
+// absolute paths, the form Fast DDS 2.9 accepts), in the order set. Throws
+// core::InputError when the folder or one of its files is missing.
+std::vector<std::pair<std::string, std::string>> securityProperties(const std::string& securityDir);
 
 // Options for a robot service: name "robot<k>/<service>", partition
 // "robot<k>", domain and profile from the environment.
