@@ -66,8 +66,8 @@ int run(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (default: VISFORM_DOMAIN or 42)")->check(cli::inRange(0, 232));
   return program.run(argc, argv, [&] {
     dds::ShutdownSignal shutdown;
-    DiscoveryMonitor monitor;
     auto options = dds::namedOptions("audit", {});
+    DiscoveryMonitor monitor(!options.security_dir.empty());
     if (domain) options.domain = *domain;
     std::set<std::string> printed;
     std::size_t written = static_cast<std::size_t>(-1);

@@ -59,10 +59,12 @@ void DiscoveryMonitor::on_subscriber_discovery(eprosima::fastdds::dds::DomainPar
 
 void DiscoveryMonitor::onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
                                                    rtps::ParticipantAuthenticationInfo&& info) {
-  if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
   std::lock_guard lock(mutex_);
   ++events_;
-  ++refused_[str(info.guid.guidPrefix)];
+  if (info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT)
+    authorized_.insert(str(info.guid.guidPrefix));
+  else
+    ++refused_[str(info.guid.guidPrefix)];
 }
 
 void DiscoveryMonitor::addEndpoint(Endpoint e, std::string guid) {
@@ -110,8 +112,13 @@ nlohmann::json DiscoveryMonitor::report() const {
   for (const auto& [prefix, n] : refused_) {
     const auto p = participants_.find(prefix);
     j["refused"].push_back({{"guid_prefix", prefix}, {"name", p != participants_.end() ? p->second.name : ""},
-                            {"refusals", n}});
+                            {"reason", "authentication or permissions failed"}, {"refusals", n}});
   }
+  if (secure_)
+    for (const auto& [prefix, rec] : participants_)
+      if (!authorized_.contains(prefix) && !refused_.contains(prefix))
+        j["refused"].push_back({{"guid_prefix", prefix}, {"name", rec.name}, {"reason", "never authenticated"},
+                                {"refusals", 0}});
   return j;
 }
 

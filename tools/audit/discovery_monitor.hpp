@@ -5,6 +5,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <map>
 #include <mutex>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ struct Violation {
 
 class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
+  // secure: the audit authenticates its peers, and a participant it
+  // discovered but never authorized counts as refused (a foreign CA is
+  // turned away before any handshake, with no authentication callback).
+  explicit DiscoveryMonitor(bool secure = false) : secure_(secure) {}
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
@@ -58,6 +63,8 @@ class DiscoveryMonitor : public eprosima::fastdds::dds::DomainParticipantListene
   std::map<std::string, ParticipantRecord> participants_;  // by GUID prefix
   std::map<std::string, Endpoint> endpoints_;              // by endpoint GUID
   std::map<std::string, int> refused_;                     // GUID prefix -> refusals
+  std::set<std::string> authorized_;                       // GUID prefixes
+  bool secure_ = false;
   std::size_t events_ = 0;
 };
 

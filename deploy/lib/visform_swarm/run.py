@@ -197,6 +197,8 @@ class Swarm:
     def start(self):
         for c in self.children:
             c.start()
+            if self.opt.secure:  # one handshake wave at a time (security.START_GAP_S)
+                time.sleep(security.START_GAP_S)
         self.write_state()
         self.write_processes()
         self.say(f"{len(self.children)} processes up (domain {self.opt.domain}), run folder {self.run_dir}")

@@ -27,6 +27,12 @@ from .errors import UsageError
 PROTECTIONS = ("sign", "encrypt")
 PROCESS_FILES = ("identity_ca.pem", "permissions_ca.pem", "governance.p7s", "cert.pem", "key.pem", "permissions.p7s")
 ORG = "visform"
+# Between two processes' starts in a secure run. Fast DDS 2.9 lets a pair
+# that authenticates while both sides are still starting up end authenticated
+# but without each other's crypto tokens: no endpoint ever matches (seen for
+# 1-2 pairs of 15 processes started at once). Started one after another,
+# each new process meets peers that are already up.
+START_GAP_S = 1.0
 
 OPENSSL_CONFIG = """
 [req]
@@ -94,7 +100,8 @@ class Issuer:
         open(os.path.join(work, "index.txt"), "a").close()
         if not os.path.exists(os.path.join(work, "serial")):
             with open(os.path.join(work, "serial"), "w") as f:
-                f.write(f"{int.from_bytes(os.urandom(8), 'big') | 1:X}\n")
+                # positive, an even number of hex digits (openssl wants both)
+                f.write(f"{(int.from_bytes(os.urandom(8), 'big') >> 2) | 1:016X}\n")
         self.config = os.path.join(work, "openssl.cnf")
         with open(self.config, "w") as f:
             f.write(OPENSSL_CONFIG.format(dir=work))

@@ -20,6 +20,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <geometry_msgs/msg/TwistStampedPubSubTypes.h>
@@ -51,7 +53,9 @@ constexpr double kTwistX = 1234.5678125;  // exact in binary: its 8 bytes are se
 
 struct Discovery : fdds::DomainParticipantListener {
   std::mutex m;
+  rtps::GuidPrefix_t self;  // its own endpoints are discovered too: not counted
   std::set<std::string> participants;
+  std::set<std::string> topics;  // of the endpoints discovered
   std::atomic<int> endpoints{0}, authorized{0}, unauthorized{0};
   void on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
@@ -60,10 +64,16 @@ struct Discovery : fdds::DomainParticipantListener {
     }
   }
   void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
-    if (info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) ++endpoints;
+    if (info.status != rtps::WriterDiscoveryInfo::DISCOVERED_WRITER || info.info.guid().guidPrefix == self) return;
+    ++endpoints;
+    std::lock_guard l(m);
+    topics.insert(info.info.topicName().to_string());
   }
   void on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
-    if (info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER) ++endpoints;
+    if (info.status != rtps::ReaderDiscoveryInfo::DISCOVERED_READER || info.info.guid().guidPrefix == self) return;
+    ++endpoints;
+    std::lock_guard l(m);
+    topics.insert(info.info.topicName().to_string());
   }
   void onParticipantAuthentication(fdds::DomainParticipant*, rtps::ParticipantAuthenticationInfo&& info) override {
     (info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT ? authorized : unauthorized)++;
@@ -179,6 +189,16 @@ struct Rogue {
   }
 };
 
+// How many of its own endpoints of the other kind are on a's topic.
+int ownOpposite(const Rogue& r, const Attempt& a) {
+  int n = 0;
+  for (const auto& b : r.attempts)
+    if (b->topic == a.topic && ((a.reader != nullptr && b->writer != nullptr) ||
+                                (a.writer != nullptr && b->reader != nullptr)))
+      ++n;
+  return n;
+}
+
 fdds::DomainParticipantQos participantQos(const std::string& name, const std::string& profile,
                                           const std::string& security) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -222,12 +242,16 @@ int run(int argc, char** argv) {
   try {
     domain = dds::domainFromEnv();
     r.p = fdds::DomainParticipantFactory::get_instance()->create_participant(
-        static_cast<fdds::DomainId_t>(domain), participantQos(name, profile, security), &disc, fdds::StatusMask::all());
+        static_cast<fdds::DomainId_t>(domain), participantQos(name, profile, security), &disc,
+        // without data_on_readers, which would take the readers' on_data_available
+        fdds::StatusMask::all() >> fdds::StatusMask::data_on_readers());
+    if (r.p != nullptr) disc.self = r.p->guid().guidPrefix;
   } catch (const std::exception& e) {
     out["error"] = e.what();
   }
   out["domain"] = domain;
   out["participant_created"] = r.p != nullptr;
+  if (r.p == nullptr && !out.contains("error")) out["error"] = "DDS refused to create the participant (its own credentials)";
   if (r.p != nullptr) {
     fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
     fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
@@ -243,16 +267,18 @@ int run(int argc, char** argv) {
     const auto period = std::chrono::duration<double>(1.0 / rate);
     while (std::chrono::steady_clock::now() < end) {
       for (auto& a : r.attempts) {
+        // Its own reader and writer of a topic match each other: not counted.
+        const int own = ownOpposite(r, *a);
         if (a->reader != nullptr) {
           fdds::SubscriptionMatchedStatus s;
           a->reader->get_subscription_matched_status(s);
-          a->matched_max = std::max(a->matched_max, s.current_count);
+          a->matched_max = std::max(a->matched_max, s.current_count - own);
         }
         if (a->writer != nullptr) {
           fdds::PublicationMatchedStatus s;
           a->writer->get_publication_matched_status(s);
-          a->matched_max = std::max(a->matched_max, s.current_count);
-          if (s.current_count > 0 && a->write()) ++a->samples;
+          a->matched_max = std::max(a->matched_max, s.current_count - own);
+          if (s.current_count - own > 0 && a->write()) ++a->samples;
         }
       }
       std::this_thread::sleep_for(period);
@@ -270,6 +296,7 @@ int run(int argc, char** argv) {
   {
     std::lock_guard l(disc.m);
     out["participants_discovered"] = disc.participants;
+    out["endpoint_topics"] = disc.topics;
   }
   out["endpoints_discovered"] = disc.endpoints.load();
   out["authorized"] = disc.authorized.load();

@@ -146,21 +146,36 @@ def resigned(keys_dir, name, dest, build):
     return d
 
 
+def startup_failed(run_dir):
+    """The world gave up waiting for some service: in Fast DDS 2.9 a pair can end
+    authenticated without each other's crypto tokens (docs/security.md)."""
+    try:
+        with open(os.path.join(run_dir, "logs", "world.log")) as f:
+            return "services not up within" in f.read()
+    except OSError:
+        return False
+
+
 def secure_swarm(tmp, check, tries, scenario=TRIO, measure="oracle"):
     """Keys for `scenario`, a secure swarm of it, and `tries(keys_dir)` run while
     the world is running; then the run's checks: the world ended 0, the audit
-    is clean, every follower settled. Returns (tries' result, audit.json)."""
+    is clean, every follower settled. A start-up that met the 2.9 key-exchange
+    race is said and tried once more. Returns (tries' result, audit.json)."""
     k = keys(scenario, os.path.join(tmp, "keys"))
-    run_dir = os.path.join(tmp, "run")
-    p = up(scenario, run_dir, k, ["--measure", measure])
-    result = None
-    try:
-        running = wait_running(run_dir, p, 1.0, timeout=90)
-        check(running, "the secure swarm runs (world status running, t > 1 s)")
-        if running:
-            result = tries(k)
-    finally:
-        log = finish(p)
+    for attempt in (1, 2):
+        run_dir = os.path.join(tmp, f"run{attempt}")
+        p = up(scenario, run_dir, k, ["--measure", measure])
+        result = None
+        try:
+            running = wait_running(run_dir, p, 1.0, timeout=90)
+            if running:
+                result = tries(k)
+        finally:
+            log = finish(p)
+        if running or attempt == 2 or not startup_failed(run_dir):
+            break
+        print("NOTE: the world's start-up check failed (Fast DDS 2.9 key-exchange race); starting once more")
+    check(running, f"the secure swarm runs (world status running, t > 1 s; attempt {attempt})")
     check(p.returncode == 0, f"the swarm ends done (exit {p.returncode})")
     check("secure (sign)" in log, "the summary line says secure (sign)")
     audit = load_json(os.path.join(run_dir, "audit.json")) if os.path.exists(os.path.join(run_dir, "audit.json")) else {}
@@ -169,4 +184,4 @@ def secure_swarm(tmp, check, tries, scenario=TRIO, measure="oracle"):
     settle = {f["id"]: f.get("settle_time_s") for f in summary.get("followers", [])}
     check(settle and all(isinstance(s, (int, float)) for s in settle.values()),
           f"the swarm is undisturbed: every follower settled ({settle})")
-    return result, audit
+    return result or ({} if tries is None else None), audit

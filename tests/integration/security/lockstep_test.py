@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""Security changes nothing a run computes: the demo (deploy/scenarios/demo.yaml,
+lockstep, vision in the loop) run plain and run with --secure gives the same
+ground_truth.csv byte for byte; the secure run's run.json and summary line say
+secure and its audit is clean."""
+import filecmp
+import os
+import sys
+import tempfile
+
+from security_helpers import SRC, Checks, finish, keys, load_json, not_built, up  # noqa: E402
+from swarm_helpers import skip, skip_unless_built  # noqa: E402
+from security_helpers import BIN  # noqa: E402
+
+check = Checks()
+DEMO = os.path.join(SRC, "deploy", "scenarios", "demo.yaml")
+
+
+def main():
+    missing = not_built()
+    if missing:
+        return skip(" / ".join(missing) + " not built")
+    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-vision")
+    if rc is not None:
+        return rc
+    with tempfile.TemporaryDirectory() as tmp:
+        k = keys(DEMO, os.path.join(tmp, "keys"))
+        runs = {}
+        for label, secure in (("plain", None), ("secure", k)):
+            out = os.path.join(tmp, label)
+            p = up(DEMO, out, secure)
+            log = finish(p)
+            check(p.returncode == 0, f"{label}: done (exit {p.returncode})")
+            runs[label] = (out, log)
+        a, b = (os.path.join(runs[x][0], "ground_truth.csv") for x in ("plain", "secure"))
+        same = os.path.isfile(a) and os.path.isfile(b) and filecmp.cmp(a, b, shallow=False)
+        rows = sum(1 for _ in open(a)) if os.path.isfile(a) else 0
+        check(same and rows > 1000, f"ground_truth.csv identical, plain and secure ({rows} rows)")
+        run = load_json(os.path.join(runs["secure"][0], "run.json"))
+        check(run.get("secure", {}).get("protection") == "sign", f"run.json says secure: {run.get('secure')}")
+        check("secure (sign)" in runs["secure"][1] and "audit clean" in runs["secure"][1],
+              "the summary line says secure (sign), audit clean")
+        check("secure" not in load_json(os.path.join(runs["plain"][0], "run.json")), "the plain run.json does not")
+    return check.result()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
