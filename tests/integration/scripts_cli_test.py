@@ -28,6 +28,7 @@ SCRIPTS = {
     "scripts/plot_run": [],                            # RUN_DIR missing
     "scripts/vision_errors": [],                       # RUN_DIR missing
     "scripts/swarm_bench": ["--robots", "x"],
+    "scripts/security_bench": ["--robots", "x"],
     "scripts/swarm_ab": ["--robots", "3", "--a-env", "NOEQUALS"],
     "deploy/swarm": ["up"],                            # scenario missing
 }

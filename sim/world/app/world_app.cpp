@@ -369,7 +369,9 @@ void WorldApp::finish(bool interrupted, double wall_s) {
 int WorldApp::run() {
   log("world: waiting for the robots' services (at most " + fmt(opt_.startup_timeout, 1) +
       " s) ...");
-  if (const auto missing = waitForServices(); !missing.empty() && !shutdown_.requested()) {
+  const auto discovery_start = Clock::now();
+  const auto missing = waitForServices();
+  if (!missing.empty() && !shutdown_.requested()) {
     std::string who;
     for (const auto& m : missing) who += (who.empty() ? "" : ", ") + m;
     const std::string error = "services not up within " + fmt(opt_.startup_timeout, 1) +
@@ -382,6 +384,9 @@ int WorldApp::run() {
     std::cerr << "visform-world: " << error << '\n';
     return kExitServicesNotUp;
   }
+  // How long discovery took (and, in secure mode, authentication): scripts/security_bench.
+  log("world: every robot's services matched after " +
+      fmt(std::chrono::duration<double>(Clock::now() - discovery_start).count(), 2) + " s");
   for (auto& io : robots_)
     if (io->info) io->info->write(frames_->info(io->id));
   const std::int64_t dt_ns = core_.config().dt_ns;
