@@ -195,7 +195,7 @@ class Swarm:
             self.opt.grace = 0.5
 
     def start(self):
-        for c in self.children:
+        for c in (security.start_order(self.children) if self.opt.secure else self.children):
             c.start()
             if self.opt.secure:  # one handshake wave at a time (security.START_GAP_S)
                 time.sleep(security.START_GAP_S)

@@ -27,11 +27,11 @@ from .errors import UsageError
 PROTECTIONS = ("sign", "encrypt")
 PROCESS_FILES = ("identity_ca.pem", "permissions_ca.pem", "governance.p7s", "cert.pem", "key.pem", "permissions.p7s")
 ORG = "visform"
-# Between two processes' starts in a secure run. Fast DDS 2.9 lets a pair
-# that authenticates while both sides are still starting up end authenticated
-# but without each other's crypto tokens: no endpoint ever matches (seen for
-# 1-2 pairs of 15 processes started at once). Started one after another,
-# each new process meets peers that are already up.
+# Between two processes' starts in a secure run (audit, world, then the
+# services: start_order). Fast DDS 2.9 lets a pair that authenticates while
+# both are busy authenticating others end up authenticated but without each
+# other's crypto tokens: no endpoint ever matches (docs/security.md). A
+# newcomer meeting peers that are all up and idle did not show it.
 START_GAP_S = 1.0
 
 OPENSSL_CONFIG = """
@@ -314,7 +314,17 @@ def label_run(run_dir, keys_dir, manifest):
     os.replace(tmp, path)
 
 
+def start_order(children):
+    """Audit, world, then the services: each service, started START_GAP_S after
+    the one before, authenticates with peers that are all up already."""
+    rank = {"audit": 0, "world": 1}
+    return sorted(children, key=lambda c: rank.get(c.role, 2))
+
+
 def apply(children, keys_dir):
-    """Each child's environment names its own folder."""
+    """Each child's environment names its own folder; the world, started
+    before the services, waits for them that much longer."""
     for c in children:
         c.env = dict(c.env, VISFORM_DDS_SECURITY=os.path.abspath(os.path.join(keys_dir, c.name)))
+        if c.role == "world":
+            c.command += ["--startup-timeout", f"{30 + START_GAP_S * len(children):g}"]

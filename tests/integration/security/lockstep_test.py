@@ -8,7 +8,7 @@ import os
 import sys
 import tempfile
 
-from security_helpers import SRC, Checks, finish, keys, load_json, not_built, up  # noqa: E402
+from security_helpers import SRC, Checks, finish, keys, load_json, not_built, startup_failed, up  # noqa: E402
 from swarm_helpers import skip, skip_unless_built  # noqa: E402
 from security_helpers import BIN  # noqa: E402
 
@@ -27,10 +27,14 @@ def main():
         k = keys(DEMO, os.path.join(tmp, "keys"))
         runs = {}
         for label, secure in (("plain", None), ("secure", k)):
-            out = os.path.join(tmp, label)
-            p = up(DEMO, out, secure)
-            log = finish(p)
-            check(p.returncode == 0, f"{label}: done (exit {p.returncode})")
+            for attempt in (1, 2):
+                out = os.path.join(tmp, f"{label}{attempt}")
+                p = up(DEMO, out, secure)
+                log = finish(p)
+                if p.returncode == 0 or attempt == 2 or not (secure and startup_failed(out)):
+                    break
+                print("NOTE: the world's start-up check failed (Fast DDS 2.9 key-exchange race); starting once more")
+            check(p.returncode == 0, f"{label}: done (exit {p.returncode}, attempt {attempt})")
             runs[label] = (out, log)
         a, b = (os.path.join(runs[x][0], "ground_truth.csv") for x in ("plain", "secure"))
         same = os.path.isfile(a) and os.path.isfile(b) and filecmp.cmp(a, b, shallow=False)
