@@ -210,7 +210,16 @@ def cmd_up(args):
                       domain=args.domain if args.domain is not None else default_domain(),
                       sched=args.sched, grace=args.grace, timeout=args.timeout, audit=not args.no_audit, state_path=args.state,
                       plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet, secure=args.secure)
-    return run.up(info, opt)
+    if not args.secure or args.dry_run:
+        return run.up(info, opt)
+    opt.out = opt.out or run.default_run_dir(info.name)
+    rc = run.up(info, opt)
+    if rc == EXIT_FAILED and security.startup_race(opt.out):
+        kept = security.set_aside(opt.out)
+        print(f"swarm: the secure start-up failed (a Fast DDS 2.9 key-exchange race, docs/security.md; "
+              f"that run is kept in {kept}): starting once more", file=sys.stderr, flush=True)
+        rc = run.up(info, opt)
+    return rc
 
 
 def cmd_keys(args):

@@ -314,6 +314,27 @@ def label_run(run_dir, keys_dir, manifest):
     os.replace(tmp, path)
 
 
+def startup_race(run_dir):
+    """The world gave up waiting for services that were running: in a secure run,
+    the start-up race of START_GAP_S's comment (worth one more start)."""
+    try:
+        with open(os.path.join(run_dir, "logs", "world.log"), errors="replace") as f:
+            return "services not up within" in f.read()
+    except OSError:
+        return False
+
+
+def set_aside(run_dir):
+    """Renames a failed run folder out of the way: <run_dir>-startup-failed[-N]."""
+    base = run_dir.rstrip("/") + "-startup-failed"
+    path, n = base, 1
+    while os.path.exists(path):
+        n += 1
+        path = f"{base}-{n}"
+    os.rename(run_dir, path)
+    return path
+
+
 def start_order(children):
     """Audit, world, then the services: each service, started START_GAP_S after
     the one before, authenticates with peers that are all up already."""
