@@ -32,6 +32,16 @@ def domain(text):
     return v
 
 
+def per_host(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not an integer")
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"{v} robots per host: want >= 1")
+    return v
+
+
 def default_domain():
     env = os.environ.get("VISFORM_DOMAIN", "")
     try:
@@ -82,6 +92,14 @@ def parser():
     up.add_argument("--secure", metavar="DIR",
                     help="DDS Security with the files of `swarm keys` in DIR (checked before anything starts; "
                          "docs/security.md)")
+    up.add_argument("--hosts", help="hosts file: run the processes on several hosts (README: Multi-host "
+                                    "experiments; deploy/lib/visform_swarm/hosts.py)")
+    up.add_argument("--netns", type=per_host, nargs="?", const=1, metavar="K",
+                    help="run on a network-namespace testbed made for this run: the world and audit on one "
+                         "host, K robots' services per further host (default K=1); needs root")
+    up.add_argument("--discovery", choices=["simple", "server"], default="simple",
+                    help="multi-host discovery: simple (initial peers, N^2) or server (a Fast DDS discovery "
+                         "server on the world's host, N) (default %(default)s)")
     up.add_argument("--dry-run", action="store_true", help="print the commands and exit")
     up.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
 
@@ -209,7 +227,13 @@ def cmd_up(args):
                       build=os.path.abspath(args.build),
                       domain=args.domain if args.domain is not None else default_domain(),
                       sched=args.sched, grace=args.grace, timeout=args.timeout, audit=not args.no_audit, state_path=args.state,
-                      plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet, secure=args.secure)
+                      plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet, secure=args.secure,
+                      hosts=args.hosts, netns=args.netns, discovery=args.discovery)
+    if args.discovery == "server" and not (args.hosts or args.netns):
+        raise UsageError("--discovery server is for multi-host runs (--hosts or --netns)")
+    if args.secure and (args.hosts or args.netns):
+        # both choose each process's DDS profile: not combined yet
+        raise UsageError("--secure with --hosts or --netns is not supported yet")
     if not args.secure or args.dry_run:
         return run.up(info, opt)
     opt.out = opt.out or run.default_run_dir(info.name)

@@ -8,9 +8,10 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
-from . import security, shm
+from . import multihost, security, shm
 from . import state as statefile
 from .errors import EXIT_CUT_SHORT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from .procs import Child, stop_all, utc_now
@@ -20,7 +21,8 @@ POLL_S = 0.2
 
 class Options:
     def __init__(self, scenario, out, mode, measure, build, domain, grace, timeout, audit, state_path,
-                 plots, dry_run, quiet, sched="batch", secure=None):
+                 plots, dry_run, quiet, sched="batch", secure=None, hosts=None, netns=None,
+                 discovery="simple"):
         self.scenario = scenario
         self.out = out
         self.mode = mode
@@ -36,6 +38,9 @@ class Options:
         self.dry_run = dry_run
         self.quiet = quiet
         self.secure = secure  # folder of `swarm keys` files, or None (security.py)
+        self.hosts = hosts          # hosts file (multihost.py), or None
+        self.netns = netns          # robots per namespace host (--netns), or None
+        self.discovery = discovery  # simple | server (multi-host only)
 
 
 def repo_root():
@@ -238,7 +243,7 @@ class Swarm:
         badly while stopping (a crash in its DDS teardown, say) is reported: its outputs may
         lack their last flush."""
         killed = []
-        for role in ("world", "service", "audit"):
+        for role in ("world", "service", "audit", "discovery"):
             group = [c for c in self.children if c.role == role]
             killed += stop_all(group, self.opt.grace, log=self.say)
         for c in self.children:
@@ -319,9 +324,13 @@ def up(info, opt):
         raise UsageError(f"a swarm is already running (launcher pid {old['launcher_pid']}, run {old['run_dir']}); "
                          f"'swarm down' first, or use --state FILE for a second one")
     if opt.dry_run:
-        for c in plan(info, opt, run_dir):
-            built = "" if os.access(c.command[0], os.X_OK) else "   (NOT BUILT)"
-            print(f"{c.name}: {' '.join(c.command)}  > {c.log_path}{built}")
+        children = plan(info, opt, run_dir)
+        built = {c.name: os.access(c.command[0], os.X_OK) for c in children}
+        with tempfile.TemporaryDirectory() as tmp:  # the hosts' profiles, thrown away
+            multihost.setup(info, opt, tmp, children, print)
+        for c in children:
+            print(f"{c.name}: {' '.join(c.command)}  > {c.log_path}"
+                  + ("" if built.get(c.name, True) else "   (NOT BUILT)"))
         return EXIT_OK
     children = plan(info, opt, run_dir)
     keys = None
@@ -335,6 +344,7 @@ def up(info, opt):
     if not os.path.exists(os.path.join(run_dir, "scenario.yaml")):
         shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
     swarm = Swarm(info, opt, run_dir, children)
+    net = multihost.setup(info, opt, run_dir, children, swarm.say)
     shm.remove_stale(swarm.say)
     launcher_fifo(info, opt, swarm.say)
     old_handlers = {s: signal.signal(s, swarm.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
@@ -355,6 +365,8 @@ def up(info, opt):
             signal.signal(s, h)
         statefile.remove(opt.state_path, os.getpid())
         launcher_normal()  # the plots are no real-time work
+        if net:
+            net.finish(run_dir, swarm.say)
     world = next(c for c in children if c.role == "world")
     audit = read_json(os.path.join(run_dir, "audit.json")) if opt.audit else None
     result = {"ended_utc": utc_now(), "end_reason": reason,

@@ -158,6 +158,15 @@ fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
   return qos;
 }
 
+// The first whitelisted address of the profile's first UDPv4 transport;
+// empty when it has none (then readers keep the participant's locators).
+std::string profileUdpAddress(const fdds::DomainParticipantQos& qos) {
+  for (const auto& d : qos.transport().user_transports)
+    if (const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(d.get()))
+      if (!udp->interfaceWhiteList.empty()) return udp->interfaceWhiteList.front();
+  return {};
+}
+
 fdds::PartitionQosPolicy partitionPolicy(const std::vector<std::string>& partitions) {
   fdds::PartitionQosPolicy p;
   for (const auto& name : partitions) p.push_back(name.c_str());
@@ -173,13 +182,21 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::Domain
   impl_->domain = options.domain;
   impl_->partitions = options.partitions;
   const auto mask = listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none();
+  const fdds::DomainParticipantQos qos = participantQos(options);
   impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<fdds::DomainId_t>(options.domain), participantQos(options), listener, mask);
+      static_cast<fdds::DomainId_t>(options.domain), qos, listener, mask);
   if (impl_->participant == nullptr)
     throw DdsError("cannot create participant '" + options.name + "' on domain " + std::to_string(options.domain));
   const auto& t = options.transport;
-  if (t.receive_over_udp && options.profile_file.empty()) {
-    const std::string ip = t.udp_whitelist.empty() ? "127.0.0.1" : t.udp_whitelist.front();
+  // With an XML profile the readers' own ports go on the profile's UDP
+  // address: a reader whose onData callback waits for another reader's
+  // samples (the controller's odometry for its observations) must not share
+  // their receive thread, or it waits out its whole timeout (multi-host
+  // profiles are UDP only).
+  const std::string ip = !options.profile_file.empty() ? profileUdpAddress(qos)
+                         : t.udp_whitelist.empty()     ? std::string("127.0.0.1")
+                                                       : t.udp_whitelist.front();
+  if (t.receive_over_udp && !ip.empty()) {
     if (t.receive_thread_per_reader)
       impl_->reader_udp_address = ip;
     else

@@ -47,7 +47,8 @@ struct TransportOptions {
   // way, so one robot's kill -9 cannot stall the swarm. (Per reader, not in
   // the participant's default locators: without a default SHM locator Fast
   // DDS 2.9 also *sends* over UDP only, every frame in 64 KB fragments.)
-  // Needs udp; ignored with an XML profile.
+  // Needs udp; with an XML profile: on the first whitelisted address of its
+  // UDPv4 transport (a profile without one: ignored).
   bool receive_over_udp = false;
   // With receive_over_udp: a UDP port, so a Fast DDS receive thread, per reader
   // instead of one for all of them, so that one reader's onData callback
