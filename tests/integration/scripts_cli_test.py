@@ -31,6 +31,7 @@ SCRIPTS = {
     "scripts/security_bench": ["--robots", "x"],
     "scripts/swarm_ab": ["--robots", "3", "--a-env", "NOEQUALS"],
     "deploy/swarm": ["up"],                            # scenario missing
+    "deploy/netlab": ["up", "0"],                      # no hosts
 }
 
 

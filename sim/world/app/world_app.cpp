@@ -143,8 +143,9 @@ std::vector<std::string> WorldApp::waitForServices() {
   // A robot is ready when its controller reads odometry and writes cmd_vel
   // (and, with vision, its vision service reads the camera and writes pan
   // commands). One deadline for all robots together.
+  const auto waiting_since = Clock::now();
   const auto deadline =
-      Clock::now() + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
+      waiting_since + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
   auto next_note = Clock::now() + std::chrono::seconds(5);
   std::vector<std::string> missing;
   for (;;) {
@@ -165,6 +166,9 @@ std::vector<std::string> WorldApp::waitForServices() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (!missing.empty()) return missing;
+  // The end of discovery as the world sees it (multi-host benchmarks time it).
+  log("world: every robot's services matched after " +
+      fmt(std::chrono::duration<double>(Clock::now() - waiting_since).count(), 3) + " s");
   // Matched on our side does not mean the peer matched us: give discovery a beat.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   core_.start(Clock::now());
