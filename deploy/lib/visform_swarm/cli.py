@@ -32,6 +32,17 @@ def domain(text):
     return v
 
 
+def delay(text):
+    parts = text.split(":")
+    try:
+        v = [float(x) for x in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}': want MS or MS:JITTER_MS")
+    if len(v) > 2 or any(not 0 <= x <= 10000 for x in v):
+        raise argparse.ArgumentTypeError(f"'{text}': want MS or MS:JITTER_MS, each in [0, 10000]")
+    return (v[0], v[1] if len(v) == 2 else 0.0)
+
+
 def per_host(text):
     try:
         v = int(text)
@@ -100,6 +111,10 @@ def parser():
     up.add_argument("--discovery", choices=["simple", "server"], default="simple",
                     help="multi-host discovery: simple (initial peers, N^2) or server (a Fast DDS discovery "
                          "server on the world's host, N) (default %(default)s)")
+    up.add_argument("--delay", type=delay, metavar="MS[:JITTER]",
+                    help="realtime: the world applies every robot's commands MS ms after they arrive, "
+                         "with a seeded normal jitter of std dev JITTER ms (a link delay where the kernel "
+                         "has no netem; README: Multi-host experiments)")
     up.add_argument("--dry-run", action="store_true", help="print the commands and exit")
     up.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
 
@@ -148,7 +163,8 @@ def cmd_status(args):
     if args.json:
         print(json.dumps({"launcher_pid": s.get("launcher_pid"), "launcher_alive": launcher,
                           "run_dir": s["run_dir"], "scenario": s.get("scenario"), "processes": procs,
-                          "world_status": world}, indent=2))
+                          "world_status": world,
+                          "hosts": run.read_json(os.path.join(s["run_dir"], "hosts.json"))}, indent=2))
         return EXIT_OK
     print(f"swarm {s.get('scenario')}  run {s['run_dir']}  launcher {s.get('launcher_pid')} "
           f"{'alive' if launcher else 'GONE'}  domain {s.get('domain')}")
@@ -156,8 +172,10 @@ def cmd_status(args):
         print(f"world: {world.get('state')}  t={float(world.get('t', 0)):.2f}/{float(world.get('duration', 0)):.1f} s"
               f"  x{float(world.get('rtf', 0)):.2f} real time  alive robots {world.get('alive')}"
               f"  dead {world.get('dead')}")
+    placed = (run.read_json(os.path.join(s["run_dir"], "hosts.json")) or {}).get("placement", {})
     for p in procs:
-        print(f"  {p['name']:<22} pid {p.get('pid')!s:>7}  {'alive' if p['alive'] else 'dead'}")
+        host = f"  on {placed[p['name']]}" if p["name"] in placed else ""
+        print(f"  {p['name']:<22} pid {p.get('pid')!s:>7}  {'alive' if p['alive'] else 'dead'}{host}")
     return EXIT_OK
 
 
@@ -228,7 +246,8 @@ def cmd_up(args):
                       domain=args.domain if args.domain is not None else default_domain(),
                       sched=args.sched, grace=args.grace, timeout=args.timeout, audit=not args.no_audit, state_path=args.state,
                       plots=not args.no_plots, dry_run=args.dry_run, quiet=args.quiet, secure=args.secure,
-                      hosts=args.hosts, netns=args.netns, discovery=args.discovery)
+                      hosts=args.hosts, netns=args.netns, discovery=args.discovery,
+                      delay=args.delay)
     if args.discovery == "server" and not (args.hosts or args.netns):
         raise UsageError("--discovery server is for multi-host runs (--hosts or --netns)")
     if args.secure and (args.hosts or args.netns):

@@ -108,10 +108,10 @@ def setup(info, opt, run_dir, children, say):
             tool = "fastdds"
             children.insert(0, Child("discovery", "discovery",
                                      [tool, "discovery", "-i", "0", "-l", srv.address, "-p",
-                                      str(profiles.SERVER_PORT)],
+                                      str(profiles.SERVER_PORT), "-x", paths["discovery"]],
                                      os.path.join(run_dir, "logs", "discovery.log"), base_env))
         for c in children:
-            _wrap(c, where[c.name], c.env, paths.get(c.name))
+            _wrap(c, where[c.name], c.env, paths.get(c.name) if c.name != "discovery" else None)
         record = {"source": layout.source, "discovery": discovery, "lab": lab["lab"] if lab else None,
                   "hosts": [h.to_json() for h in layout.hosts],
                   "placement": {c.name: where[c.name].name for c in children},

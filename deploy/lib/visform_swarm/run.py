@@ -22,7 +22,7 @@ POLL_S = 0.2
 class Options:
     def __init__(self, scenario, out, mode, measure, build, domain, grace, timeout, audit, state_path,
                  plots, dry_run, quiet, sched="batch", secure=None, hosts=None, netns=None,
-                 discovery="simple"):
+                 discovery="simple", delay=None):
         self.scenario = scenario
         self.out = out
         self.mode = mode
@@ -41,6 +41,7 @@ class Options:
         self.hosts = hosts          # hosts file (multihost.py), or None
         self.netns = netns          # robots per namespace host (--netns), or None
         self.discovery = discovery  # simple | server (multi-host only)
+        self.delay = delay          # (ms, jitter ms) the world holds every command (realtime), or None
 
 
 def repo_root():
@@ -95,7 +96,9 @@ def plan(info, opt, run_dir):
                                   os.path.join(logs, f"robot{k}-{s}.log"), env))
     children.append(Child("world", "world",
                           [os.path.join(bin_dir, "visform-world"), info.path, "--out", run_dir,
-                           "--measure", opt.measure] + mode,
+                           "--measure", opt.measure] + mode
+                          + (["--command-delay", f"{opt.delay[0]:g}", "--command-jitter", f"{opt.delay[1]:g}"]
+                             if opt.delay else []),
                           os.path.join(logs, "world.log"), env))
     missing = sorted({c.command[0] for c in children if not os.access(c.command[0], os.X_OK)})
     if missing and not opt.dry_run:

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   std::string scenario_path, out_dir, mode, measure = "vision";
   std::optional<double> timeout;
   double startup = 30.0;
+  double delay_ms = 0.0, jitter_ms = 0.0;
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--out", out_dir,
                  "run folder (default runs/<scenario>-<UTC yyyymmddThhmmssZ>, docs/run-folder.md)");
@@ -45,6 +46,14 @@ int main(int argc, char** argv) {
       ->check(cli::positive())
       ->check(cli::inRange(0, 86400));
 
+  app.add_option("--command-delay", delay_ms,
+                 "realtime: apply every robot's commands this many ms after they arrive (a link delay "
+                 "for hosts without netem; default 0)")
+      ->check(CLI::Range(0.0, 10000.0));
+  app.add_option("--command-jitter", jitter_ms,
+                 "realtime: std dev of a seeded normal jitter on --command-delay, ms (default 0)")
+      ->check(CLI::Range(0.0, 10000.0));
+
   // llvmpipe rasterizes on the thread that draws: the world draws on threads
   // of its own (FramePipeline, one per core), and handing each frame's tiles
   // to llvmpipe's own rasterizer threads costs more in wake-ups than it
@@ -62,6 +71,8 @@ int main(int argc, char** argv) {
     opt.oracle = measure == "oracle";
     opt.command_timeout = timeout.value_or(sc.world.command_timeout);
     opt.startup_timeout = startup;
+    opt.command_delay = delay_ms * 1e-3;
+    opt.command_jitter = jitter_ms * 1e-3;
     visform::world::WorldApp world(sc, opt, shutdown);
     return world.run();
   });

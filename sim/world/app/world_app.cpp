@@ -298,13 +298,20 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
 }
 
 void WorldApp::gatherRealtime() {
-  for (auto& io : robots_) {
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    auto& io = robots_[k];
     const bool alive = core_.world().alive(io->id);
     // A dead robot's pan commands wait in its reader: the newest is taken
     // once a command revived it.
     if (alive)
       if (auto m = io->pan_cmd.takeLatest()) core_.onPanCommand(io->id, toPanCommand(*m));
-    if (auto m = io->cmd.takeLatest(); m && takeCommand(*io, *m) && alive)
+    auto m = io->cmd.takeLatest();
+    if (k < command_delay_.size()) {
+      const auto now = Clock::now();
+      if (m) command_delay_[k].push(std::move(*m), now);
+      m = command_delay_[k].takeLatest(now);
+    }
+    if (m && takeCommand(*io, *m) && alive)
       trace(io->id, "apply", dds::toNanoseconds(m->header().stamp()));
     core_.poll(io->id, Clock::now());
   }
@@ -398,6 +405,17 @@ int WorldApp::run() {
   if (!opt_.lockstep) {
     timing_.open(folder_.file("timing.csv"));
     timing_ << "robot,event,stamp_ns,mono_ns\n";
+    if (opt_.command_delay > 0 || opt_.command_jitter > 0) {
+      // One stream per robot from the scenario's seed: the same jitter every run.
+      const core::Rng rng(sc_.seed);
+      for (const auto& io : robots_)
+        command_delay_.emplace_back(opt_.command_delay, opt_.command_jitter,
+                                    rng.fork(0x6e657464656c6179ULL + static_cast<std::uint64_t>(io->id)));
+      log("world: commands applied " + fmt(opt_.command_delay * 1e3, 1) + " ms (jitter " +
+          fmt(opt_.command_jitter * 1e3, 1) + " ms) after they arrive (--command-delay)");
+    }
+  } else if (opt_.command_delay > 0 || opt_.command_jitter > 0) {
+    log("world: --command-delay ignored in lockstep (it changes the wall time, never a result)");
   }
   World& world = core_.world();
   wall_start_ = Clock::now();

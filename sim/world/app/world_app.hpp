@@ -22,6 +22,7 @@
 #include "visform/metrics/run_files.hpp"
 #include "visform/metrics/run_log.hpp"
 #include "visform/scenario/scenario.hpp"
+#include "visform/world/delay_line.hpp"
 #include "visform/world/run_record.hpp"
 #include "visform/world/world_core.hpp"
 
@@ -33,6 +34,11 @@ struct WorldOptions {
   bool oracle = false;            // --measure oracle: exact observations, no vision service
   double command_timeout = 2.0;   // wall seconds before a silent robot is dead
   double startup_timeout = 30.0;  // wall seconds to wait for every robot's services, together
+  // Realtime: every robot's commands are applied this long after they
+  // arrived (plus seeded N(0, jitter) jitter): a link delay for hosts
+  // without netem (visform/world/delay_line.hpp).
+  double command_delay = 0.0;   // s
+  double command_jitter = 0.0;  // s
   double progress_period = 1.0;   // wall seconds between progress lines / status writes
   std::string scheduling =
       "normal";  // the world's policy (core::useLockstepScheduling), for run.json
@@ -74,6 +80,8 @@ class WorldApp {
   dds::Writer<rosgraph_msgs::msg::dds_::Clock_PubSubType> clock_;
   dds::Writer<visform::msg::GroundTruthPubSubType> ground_truth_;
   std::vector<std::unique_ptr<RobotIo>> robots_;
+  // per robot (robots_' order), realtime with a command delay only
+  std::vector<DelayLine<geometry_msgs::msg::dds_::TwistStamped_>> command_delay_;
 
   std::ofstream log_file_;
   std::unique_ptr<GroundTruthCsv> csv_;
