@@ -56,6 +56,9 @@ endforeach()
 # Namespace hosts on a bridge (deploy/netlab): `ctest -L multihost`, < 3 minutes.
 visform_integration_test(swarm_multihost swarm_multihost_test.py DOMAIN 76 TIMEOUT 180)
 set_tests_properties(swarm_multihost PROPERTIES LABELS "integration;multihost")
+# No DDS (domain unused): hosts files, placement, generated profiles.
+visform_integration_test(swarm_hosts_file swarm_hosts_file_test.py DOMAIN 76 TIMEOUT 120)
+set_tests_properties(swarm_hosts_file PROPERTIES LABELS "integration;multihost")
 # No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).
 visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 

@@ -48,10 +48,11 @@ class Host:
 class Layout:
     """Hosts in file order and the placement rules [(pattern, host name, line)]."""
 
-    def __init__(self, hosts, rules, source="--netns"):
+    def __init__(self, hosts, rules, source="--netns", line=1):
         self.hosts = hosts
         self.rules = rules
         self.source = source
+        self.line = line  # of the placement section (or the file's first line)
 
     def host(self, name):
         return next(h for h in self.hosts if h.name == name)
@@ -204,7 +205,9 @@ def load(path):
                 raise _err(path, entry["exec"][1], f"{field}.exec", str(e))
         hosts.append(Host(name, addr, prefix, item.start_mark.line + 1))
     rules = []
+    line = 1
     if "placement" in top:
+        line = top["placement"][0].start_mark.line + 1
         for pattern, kn, v in _mapping(path, top["placement"][1], "placement"):
             try:
                 check_pattern(pattern)
@@ -215,7 +218,7 @@ def load(path):
                 raise _err(path, v, f"placement.{pattern}",
                            f"no host '{host}' (hosts: {', '.join(h.name for h in hosts)})")
             rules.append((pattern, host, kn.start_mark.line + 1))
-    return Layout(hosts, rules, os.path.abspath(path))
+    return Layout(hosts, rules, os.path.abspath(path), line)
 
 
 def placement(layout, names):
@@ -228,7 +231,7 @@ def placement(layout, names):
         else:
             out[n] = h
     if missing:
-        raise UsageError(f"{layout.source}: placement: no host for {', '.join(missing[:6])}"
+        raise UsageError(f"{layout.source}:{layout.line}: placement: no host for {', '.join(missing[:6])}"
                          + (" ..." if len(missing) > 6 else "") + ' (add a pattern, or "*": <host>)')
     return out
 
