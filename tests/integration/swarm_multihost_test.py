@@ -110,6 +110,12 @@ def part_same_result(tmp, lab, leak):
           f"audit on h1 clean ({audit.get('clean')}) and sees every participant of every host ({sorted(seen)})")
     check(all(seen[n]["writers"] and seen[n]["readers"] for n in want if n in seen),
           "every service and the world have readers and writers in the audit")
+    ref = load_json(os.path.join(single, "audit.json")) if os.path.isfile(os.path.join(single, "audit.json")) else {}
+    ends = lambda a: {(p["name"], k, e["topic"]) for p in a.get("participants", [])  # noqa: E731
+                      for k in ("writers", "readers") for e in p[k]}
+    check(ends(audit) == ends(ref) and len(ends(ref)) > 20,
+          f"the same {len(ends(ref))} endpoints (participant, kind, topic) as on one host "
+          f"(missing {sorted(ends(ref) - ends(audit))[:4]}, extra {sorted(ends(audit) - ends(ref))[:4]})")
     placed = load_json(os.path.join(multi, "hosts.json"))["placement"]
     check(placed.get("world") == "h1" and placed.get("robot2/vision") == "h2" and placed.get("robot3/vision") == "h3",
           f"hosts.json records the placement ({placed})")

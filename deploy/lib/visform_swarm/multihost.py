@@ -16,6 +16,7 @@ back with scp (the run folder's path must be writable on every ssh host).
 import json
 import os
 import shlex
+import shutil
 import subprocess
 
 from . import hosts as hostsmod
@@ -105,7 +106,9 @@ def setup(info, opt, run_dir, children, say):
         base_env = dict(children[0].env) if children else dict(os.environ)
         if discovery == "server":
             srv = where["discovery"]
-            tool = "fastdds"
+            tool = shutil.which("fastdds")
+            if not tool:
+                raise UsageError("--discovery server needs `fastdds` (Debian's fastdds-tools; scripts/setup)")
             children.insert(0, Child("discovery", "discovery",
                                      [tool, "discovery", "-i", "0", "-l", srv.address, "-p",
                                       str(profiles.SERVER_PORT), "-x", paths["discovery"]],

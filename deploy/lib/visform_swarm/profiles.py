@@ -42,6 +42,12 @@ def peer_range(counts):
     return max(counts.values(), default=0) + PEER_ID_MARGIN
 
 
+def max_message_size():
+    """Largest RTPS datagram. VISFORM_UDP_MAX_MESSAGE env overrides the default 65500."""
+    env = os.environ.get("VISFORM_UDP_MAX_MESSAGE", "")
+    return int(env) if env.isdigit() and 1000 <= int(env) <= 65500 else 65500
+
+
 def _locator(address, port=None):
     p = f"<port>{port}</port>" if port is not None else ""
     return f"<locator><udpv4><address>{escape(address)}</address>{p}</udpv4></locator>"
@@ -71,7 +77,7 @@ def profile_xml(host, hosts, counts, discovery="simple", server_address=None, ro
         <transport_id>{tid}</transport_id>
         <type>UDPv4</type>
         <interfaceWhiteList><address>{escape(host.address)}</address></interfaceWhiteList>
-        <maxMessageSize>65500</maxMessageSize>
+        <maxMessageSize>{max_message_size()}</maxMessageSize>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>{peer_range(counts)}</maxInitialPeersRange>
