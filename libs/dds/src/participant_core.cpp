@@ -297,6 +297,8 @@ fdds::DataWriterQos writerQos(const Qos& qos) {
   // 200 ms of a sample's first sending is ignored; the next heartbeat asks
   // again.
   q.reliable_writer_qos().times.nackSupressionDuration = toDuration(std::chrono::milliseconds(200));
+  if (qos.heartbeat_period.count() > 0)
+    q.reliable_writer_qos().times.heartbeatPeriod = toDuration(qos.heartbeat_period);
   return q;
 }
 

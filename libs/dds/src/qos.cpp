@@ -19,7 +19,13 @@ Qos clock() { return make(kReliable, 1); }
 Qos image(bool lockstep) {
   // Lockstep: the world waits for every robot's answer before the next frame,
   // so a reliable depth of 2 never drops one; realtime: only the newest matters.
-  return lockstep ? make(kReliable, 2) : make(Qos::Reliability::BestEffort, 1);
+  // A lost fragment of a frame (over UDP: 5 datagrams of 44 IP packets
+  // each) waits for the next heartbeat: with the default 3 s, longer than
+  // the world's command timeout, so the robot was declared dead.
+  if (!lockstep) return make(Qos::Reliability::BestEffort, 1);
+  Qos q = make(kReliable, 2);
+  q.heartbeat_period = std::chrono::milliseconds(100);
+  return q;
 }
 
 Qos cameraInfo() {
@@ -28,7 +34,14 @@ Qos cameraInfo() {
   return q;
 }
 
-Qos pan() { return make(kReliable, 5); }
+// Lockstep waits for both directions of pan (the world's pan state of a
+// frame, the vision service's pan command for it): the image's short
+// heartbeat for them too.
+Qos pan() {
+  Qos q = make(kReliable, 5);
+  q.heartbeat_period = std::chrono::milliseconds(100);
+  return q;
+}
 // Odometry and cmd_vel, one each per robot and control tick: best effort.
 // Reliable, each sample would carry a heartbeat (a KEEP_LAST history is
 // always full, and Fast DDS then piggybacks one on every DATA) that the
@@ -38,7 +51,11 @@ Qos pan() { return make(kReliable, 5); }
 // again while its command is missing, and the controller answers a repeated
 // tick with the same command (docs/architecture.md §3).
 Qos odom() { return make(Qos::Reliability::BestEffort, 10); }
-Qos observations() { return make(kReliable, 10); }
+Qos observations() {  // the controller waits for them every camera tick
+  Qos q = make(kReliable, 10);
+  q.heartbeat_period = std::chrono::milliseconds(100);
+  return q;
+}
 Qos cmdVel() { return make(Qos::Reliability::BestEffort, 1); }
 
 Qos status() {

@@ -18,6 +18,10 @@ struct Qos {
   // stopped writing, because its process died or its loop stalled
   // (docs/architecture.md §2, status topic: services write it every 0.5 s).
   std::chrono::milliseconds liveliness_lease{0};
+  // Reliable writers: the period of their heartbeats; zero means Fast DDS's
+  // default (3 s). A lost fragment is repaired only after the reader hears
+  // one, so a writer whose sample the reader waits for sets it short.
+  std::chrono::milliseconds heartbeat_period{0};
 };
 
 namespace qos {
