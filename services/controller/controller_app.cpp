@@ -45,6 +45,11 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
     if (!trace_) throw std::runtime_error("cannot write " + opt_.trace_path);
     trace_ << "cmd_stamp_ns,frame_stamp_ns\n";
   }
+  if (!opt_.safety_log_path.empty()) {
+    safety_log_.open(opt_.safety_log_path);
+    if (!safety_log_) throw std::runtime_error("cannot write " + opt_.safety_log_path);
+    safety_log_ << "t,event,closest,distance\n" << std::flush;
+  }
 }
 
 std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) {
@@ -177,6 +182,16 @@ void ControllerApp::waitForVision() {
               << std::chrono::duration<double>(Clock::now() - start).count() << " s\n";
 }
 
+void ControllerApp::logSafety(double t) {
+  const control::SafetyOutcome& s = core_.safety();
+  if (!safety_log_.is_open() || s.active == safety_active_) return;
+  safety_active_ = s.active;
+  // Flushed at once: a killed controller's interventions are in its log.
+  safety_log_ << t << ',' << (s.active ? "start" : "end") << ','
+              << (s.closest ? std::to_string(*s.closest) : "") << ',' << s.min_distance << '\n'
+              << std::flush;
+}
+
 void ControllerApp::answer(const dds::OdometryMsg& odom) {
   const dds::OdometryReading reading = dds::readOdometry(odom);
   const std::int64_t stamp_ns = reading.stamp_ns;
@@ -199,6 +214,7 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
     last_mode_ = core_.mode();
   }
   last_status_ = status;
+  logSafety(static_cast<double>(stamp_ns) * 1e-9);
   geometry_msgs::msg::dds_::TwistStamped_ msg;
   msg.header().stamp(odom.header().stamp());
   msg.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");

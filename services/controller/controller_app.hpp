@@ -32,6 +32,10 @@ struct ControllerOptions {
   std::optional<double> realtime_wait;
   bool verbose = false;
   std::string trace_path;  // if set: CSV of each command and the frame it used
+  // If set: CSV of the safety filter's interventions, a line when one starts
+  // and when it ends (t, event, closest robot, its distance); the launcher
+  // merges them into events.json and summary.json.
+  std::string safety_log_path;
 };
 
 class ControllerApp {
@@ -45,6 +49,7 @@ class ControllerApp {
   void onOdometry();     // takes and answers every odometry sample that has come
   void waitForVision();  // before cmd_vel exists (see there)
   void answer(const dds::OdometryMsg& odom);
+  void logSafety(double t);  // a line per start and end of an intervention
 
   ControllerOptions opt_;
   const dds::ShutdownSignal& shutdown_;
@@ -64,6 +69,8 @@ class ControllerApp {
   std::optional<std::int64_t> newest_seen_ns_;  // stamp of the newest observations received
   std::optional<geometry_msgs::msg::dds_::TwistStamped_> last_cmd_;  // answer to a repeated tick
   std::ofstream trace_;
+  std::ofstream safety_log_;
+  bool safety_active_ = false;  // an intervention under way (safety_log_)
   // Runs onOdometry on the odometry reader's receive thread (and once on
   // run()'s); its mutex, held meanwhile, guards everything below and above
   // that run() uses too.

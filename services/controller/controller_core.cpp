@@ -35,6 +35,7 @@ std::string toString(Mode mode, const TickStatus& status) {
     out = control::toString(status.law);
   }
   if (status.clamped) out += " (clamped)";
+  if (status.safety) out += " (safety)";
   return out;
 }
 
@@ -64,6 +65,10 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     }
   }
   mode_ = leaders_.size() == 2 ? Mode::TwoLf : Mode::Lf;
+  if (sc.safety.enabled) {
+    safety_.emplace(sc.safety, robot_.limits);
+    neighbours_ = control::NeighbourMemory(sc.safety.memory);
+  }
   std::map<int, double> offsets;
   for (const auto& r : sc.robots) offsets[r.id] = r.limits.d;
   shape_ = formation::designedShape(sc.graph, offsets);
@@ -91,7 +96,16 @@ control::Command ControllerCore::step(double t, double v, double w,
       leader_ ? leader_->step(t, pose_, v, w, dt_) : followerStep(t, v, w, frame);
   status_.law = c.status;
   status_.fallback_leader = fallback_leader_;
-  return sanitize(c);
+  const control::Command law = sanitize(c);
+  safety_outcome_ = {law, false, std::nullopt, 0.0};
+  if (!safety_) return law;
+  // Every robot in the frame, not only the leaders: the filter keeps clear of all.
+  if (frame)
+    for (const Seen& s : *frame)
+      neighbours_.see(t, pose_, robot_.limits.d, s.id, s.ell, s.alpha, s.theta);
+  safety_outcome_ = safety_->filter(law, pose_, v, neighbours_.at(t), dt_);
+  status_.safety = safety_outcome_.active;
+  return safety_outcome_.command;
 }
 
 control::Command ControllerCore::followerStep(double t, double v, double w,

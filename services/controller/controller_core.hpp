@@ -17,6 +17,7 @@
 
 #include "visform/control/follower.hpp"
 #include "visform/control/leader.hpp"
+#include "visform/control/safety_filter.hpp"
 #include "visform/estimation/leader_velocity_dukf.hpp"
 #include "visform/formation/shape.hpp"
 #include "visform/scenario/scenario.hpp"
@@ -46,11 +47,13 @@ struct TickStatus {
   std::optional<int> fallback_leader;  // Mode::LfFallback: the robot followed
   bool clamped = false;   // the law's command exceeded the robot's limits
   bool replaced = false;  // it was not finite: replaced by a stop
+  bool safety = false;    // the safety filter changed the command
   bool operator==(const TickStatus&) const = default;
 };
 // The tick's status in words: "ok", the law's status ("leader lost"), the
 // mode's ("looking for both leaders", "turning toward the leader lost
-// behind", "fallback to robot2[: <law's status>]"), " (clamped)" appended.
+// behind", "fallback to robot2[: <law's status>]"), " (clamped)" and
+// " (safety)" appended.
 std::string toString(Mode mode, const TickStatus& status);
 
 // One robot seen in one frame (from visform::msg::RobotObservation).
@@ -76,6 +79,9 @@ class ControllerCore {
   // Commands that had to be clamped or replaced (NaN) so far.
   int corrections() const { return corrections_; }
   const core::Pose2& deadReckoned() const { return pose_; }
+  // The safety filter's part in the last step() (a follower's; a formation
+  // leader has no camera and no filter).
+  const control::SafetyOutcome& safety() const { return safety_outcome_; }
 
  private:
   control::Command followerStep(double t, double v, double w,
@@ -106,7 +112,12 @@ class ControllerCore {
   // a full turn per loss (kTurnToLook*).
   std::optional<control::Command> turnToLook(double t, double v, const control::Command& law);
   double turned_ = 0.0;  // [rad] turned in place since every leader was last seen
-  core::Pose2 pose_;     // dead-reckoned from odometry (leader waypoints)
+  core::Pose2 pose_;     // dead-reckoned from odometry (leader waypoints, neighbours)
+  // Between the law and the wheels: every robot the camera showed, kept for
+  // safety.memory s, and the filter that keeps clear of them.
+  std::optional<control::SafetyFilter> safety_;
+  control::NeighbourMemory neighbours_{0.0};
+  control::SafetyOutcome safety_outcome_;
   Mode mode_ = Mode::Leader;
   TickStatus status_;
   int corrections_ = 0;

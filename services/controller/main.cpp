@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   std::string trace_path;
   app.add_option("--trace", trace_path,
                  "write a CSV of each command's stamp and the frame it used (latency)");
+  std::string safety_log;
+  app.add_option("--safety-log", safety_log,
+                 "write a CSV of the safety filter's interventions (start and end, sim time)");
   return program.run(argc, argv, [&] {
     dds::ShutdownSignal shutdown;
     const scenario::Scenario sc = scenario::loadScenario(scenario_path);
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
     opt.observation_timeout = obs_timeout;
     opt.verbose = verbose;
     opt.trace_path = trace_path;
+    opt.safety_log_path = safety_log;
     visform::controller_service::ControllerApp service(sc, opt, shutdown);
     return service.run();
   });

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "visform/control/follower.hpp"
 #include "visform/control/leader.hpp"
+#include "visform/control/safety_filter.hpp"
 #include "visform/core/angles.hpp"
 #include "visform/core/rng.hpp"
 #include "visform/model/first_order.hpp"
@@ -26,7 +29,20 @@ struct Robot {
   control::FollowerSample held;  // last measurement (zero-order hold between samples)
   core::Rng rng{0};
   control::CommandStatus status = control::CommandStatus::Ok;
+  std::optional<control::SafetyFilter> safety;  // followers, unless safety.enabled is false
+  bool safety_active = false;
 };
+
+// Ideal sensing for the safety filter: every other robot, exact (no field of view).
+std::vector<control::Neighbour> neighboursOf(int self, const std::map<int, Robot>& robots) {
+  std::vector<control::Neighbour> out;
+  for (const auto& [id, r] : robots) {
+    if (id == self) continue;
+    const auto& s = r.state;
+    out.push_back({id, {s.x, s.y}, s.v * Eigen::Vector2d(std::cos(s.theta), std::sin(s.theta)), true});
+  }
+  return out;
+}
 
 model::SpeedLimits speedLimits(const control::RobotLimits& l) { return {l.vmax, l.wmax}; }
 
@@ -71,6 +87,7 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
     r.rng = base.fork(static_cast<std::uint64_t>(cfg.id));
     if (cfg.trajectory) r.leader = std::make_unique<control::LeaderController>(*cfg.trajectory, cfg.limits);
     else r.follower = control::makeFollowerController(cfg.law, cfg.limits, scenario::followerSpec(*cfg.follow));
+    if (r.follower && sc.safety.enabled) r.safety.emplace(sc.safety, cfg.limits);
     robots.emplace(cfg.id, std::move(r));
   }
 
@@ -127,6 +144,20 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
         smp.v = r.state.v;
         smp.w = r.state.w;
         r.cmd = r.follower->step(smp, h_ctrl);
+        if (r.safety) {
+          const auto out = r.safety->filter(r.cmd, r.state.pose(), r.state.v,
+                                            neighboursOf(id, robots), h_ctrl);
+          r.cmd = out.command;
+          if (out.active != r.safety_active) {
+            std::vector<int> who{id};
+            if (out.closest) who.push_back(*out.closest);
+            char detail[80];
+            std::snprintf(detail, sizeof detail, "closest robot%d at %.3f m", out.closest.value_or(-1),
+                          out.min_distance);
+            run.events.push_back({t, out.active ? "safety_start" : "safety_end", who, detail});
+            r.safety_active = out.active;
+          }
+        }
       }
       if (r.cmd.status != r.status) {
         run.events.push_back({t, "status", {id}, control::toString(r.cmd.status)});

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
     metrics::RunOutcome outcome;
     outcome.events = run.events.size();
     outcome.wall_time_s = wall;
+    outcome.safety = metrics::safetySummary(sc, run.events, summary.duration_s);
     folder.writeSummary(summary, outcome);
     metrics::RunStatus status;
     status.state = metrics::RunState::Done;
@@ -101,6 +102,7 @@ int main(int argc, char** argv) {
       std::printf("scenario %s: %.1f s simulated in %.3f s wall (x%.0f real time)\n", sc.name.c_str(),
                   sc.time.duration, wall, wall > 0 ? sc.time.duration / wall : 0.0);
       std::printf("%s", metrics::formatTable(summary).c_str());
+      std::printf("%s", metrics::formatSafety(*outcome.safety).c_str());
       if (report) std::printf("%s", metrics::formatTable(*report).c_str());
     }
     std::printf("run folder: %s\n", dir.c_str());

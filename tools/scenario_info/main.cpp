@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
     j["duration"] = sc.time.duration;
     j["camera_period"] = sc.camera.period;
     j["world_mode"] = sc.world.mode;
+    j["safety"] = {{"enabled", sc.safety.enabled},
+                   {"distance", sc.safety.distance},
+                   {"gamma", sc.safety.gamma},
+                   {"memory", sc.safety.memory}};
     j["order"] = sc.graph.topologicalOrder();
     j["robots"] = nlohmann::json::array();
     for (const auto& r : sc.robots) {

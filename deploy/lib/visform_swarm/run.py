@@ -10,7 +10,7 @@ import subprocess
 import sys
 import time
 
-from . import security, shm
+from . import safety, security, shm
 from . import state as statefile
 from .errors import EXIT_CUT_SHORT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from .procs import Child, stop_all, utc_now
@@ -85,6 +85,9 @@ def plan(info, opt, run_dir):
             if s == "controller" and (opt.mode or info.mode) == "realtime":
                 # with the world's timing.csv: camera-to-command latency (scripts/swarm_bench)
                 log = ["--trace", os.path.join(logs, f"robot{k}-commands.csv")]
+            if s == "controller" and k in info.watchers:
+                # its safety filter's interventions, merged into events.json and summary.json after the run
+                log += ["--safety-log", safety.log_path(run_dir, k)]
             children.append(Child(f"robot{k}/{s}", "service",
                                   [os.path.join(bin_dir, f"visform-{s}"), "--robot", str(k), info.path] + mode + log,
                                   os.path.join(logs, f"robot{k}-{s}.log"), env))
@@ -362,6 +365,7 @@ def up(info, opt):
     swarm.write_processes(result)
     if keys:
         security.label_run(run_dir, opt.secure, keys)
+    safety_summary = safety.merge(run_dir, info)
     if swarm.stop_signal is None and opt.plots:
         post_process(run_dir, swarm.say, opt.build)
     failed = world.returncode != 0 or (opt.audit and not (audit and audit.get("clean")))
@@ -374,6 +378,8 @@ def up(info, opt):
                           f"{v.get('reason')}")
     for line in summary_lines(run_dir):
         swarm.say(line)
+    if safety.line(safety_summary):
+        swarm.say(safety.line(safety_summary))
     dead = (read_json(os.path.join(run_dir, "status.json")) or {}).get("dead") or []
     # A run that did not reach its duration is no success, however cleanly it stopped.
     verdict = ("interrupted" if swarm.stop_signal else "CUT SHORT by --timeout" if swarm.timed_out

@@ -1,9 +1,12 @@
 #include "visform/metrics/run_files.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "visform/core/error.hpp"
 
@@ -91,7 +94,57 @@ nlohmann::json summaryJson(const RunInfo& info, const Summary& summary, const Ru
   j["frames_whole"] = frames(&RunOutcome::Frames::whole);
   j["frames_windowed"] = frames(&RunOutcome::Frames::windowed);
   j["camera_ticks_dropped"] = frames(&RunOutcome::Frames::dropped);
+  j["safety"] = o.safety ? *o.safety : nlohmann::json(nullptr);
   return j;
+}
+
+nlohmann::json safetySummary(const scenario::Scenario& sc, const std::vector<RunEvent>& events,
+                             double end_t) {
+  struct Count {
+    int n = 0;
+    double total = 0.0;
+    std::optional<double> since;
+  };
+  std::map<int, Count> counts;
+  for (int id : sc.followers()) counts[id] = {};
+  for (const auto& e : events) {
+    if (e.robots.empty() || (e.kind != "safety_start" && e.kind != "safety_end")) continue;
+    Count& c = counts[e.robots.front()];
+    if (e.kind == "safety_start" && !c.since) {
+      c.since = e.t;
+      ++c.n;
+    } else if (e.kind == "safety_end" && c.since) {
+      c.total += e.t - *c.since;
+      c.since.reset();
+    }
+  }
+  nlohmann::json robots = nlohmann::json::array();
+  int total = 0;
+  for (auto& [id, c] : counts) {
+    if (c.since) c.total += std::max(0.0, end_t - *c.since);
+    robots.push_back({{"id", id}, {"interventions", c.n}, {"duration_s", c.total}});
+    total += c.n;
+  }
+  return {{"enabled", sc.safety.enabled},
+          {"distance", sc.safety.distance},
+          {"interventions", total},
+          {"robots", robots}};
+}
+
+std::string formatSafety(const nlohmann::json& safety) {
+  if (!safety.value("enabled", false)) return "safety off\n";
+  std::string out = "safety interventions " + std::to_string(safety.value("interventions", 0));
+  const char* sep = ": ";
+  for (const auto& r : safety.at("robots")) {
+    const int n = r.value("interventions", 0);
+    if (n == 0) continue;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%srobot%d %d (%.2f s)", sep, r.value("id", 0), n,
+                  r.value("duration_s", 0.0));
+    out += buf;
+    sep = ", ";
+  }
+  return out + "\n";
 }
 
 RunFolder::RunFolder(const std::string& requested, RunInfo info)

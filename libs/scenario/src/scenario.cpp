@@ -47,6 +47,17 @@ control::StringConfig readString(MapReader& m, control::StringConfig c) {
   return c;
 }
 
+// safety: every follower's filter (control::SafetyConfig); on without the section.
+control::SafetyConfig readSafety(MapReader m, control::SafetyConfig s) {
+  s.enabled = m.boolean("enabled", s.enabled);
+  s.distance = m.positive("distance", s.distance);
+  s.gamma = m.positive("gamma", s.gamma);
+  s.memory = m.nonNegative("memory", s.memory);
+  if (s.memory > 60.0) m.fail("memory", "must be at most 60 s");
+  m.finish();
+  return s;
+}
+
 control::LawConfig readLaw(MapReader m, control::LawConfig law) {
   const std::string type = m.choice("type", law.kind == control::LawKind::Psfb   ? "psfb"
                                             : law.kind == control::LawKind::Rsfb ? "rsfb"
@@ -307,6 +318,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     }
     w.finish();
   }
+  if (top.has("safety")) sc.safety = readSafety(top.map("safety"), sc.safety);
 
   RobotDefaults defaults;
   if (top.has("defaults")) {

@@ -267,3 +267,73 @@ TEST(ControllerCore, PsfbWithDualUkfLeaderVelocitiesConverges) {
   EXPECT_LT(err.at(2), 0.05) << "lf follower, PSFB";
   EXPECT_LT(err.at(3), 0.05) << "2lf follower, PSFB";
 }
+
+namespace {
+// Follower 2's place, 1 m behind its leader 1, lies past robot 9, a leader
+// that stands in the way (not one of 2's leaders).
+const char* kInTheWay = R"(name: in-the-way
+seed: 3
+time: {dt: 0.01, duration: 8, measurement_period: 0.03}
+robots:
+  - {id: 1, pose: [3, 0.2, 0], speed: 0.5, trajectory: {type: line, v: 0.5}}
+  - {id: 2, pose: [0, 0, 0], speed: 0.5, follow: {leader: 1, ell: 1.0, alpha: 0}}
+  - {id: 9, pose: [2, 0, 0], trajectory: {type: profile, points: [[0, 0, 0], [100, 0, 0]]}}
+)";
+
+// Closest approach of robots 2 and 9 over `seconds`, every robot's core in
+// the loop with oracle frames (every robot in view); `safety_ticks`: ticks
+// robot 2's filter was active.
+double closestTo9(const scenario::Scenario& sc, double seconds, int* safety_ticks,
+                  std::string* status_seen) {
+  world::World w(setupOf(sc));
+  std::map<int, controller_service::ControllerCore> cores;
+  for (const auto& r : sc.robots) cores.emplace(r.id, controller_service::ControllerCore(sc, r.id));
+  double closest = 1e9;
+  for (int n = 0; n * sc.time.dt < seconds; ++n) {
+    const double t = n * sc.time.dt;
+    const auto truth = w.truth();
+    for (auto& [id, core] : cores) {
+      std::optional<std::vector<controller_service::Seen>> frame;
+      if (n % 3 == 0) {
+        frame.emplace();
+        for (const auto& other : truth) {
+          if (other.id == id) continue;
+          const auto o = world::oracleObservation(other.id, other.pose, w.truth(id).pose, 0.0, 0.0);
+          frame->push_back({other.id, o.ell, o.alpha, o.theta});
+        }
+      }
+      const auto odo = w.odometry(id);
+      const control::Command c = core.step(t, odo.v, odo.w, frame);
+      if (id == 2 && core.safety().active) {
+        ++*safety_ticks;
+        *status_seen = core.statusText();
+      }
+      w.setCommand(id, c.v, c.w);
+    }
+    w.advance();
+    closest = std::min(closest, (w.truth(2).pose.position() - w.truth(9).pose.position()).norm());
+  }
+  return closest;
+}
+}  // namespace
+
+TEST(ControllerCore, FollowerKeepsClearOfARobotThatIsNotItsLeader) {
+  const auto sc = scenario::parseScenario(kInTheWay);
+  int ticks = 0;
+  std::string status;
+  const double closest = closestTo9(sc, 8.0, &ticks, &status);
+  EXPECT_GE(closest, sc.safety.distance - 0.02);
+  EXPECT_GT(ticks, 0);
+  EXPECT_NE(status.find("(safety)"), std::string::npos) << status;
+  // A formation leader runs no filter: it has no camera.
+  EXPECT_FALSE(controller_service::ControllerCore(sc, 1).safety().active);
+}
+
+TEST(ControllerCore, WithoutTheSafetySectionOffTheFollowerDrivesThrough) {
+  const auto sc =
+      scenario::parseScenario(std::string(kInTheWay) + "safety: {enabled: false}\n");
+  int ticks = 0;
+  std::string status;
+  EXPECT_LT(closestTo9(sc, 8.0, &ticks, &status), 0.5);
+  EXPECT_EQ(ticks, 0);
+}

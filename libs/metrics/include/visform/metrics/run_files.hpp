@@ -51,7 +51,10 @@ struct RunStatus {
 struct RunEvent {
   double t = 0.0;  // sim time [s]
   // world: "collision", "collision_end", "dead", "revived";
-  // visform-sim: "status" (a follower law's status changed, detail the new one).
+  // visform-sim: "status" (a follower law's status changed, detail the new one);
+  // both (the launcher for the world): "safety_start", "safety_end" (a
+  // follower's safety filter began / stopped changing its law's command;
+  // robots: the follower, then the closest robot).
   std::string kind;
   std::vector<int> robots;
   std::string detail;
@@ -67,7 +70,20 @@ struct RunOutcome {
     std::int64_t dropped = 0;              // realtime camera ticks skipped: renderer busy
   };
   std::optional<Frames> frames;  // runs that draw camera frames
+  // summary.json's "safety" (safetySummary); unset: null (the world alone:
+  // the interventions are in the controllers' logs, merged by the launcher).
+  std::optional<nlohmann::json> safety;
 };
+
+// summary.json's "safety": {"enabled", "distance", "interventions" (all
+// followers'), "robots": [{"id", "interventions", "duration_s"}] per follower},
+// from the events safety_start / safety_end (robots[0] the follower); an
+// intervention still under way at end_t ends there.
+nlohmann::json safetySummary(const scenario::Scenario& sc, const std::vector<RunEvent>& events,
+                             double end_t);
+// Its line for the terminal: "safety interventions 0" or "safety interventions
+// 3: robot2 2 (1.20 s), robot5 1 (0.40 s)"; "safety off" when disabled.
+std::string formatSafety(const nlohmann::json& safety);
 
 nlohmann::json runJson(const RunInfo& info);
 nlohmann::json statusJson(const RunStatus& status);

@@ -12,6 +12,7 @@
 
 #include "visform/control/law_config.hpp"
 #include "visform/control/leader.hpp"
+#include "visform/control/safety_filter.hpp"
 #include "visform/core/se2.hpp"
 #include "visform/formation/graph.hpp"
 
@@ -108,6 +109,7 @@ struct Scenario {
   CameraConfig camera;
   MarkerConfig markers;
   WorldConfig world;
+  control::SafetyConfig safety;  // every follower's safety filter (`safety:`)
 
   const RobotConfig& robot(int id) const;  // throws core::InputError for an unknown id
   std::vector<int> followers() const;      // in topological order

@@ -1,0 +1,180 @@
+// The safety filter on its own: a kinematic unicycle that tracks its
+// commands exactly, a nominal law that drives straight, and robots seen
+// through a camera with a limited field of view (NeighbourMemory).
+
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "visform/control/safety_filter.hpp"
+#include "visform/core/angles.hpp"
+#include "visform/core/error.hpp"
+#include "visform/model/polar_state.hpp"
+
+using namespace visform;
+using namespace visform::control;
+
+namespace {
+
+constexpr double kDt = 0.01;
+
+struct Drive {
+  SafetyConfig cfg;
+  RobotLimits limits;
+  core::Pose2 pose{0.0, 0.0, 0.0};
+  double v = 1.0, w = 0.0;
+  double half_fov = 0.52;  // 60 deg camera
+  int active_ticks = 0;
+  double min_axle = 1e9;
+  double min_v = 1e9;
+
+  // Drives the nominal (v_nom, 0) for `seconds` past `other` (standing),
+  // seen while `visible(t)` and within the field of view.
+  void run(const core::Pose2& other, double seconds, double v_nom,
+           bool (*visible)(double) = nullptr) {
+    SafetyFilter filter(cfg, limits);
+    NeighbourMemory memory(cfg.memory);
+    for (int n = 0; n * kDt < seconds; ++n) {
+      const double t = n * kDt;
+      const auto rel = model::leaderFollowerState(other, pose, limits.d);
+      if (std::abs(rel.beta) < half_fov && (!visible || visible(t)))
+        memory.see(t, pose, limits.d, 7, rel.ell, rel.alpha, rel.theta);
+      Command nominal;
+      nominal.v = v_nom;
+      const SafetyOutcome out = filter.filter(nominal, pose, v, memory.at(t), kDt);
+      active_ticks += out.active ? 1 : 0;
+      v = out.command.v;
+      w = out.command.w;
+      min_v = std::min(min_v, v);
+      pose.x += v * kDt * std::cos(pose.theta);
+      pose.y += v * kDt * std::sin(pose.theta);
+      pose.theta = core::wrapAngle(pose.theta + w * kDt);
+      min_axle = std::min(min_axle, (pose.position() - other.position()).norm());
+    }
+  }
+};
+
+}  // namespace
+
+TEST(SafetyFilter, StraightAtAStandingRobotStopsAtTheSafetyDistance) {
+  Drive d;
+  d.run({5.0, 0.0, 0.0}, 20.0, 1.0);
+  const double stop = (d.pose.position() - Eigen::Vector2d(5.0, 0.0)).norm();
+  EXPECT_GE(d.min_axle, d.cfg.distance);
+  EXPECT_NEAR(stop, d.cfg.distance, 0.01);
+  EXPECT_LT(std::abs(d.v), 1e-3);
+  EXPECT_NEAR(d.pose.y, 0.0, 1e-9);  // braking only
+  EXPECT_GT(d.active_ticks, 0);
+}
+
+TEST(SafetyFilter, AStandingRobotSlightlyOffTheLineIsNotHit) {
+  Drive d;
+  d.run({5.0, 0.15, 0.0}, 20.0, 1.0);  // still in view where it stops
+  EXPECT_GE(d.min_axle, d.cfg.distance);
+}
+
+TEST(SafetyFilter, PassingBesideARobotIsNotSlowed) {
+  Drive d;
+  d.run({5.0, 1.0, 0.0}, 10.0, 1.0);
+  EXPECT_EQ(d.active_ticks, 0);
+  EXPECT_DOUBLE_EQ(d.min_v, 1.0);
+  EXPECT_NEAR(d.min_axle, 1.0, 0.01);
+  EXPECT_GT(d.pose.x, 9.0);
+}
+
+TEST(SafetyFilter, ARobotMovingAwayAheadIsFollowedClosely) {
+  // The follower's own leader 1 m ahead, driving at the same speed: no
+  // braking although a standing robot there would need it.
+  SafetyConfig cfg;
+  RobotLimits lim;
+  SafetyFilter filter(cfg, lim);
+  NeighbourMemory memory(cfg.memory);
+  core::Pose2 own{0, 0, 0};
+  for (int n = 0; n <= 30; ++n) {
+    const double t = n * 0.03;
+    const core::Pose2 own_t{t, 0, 0};
+    const core::Pose2 ahead{1.0 + t, 0, 0};
+    const auto rel = model::leaderFollowerState(ahead, own_t, 0.0);
+    memory.see(t, own_t, 0.0, 1, rel.ell, rel.alpha, rel.theta);
+    own = own_t;
+  }
+  Command nominal;
+  nominal.v = 1.0;
+  const auto out = filter.filter(nominal, own, 1.0, memory.at(0.9), kDt);
+  EXPECT_FALSE(out.active);
+  EXPECT_EQ(out.closest, 1);
+  EXPECT_NEAR(out.min_distance, 1.0, 1e-6);
+}
+
+namespace {
+bool seenOnlyFirstSecond(double t) { return t < 1.0; }
+}  // namespace
+
+TEST(SafetyFilter, ARobotSeenThenLostIsAvoidedForMemorySeconds) {
+  // The camera sees the standing robot 2.5 m ahead only during the first
+  // second; memory 3 s keeps it long enough to stop clear of it.
+  Drive d;
+  d.cfg.memory = 3.0;
+  d.run({2.5, 0.0, 0.0}, 3.5, 1.0, &seenOnlyFirstSecond);
+  EXPECT_GE(d.min_axle, d.cfg.distance);
+  EXPECT_GT(d.active_ticks, 0);
+}
+
+TEST(SafetyFilter, ARobotLostLongerThanMemoryIsForgotten) {
+  SafetyConfig cfg;
+  cfg.memory = 1.0;
+  NeighbourMemory memory(cfg.memory);
+  memory.see(0.0, {0, 0, 0}, 0.0, 4, 1.0, 0.0, 0.0);
+  EXPECT_EQ(memory.at(0.5).size(), 1u);
+  EXPECT_FALSE(memory.at(0.5).front().in_view);
+  EXPECT_EQ(memory.at(1.0).size(), 1u);
+  EXPECT_TRUE(memory.at(1.01).empty());
+  // And without memory the same drive as above runs into it.
+  Drive d;
+  d.cfg.memory = 0.0;
+  d.run({2.5, 0.0, 0.0}, 3.5, 1.0, &seenOnlyFirstSecond);
+  EXPECT_LT(d.min_axle, d.cfg.distance);
+}
+
+TEST(SafetyFilter, AMovingRobotIsKeptAtItsPredictedPlace) {
+  NeighbourMemory memory(1.0);
+  // Seen straight ahead at 2 m, then 0.1 m closer every 0.1 s: coming at 1 m/s.
+  for (int n = 0; n <= 10; ++n)
+    memory.see(n * 0.1, {0, 0, 0}, 0.0, 5, 2.0 - 0.1 * n, core::kPi, core::kPi);  // beta = 0: ahead, facing us
+  const auto later = memory.at(1.5);
+  ASSERT_EQ(later.size(), 1u);
+  EXPECT_NEAR(later.front().velocity.x(), -1.0, 0.05);
+  EXPECT_NEAR(later.front().position.x(), 0.5, 0.05);
+}
+
+TEST(SafetyFilter, DisabledPassesTheLawThrough) {
+  SafetyConfig cfg;
+  cfg.enabled = false;
+  SafetyFilter filter(cfg, RobotLimits{});
+  Command nominal;
+  nominal.v = 1.2;
+  nominal.w = 0.4;
+  const auto out = filter.filter(nominal, {0, 0, 0}, 1.0, {{1, {0.3, 0.0}, {0, 0}, true}},
+                                 kDt);
+  EXPECT_FALSE(out.active);
+  EXPECT_DOUBLE_EQ(out.command.v, 1.2);
+  EXPECT_DOUBLE_EQ(out.command.w, 0.4);
+}
+
+TEST(SafetyFilter, TooCloseAlreadyBacksAway) {
+  SafetyFilter filter(SafetyConfig{}, RobotLimits{});
+  Command nominal;
+  nominal.v = 1.0;
+  const auto out = filter.filter(nominal, {0, 0, 0}, 0.0, {{1, {0.5, 0.0}, {0, 0}, true}},
+                                 kDt);
+  EXPECT_TRUE(out.active);
+  EXPECT_LT(out.command.v, 0.0);
+}
+
+TEST(SafetyFilter, BadConfigurationIsAnInputError) {
+  SafetyConfig cfg;
+  cfg.gamma = 0.0;
+  EXPECT_THROW(SafetyFilter(cfg, RobotLimits{}), core::InputError);
+}
