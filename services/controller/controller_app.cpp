@@ -68,7 +68,7 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
   // tick was a camera tick.
   const std::int64_t due_ns = stamp_ns - latency_ns_;
   const bool camera_tick = due_ns >= 0 && (due_ns / dt_ns_) % ticks_per_frame_ == 0;
-  if (!core_.isLeader()) {
+  if (core_.hasCamera()) {
     if (opt_.lockstep) {
       if (camera_tick) expect = due_ns;
     } else if (newest_seen_ns_ && stamp_ns - *newest_seen_ns_ <= 5 * frame_ns) {
@@ -122,9 +122,9 @@ int ControllerApp::run() {
             << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain()
             << std::endl;
   last_mode_ = core_.mode();
-  // A follower first waits for its vision service; only then does cmd_vel
+  // A robot with a camera first waits for its vision service; only then does cmd_vel
   // exist, and so the world's start-up check covers that discovery too.
-  if (!core_.isLeader()) waitForVision();
+  if (core_.hasCamera()) waitForVision();
   if (shutdown_.requested()) return 0;
   cmd_.emplace(participant_.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
       dds::topics::cmdVel(opt_.robot), dds::qos::cmdVel()));
@@ -222,7 +222,7 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
   msg.twist().angular().z(c.w);
   cmd_->write(msg);
   last_cmd_ = std::move(msg);
-  if (trace_.is_open() && used_frame_ns_ && !core_.isLeader())
+  if (trace_.is_open() && used_frame_ns_ && core_.hasCamera())
     trace_ << stamp_ns << ',' << *used_frame_ns_ << '\n';
 }
 

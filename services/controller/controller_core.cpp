@@ -41,6 +41,12 @@ std::string toString(Mode mode, const TickStatus& status) {
 
 ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     : robot_(sc.robot(robot)), dt_(sc.time.dt), pose_(robot_.pose) {
+  // Every follower filters its law's command; a formation leader only with
+  // safety.leaders (then it has a camera too).
+  if (sc.safety.enabled && (!robot_.isLeader() || sc.safety.leaders)) {
+    safety_.emplace(sc.safety, robot_.limits);
+    neighbours_ = control::NeighbourMemory(sc.safety.memory);
+  }
   if (robot_.isLeader()) {
     leader_ = std::make_unique<control::LeaderController>(*robot_.trajectory, robot_.limits);
     mode_ = Mode::Leader;
@@ -65,10 +71,6 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     }
   }
   mode_ = leaders_.size() == 2 ? Mode::TwoLf : Mode::Lf;
-  if (sc.safety.enabled) {
-    safety_.emplace(sc.safety, robot_.limits);
-    neighbours_ = control::NeighbourMemory(sc.safety.memory);
-  }
   std::map<int, double> offsets;
   for (const auto& r : sc.robots) offsets[r.id] = r.limits.d;
   shape_ = formation::designedShape(sc.graph, offsets);

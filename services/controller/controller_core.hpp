@@ -72,6 +72,8 @@ class ControllerCore {
                         const std::optional<std::vector<Seen>>& frame);
 
   bool isLeader() const { return leader_ != nullptr; }
+  // It takes camera frames: a follower, or a formation leader with safety.leaders.
+  bool hasCamera() const { return !leader_ || safety_.has_value(); }
   Mode mode() const { return mode_; }
   // Of the last step().
   const TickStatus& status() const { return status_; }

@@ -154,6 +154,8 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
 }
 
 double VisionCore::panCommand(double pan) {
+  // A formation leader's camera (safety.leaders) looks where the robot drives.
+  if (leaders_.empty()) return std::clamp(pan - pan_.gain * pan, -pan_.limit, pan_.limit);
   double cmd = pan;
   const bool sweeping = !target_bearing_ && (!ever_seen_ || unseen_frames_ > pan_.hold_frames);
   if (target_bearing_) {

@@ -60,7 +60,8 @@ class VisionCore {
   // toward the bearing of the leader, or of the middle of both leaders.
   // While no leader is in view (from the start, or lost for hold_frames) it
   // sweeps the pan joint back and forth to find one: a leader outside the
-  // field of view is still "kept looking for".
+  // field of view is still "kept looking for". A robot without leaders (a
+  // formation leader with safety.leaders) turns its camera straight ahead.
   double panCommand(double pan);
 
   // The readout window to ask the camera for, for the frame after the last

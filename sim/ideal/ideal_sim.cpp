@@ -87,7 +87,7 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
     r.rng = base.fork(static_cast<std::uint64_t>(cfg.id));
     if (cfg.trajectory) r.leader = std::make_unique<control::LeaderController>(*cfg.trajectory, cfg.limits);
     else r.follower = control::makeFollowerController(cfg.law, cfg.limits, scenario::followerSpec(*cfg.follow));
-    if (r.follower && sc.safety.enabled) r.safety.emplace(sc.safety, cfg.limits);
+    if (sc.safety.enabled && (r.follower || sc.safety.leaders)) r.safety.emplace(sc.safety, cfg.limits);
     robots.emplace(cfg.id, std::move(r));
   }
 
@@ -144,19 +144,19 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
         smp.v = r.state.v;
         smp.w = r.state.w;
         r.cmd = r.follower->step(smp, h_ctrl);
-        if (r.safety) {
-          const auto out = r.safety->filter(r.cmd, r.state.pose(), r.state.v,
-                                            neighboursOf(id, robots), h_ctrl);
-          r.cmd = out.command;
-          if (out.active != r.safety_active) {
-            std::vector<int> who{id};
-            if (out.closest) who.push_back(*out.closest);
-            char detail[80];
-            std::snprintf(detail, sizeof detail, "closest robot%d at %.3f m", out.closest.value_or(-1),
-                          out.min_distance);
-            run.events.push_back({t, out.active ? "safety_start" : "safety_end", who, detail});
-            r.safety_active = out.active;
-          }
+      }
+      if (r.safety) {
+        const auto out = r.safety->filter(r.cmd, r.state.pose(), r.state.v,
+                                          neighboursOf(id, robots), h_ctrl);
+        r.cmd = out.command;
+        if (out.active != r.safety_active) {
+          std::vector<int> who{id};
+          if (out.closest) who.push_back(*out.closest);
+          char detail[80];
+          std::snprintf(detail, sizeof detail, "closest robot%d at %.3f m", out.closest.value_or(-1),
+                        out.min_distance);
+          run.events.push_back({t, out.active ? "safety_start" : "safety_end", who, detail});
+          r.safety_active = out.active;
         }
       }
       if (r.cmd.status != r.status) {

@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
     j["safety"] = {{"enabled", sc.safety.enabled},
                    {"distance", sc.safety.distance},
                    {"gamma", sc.safety.gamma},
-                   {"memory", sc.safety.memory}};
+                   {"memory", sc.safety.memory},
+                   {"leaders", sc.safety.leaders}};
     j["order"] = sc.graph.topologicalOrder();
     j["robots"] = nlohmann::json::array();
     for (const auto& r : sc.robots) {

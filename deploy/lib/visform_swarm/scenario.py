@@ -15,9 +15,12 @@ class ScenarioInfo:
         self.path = path
         self.name = data["name"]
         self.robots = [int(r["id"]) for r in data["robots"]]
-        # Robots with leaders to look at; a formation leader follows its trajectory
-        # blind (the world draws no frames for it, it runs no vision service).
-        self.watchers = [int(r["id"]) for r in data["robots"] if r.get("leaders")]
+        # Robots with a camera: those with leaders to look at; a formation leader
+        # follows its trajectory blind (the world draws no frames for it, it runs
+        # no vision service) unless its safety filter runs (safety.leaders).
+        safety = data.get("safety") or {}
+        leaders_see = bool(safety.get("enabled", True) and safety.get("leaders", False))
+        self.watchers = [int(r["id"]) for r in data["robots"] if r.get("leaders") or leaders_see]
         self.duration = float(data.get("duration", 0.0))
         self.mode = data.get("world_mode", "lockstep")
         self.raw = data

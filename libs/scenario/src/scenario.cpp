@@ -54,6 +54,7 @@ control::SafetyConfig readSafety(MapReader m, control::SafetyConfig s) {
   s.gamma = m.positive("gamma", s.gamma);
   s.memory = m.nonNegative("memory", s.memory);
   if (s.memory > 60.0) m.fail("memory", "must be at most 60 s");
+  s.leaders = m.boolean("leaders", s.leaders);
   m.finish();
   return s;
 }

@@ -56,12 +56,15 @@ ProtocolConfig protocol(const scenario::Scenario& sc, const WorldOptions& opt) {
   return p;
 }
 
-// The robots whose frames are drawn: with vision in the loop, those with leaders.
+// The robots whose frames are drawn: with vision in the loop, those with
+// leaders, and the formation leaders too when their safety filter runs
+// (safety.leaders).
 std::vector<int> cameras(const scenario::Scenario& sc, bool oracle) {
   std::vector<int> out;
   if (oracle) return out;
+  const bool leaders = sc.safety.enabled && sc.safety.leaders;
   for (const auto& r : sc.robots)
-    if (!sc.graph.leadersOf(r.id).empty()) out.push_back(r.id);
+    if (leaders || !sc.graph.leadersOf(r.id).empty()) out.push_back(r.id);
   return out;
 }
 

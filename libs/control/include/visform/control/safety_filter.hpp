@@ -28,6 +28,10 @@ struct SafetyConfig {
   double distance = 0.55;
   double gamma = 2.0;   // class-K gain of the barrier condition [1/s]
   double memory = 1.0;  // a robot out of view is kept this long at its predicted place [s]
+  // Formation leaders too: each gets a camera (the world draws its frames,
+  // the launcher starts its vision service) and filters its trajectory law's
+  // command. Off: a leader drives blind, kept off only by the others' filters.
+  bool leaders = false;
 };
 
 // A robot as the filter sees it, in the own dead-reckoned (odometry) frame.
