@@ -53,6 +53,8 @@ foreach(t keys no_credentials identity bad_credentials capture lockstep)
   visform_integration_test(security_${t} security/${t}_test.py DOMAIN 73 TIMEOUT 180)
   set_tests_properties(security_${t} PROPERTIES LABELS "integration;security" RESOURCE_LOCK visform_security)
 endforeach()
+visform_integration_test(swarm_safety swarm_safety_test.py DOMAIN 75 TIMEOUT 900)
+set_tests_properties(swarm_safety PROPERTIES LABELS "integration;safety")
 # No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).
 visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 

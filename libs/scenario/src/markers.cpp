@@ -14,6 +14,7 @@ markers::OctagonGeometry markerGeometry(const Scenario& sc) {
   g.face_height = sc.markers.face_height;
   g.apothem = sc.markers.radius;
   g.face_bottom = sc.markers.mount_height;
+  g.faces = sc.markers.faces;
   try {
     g.validate();
   } catch (const core::InputError& e) {

@@ -305,6 +305,13 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     mk.radius = k.positive("radius", mk.radius);
     mk.mount_height = k.nonNegative("mount_height", mk.mount_height);
     mk.family = k.choice("family", mk.family, {"visform", "tag36h11", "aruco4x4_50"});
+    if (k.has("faces")) {
+      mk.faces.clear();
+      for (double f : k.numbers("faces", 1, 8)) {
+        if (f != std::floor(f) || f < 0 || f > 7) k.fail("faces", "sides are whole numbers 0..7");
+        mk.faces.push_back(static_cast<int>(f));
+      }
+    }
     k.finish();
   }
   if (top.has("world")) {

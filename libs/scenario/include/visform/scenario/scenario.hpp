@@ -89,6 +89,9 @@ struct MarkerConfig {
   double radius = 0.22;                           // octagon apothem [m]
   double mount_height = 0.18;                     // bottom of the faces above the floor [m]
   std::string family = "visform";                  // visform | tag36h11 | aruco4x4_50 (markers::familyName)
+  // Octagon sides that carry a marker (0: front, counter-clockwise): the five
+  // rear ones by default; all eight let a camera see oncoming robots too.
+  std::vector<int> faces = {2, 3, 4, 5, 6};
 };
 
 struct WorldConfig {
