@@ -2,6 +2,7 @@
 // default, and its errors as `file:line: field: reason`.
 
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -58,4 +59,20 @@ TEST(SafetySection, ErrorsNameFileLineFieldAndReason) {
   EXPECT_EQ(errorOf(with("safety: {enabled: maybe}")), "s.yaml:6: safety.enabled: expected true or false");
   EXPECT_EQ(errorOf(with("safety: {radius: 1}")), "s.yaml:6: safety.radius: unknown key");
   EXPECT_NE(errorOf(with("safety: 1")).find("s.yaml:6: safety"), std::string::npos);
+}
+
+TEST(SafetySection, LeadersKey) {
+  EXPECT_FALSE(scenario::parseScenario(kBase).safety.leaders);
+  EXPECT_TRUE(scenario::parseScenario(with("safety: {leaders: true}")).safety.leaders);
+  EXPECT_EQ(errorOf(with("safety: {leaders: 2}")), "s.yaml:6: safety.leaders: expected true or false");
+}
+
+// markers.faces: the sides that carry a marker (all eight: oncoming robots are seen).
+TEST(SafetySection, MarkerFaces) {
+  EXPECT_EQ(scenario::parseScenario(kBase).markers.faces, (std::vector<int>{2, 3, 4, 5, 6}));
+  EXPECT_EQ(scenario::parseScenario(with("markers: {faces: [0, 1, 2, 3, 4, 5, 6, 7]}")).markers.faces,
+            (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(errorOf(with("markers: {faces: [1.5]}")),
+            "s.yaml:6: markers.faces: sides are whole numbers 0..7");
+  EXPECT_EQ(errorOf(with("markers: {faces: [8]}")), "s.yaml:6: markers.faces: sides are whole numbers 0..7");
 }
