@@ -44,8 +44,12 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
   // Every follower filters its law's command; a formation leader only with
   // safety.leaders (then it has a camera too).
   if (sc.safety.enabled && (!robot_.isLeader() || sc.safety.leaders)) {
-    safety_.emplace(sc.safety, robot_.limits);
+    const auto half = [](const scenario::BodyConfig& b) {
+      return Eigen::Vector2d(0.5 * b.length, 0.5 * b.width);
+    };
+    safety_.emplace(sc.safety, robot_.limits, half(robot_.body));
     neighbours_ = control::NeighbourMemory(sc.safety.memory);
+    for (const auto& r : sc.robots) half_bodies_[r.id] = half(r.body);
   }
   if (robot_.isLeader()) {
     leader_ = std::make_unique<control::LeaderController>(*robot_.trajectory, robot_.limits);
@@ -105,7 +109,10 @@ control::Command ControllerCore::step(double t, double v, double w,
   if (frame)
     for (const Seen& s : *frame)
       neighbours_.see(t, pose_, robot_.limits.d, s.id, s.ell, s.alpha, s.theta);
-  safety_outcome_ = safety_->filter(law, pose_, v, neighbours_.at(t), dt_);
+  std::vector<control::Neighbour> around = neighbours_.at(t);
+  for (auto& n : around)
+    if (auto it = half_bodies_.find(n.id); it != half_bodies_.end()) n.half_body = it->second;
+  safety_outcome_ = safety_->filter(law, pose_, v, around, dt_);
   status_.safety = safety_outcome_.active;
   return safety_outcome_.command;
 }

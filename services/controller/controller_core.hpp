@@ -120,6 +120,7 @@ class ControllerCore {
   std::optional<control::SafetyFilter> safety_;
   control::NeighbourMemory neighbours_{0.0};
   control::SafetyOutcome safety_outcome_;
+  std::map<int, Eigen::Vector2d> half_bodies_;  // every robot's, from the scenario
   Mode mode_ = Mode::Leader;
   TickStatus status_;
   int corrections_ = 0;

@@ -39,7 +39,13 @@ std::vector<control::Neighbour> neighboursOf(int self, const std::map<int, Robot
   for (const auto& [id, r] : robots) {
     if (id == self) continue;
     const auto& s = r.state;
-    out.push_back({id, {s.x, s.y}, s.v * Eigen::Vector2d(std::cos(s.theta), std::sin(s.theta)), true});
+    control::Neighbour n;
+    n.id = id;
+    n.position = {s.x, s.y};
+    n.velocity = s.v * Eigen::Vector2d(std::cos(s.theta), std::sin(s.theta));
+    n.heading = s.theta;
+    n.half_body = 0.5 * Eigen::Vector2d(r.cfg->body.length, r.cfg->body.width);
+    out.push_back(n);
   }
   return out;
 }
@@ -87,7 +93,8 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
     r.rng = base.fork(static_cast<std::uint64_t>(cfg.id));
     if (cfg.trajectory) r.leader = std::make_unique<control::LeaderController>(*cfg.trajectory, cfg.limits);
     else r.follower = control::makeFollowerController(cfg.law, cfg.limits, scenario::followerSpec(*cfg.follow));
-    if (sc.safety.enabled && (r.follower || sc.safety.leaders)) r.safety.emplace(sc.safety, cfg.limits);
+    if (sc.safety.enabled && (r.follower || sc.safety.leaders)) r.safety.emplace(sc.safety, cfg.limits,
+                      0.5 * Eigen::Vector2d(cfg.body.length, cfg.body.width));
     robots.emplace(cfg.id, std::move(r));
   }
 

@@ -19,7 +19,11 @@
 // (heading e = (cos th, sin th)), r = a − q_j:
 //   h_j     = |r| − D                       (D: safety.distance)
 //   h_j_dot = r̂ᵀ (v e − nu_j)               (the unicycle: a_dot = v e)
-// and the barrier condition h_j_dot >= −gamma h_j is linear in v alone:
+// and the barrier condition h_j_dot >= −gamma h_j is linear in v alone (the
+// same holds for the second barrier, the gap between the two box bodies along
+// their best separating axis u (bodyGap): h = gap − kBodyGap, h_dot =
+// uᵀ(v e − nu_j), with gamma·kBodyGapGammaScale; the axles' circle alone lets
+// boxes offset diagonally overlap up to 0.68 m apart):
 //   v k_j >= r̂ᵀ nu_j − gamma h_j,   k_j = r̂ᵀ e
 // (k_j < 0: j ahead, an upper bound on v; k_j > 0: behind, a lower bound;
 // k_j = 0: beside, v cannot change h_j and the condition is left out). The
@@ -55,6 +59,7 @@ namespace {
 // smoothed with this time constant [s] (vision jitters by centimetres per
 // frame), and at most this fast [m/s].
 constexpr double kVelocityTau = 0.3;
+constexpr double kFastVelocityTau = 0.05;
 constexpr double kMaxNeighbourSpeed = 3.0;
 
 }  // namespace
@@ -69,10 +74,11 @@ void NeighbourMemory::see(double t, const core::Pose2& own, double d, int id, do
       own.ahead(d) + ell * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
   auto it = entries_.find(id);
   if (it == entries_.end() || t - it->second.t_seen > memory_) {
-    entries_[id] = {t, q, Eigen::Vector2d::Zero(), false};
+    entries_[id] = {t, own.theta + theta, q, Eigen::Vector2d::Zero(), false, Eigen::Vector2d::Zero()};
     return;
   }
   Entry& e = it->second;
+  e.heading = own.theta + theta;  // eq 5.3: theta = theta_j − theta_k
   const double gap = t - e.t_seen;
   if (gap <= 1e-9) {
     e.position = q;
@@ -81,6 +87,10 @@ void NeighbourMemory::see(double t, const core::Pose2& own, double d, int id, do
   const Eigen::Vector2d raw = (q - e.position) / gap;
   const double k = e.has_velocity ? 1.0 - std::exp(-gap / kVelocityTau) : 1.0;
   e.velocity += k * (raw - e.velocity);
+  const double kf = e.has_velocity ? 1.0 - std::exp(-gap / kFastVelocityTau) : 1.0;
+  e.velocity_fast += kf * (raw - e.velocity_fast);
+  if (e.velocity_fast.norm() > kMaxNeighbourSpeed)
+    e.velocity_fast *= kMaxNeighbourSpeed / e.velocity_fast.norm();
   if (e.velocity.norm() > kMaxNeighbourSpeed) e.velocity *= kMaxNeighbourSpeed / e.velocity.norm();
   e.has_velocity = true;
   e.position = q;
@@ -97,14 +107,43 @@ std::vector<Neighbour> NeighbourMemory::at(double t) {
       continue;
     }
     const double ahead = std::max(0.0, age);
-    out.push_back({it->first, e.position + e.velocity * ahead, e.velocity, age <= 1e-9});
+    Neighbour n;
+    n.id = it->first;
+    n.position = e.position + e.velocity * ahead;
+    n.velocity = e.velocity;
+    n.velocity_fast = e.velocity_fast;
+    n.in_view = age <= 1e-9;
+    n.heading = e.heading;
+    out.push_back(n);
     ++it;
   }
   return out;
 }
 
-SafetyFilter::SafetyFilter(const SafetyConfig& cfg, const RobotLimits& limits)
-    : cfg_(cfg), limits_(limits) {
+double bodyGap(const Eigen::Vector2d& c1, double heading1, const Eigen::Vector2d& half1,
+               const Eigen::Vector2d& c2, double heading2, const Eigen::Vector2d& half2,
+               Eigen::Vector2d* axis) {
+  const auto reach = [](const Eigen::Vector2d& half, double heading, const Eigen::Vector2d& u) {
+    return half.x() * std::abs(std::cos(heading) * u.x() + std::sin(heading) * u.y()) +
+           half.y() * std::abs(-std::sin(heading) * u.x() + std::cos(heading) * u.y());
+  };
+  const Eigen::Vector2d r = c1 - c2;
+  double best = -std::numeric_limits<double>::infinity();
+  for (double th : {heading1, heading1 + M_PI / 2, heading2, heading2 + M_PI / 2}) {
+    Eigen::Vector2d u(std::cos(th), std::sin(th));
+    if (r.dot(u) < 0) u = -u;
+    const double gap = r.dot(u) - reach(half1, heading1, u) - reach(half2, heading2, u);
+    if (gap > best) {
+      best = gap;
+      if (axis) *axis = u;
+    }
+  }
+  return best;
+}
+
+SafetyFilter::SafetyFilter(const SafetyConfig& cfg, const RobotLimits& limits,
+                           const Eigen::Vector2d& half_body)
+    : cfg_(cfg), limits_(limits), half_body_(half_body) {
   if (!(cfg.distance > 0.0) || !(cfg.gamma > 0.0) || !(cfg.memory >= 0.0))
     throw core::InputError("safety: distance and gamma must be > 0, memory >= 0");
 }
@@ -127,15 +166,29 @@ SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& ow
       out.closest = n.id;
     }
     if (dist > kNeighbourRange || dist < 1e-9) continue;
-    const Eigen::Vector2d rh = r / dist;
-    const double k = rh.dot(e);
-    if (std::abs(k) < kBesideCosine) continue;
-    const double bound = (rh.dot(n.velocity) - cfg_.gamma * (dist - cfg_.distance)) / k;
-    if (k < 0)
-      hi = std::min(hi, bound);
-    else
-      lo = std::max(lo, bound);
-    any = true;
+    // Two barriers per neighbour, each of the form h_dot = u.(v e − nu) >= −gamma h
+    // along a unit u from it to us: the axles' distance (u = r̂), and the
+    // bodies' gap along their best separating axis (u that axis).
+    Eigen::Vector2d axis;
+    const double gap = bodyGap(a, own.theta, half_body_, n.position, n.heading, n.half_body, &axis);
+    struct Barrier {
+      Eigen::Vector2d u;
+      double h, gamma;
+    };
+    const Barrier barriers[] = {{r / dist, dist - cfg_.distance, cfg_.gamma},
+                                {axis, gap - kBodyGap, kBodyGapGammaScale * cfg_.gamma}};
+    for (const auto& [u, h, gamma] : barriers) {
+      const double k = u.dot(e);
+      if (std::abs(k) < kBesideCosine) continue;
+      const double approach =
+          std::max(u.dot(n.velocity), n.velocity_fast ? u.dot(*n.velocity_fast) : -1e300);
+      const double bound = (approach - gamma * h) / k;
+      if (k < 0)
+        hi = std::min(hi, bound);
+      else
+        lo = std::max(lo, bound);
+      any = true;
+    }
   }
   out.min_distance = out.closest ? nearest : 0.0;
   if (!any) return out;

@@ -109,6 +109,12 @@ TEST(SafetyFilter, ARobotMovingAwayAheadIsFollowedClosely) {
 }
 
 namespace {
+Neighbour neighbourAt(double x, double y) {
+  Neighbour n;
+  n.id = 1;
+  n.position = {x, y};
+  return n;
+}
 bool seenOnlyFirstSecond(double t) { return t < 1.0; }
 }  // namespace
 
@@ -156,7 +162,7 @@ TEST(SafetyFilter, DisabledPassesTheLawThrough) {
   Command nominal;
   nominal.v = 1.2;
   nominal.w = 0.4;
-  const auto out = filter.filter(nominal, {0, 0, 0}, 1.0, {{1, {0.3, 0.0}, {0, 0}, true}},
+  const auto out = filter.filter(nominal, {0, 0, 0}, 1.0, {neighbourAt(0.3, 0.0)},
                                  kDt);
   EXPECT_FALSE(out.active);
   EXPECT_DOUBLE_EQ(out.command.v, 1.2);
@@ -167,7 +173,7 @@ TEST(SafetyFilter, TooCloseAlreadyBacksAway) {
   SafetyFilter filter(SafetyConfig{}, RobotLimits{});
   Command nominal;
   nominal.v = 1.0;
-  const auto out = filter.filter(nominal, {0, 0, 0}, 0.0, {{1, {0.5, 0.0}, {0, 0}, true}},
+  const auto out = filter.filter(nominal, {0, 0, 0}, 0.0, {neighbourAt(0.5, 0.0)},
                                  kDt);
   EXPECT_TRUE(out.active);
   EXPECT_LT(out.command.v, 0.0);

@@ -21,10 +21,8 @@ namespace visform::control {
 // The scenario's `safety:` section.
 struct SafetyConfig {
   bool enabled = true;
-  // Kept between the axles of any two robots [m]: the default bodies
-  // (0.50 x 0.46 m boxes) touch head-on at 0.50 and side by side at 0.46;
-  // 0.05 m margin. (Corner to corner, both turned 40-50 deg to the line
-  // between them, they can touch up to 0.68 m: docs/safety.md.)
+  // Kept between the axles of any two robots [m], and besides kBodyGap
+  // between their bodies (boxes, which can overlap up to 0.68 m apart).
   double distance = 0.55;
   double gamma = 2.0;   // class-K gain of the barrier condition [1/s]
   double memory = 1.0;  // a robot out of view is kept this long at its predicted place [s]
@@ -39,7 +37,14 @@ struct Neighbour {
   int id = 0;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // its axle [m]
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // estimated [m/s]
+  // A faster, noisier estimate: a robot that stops (killed, paused) shows
+  // there first. The filter takes whichever of the two comes closer.
+  std::optional<Eigen::Vector2d> velocity_fast;
   bool in_view = true;  // false: predicted from memory
+  double heading = 0.0;  // [rad]
+  // Half its body's length and width [m]: a box around the axle (the
+  // scenario's `body`; the default 0.50 x 0.46 m).
+  Eigen::Vector2d half_body{0.25, 0.23};
 };
 
 // Robots seen by the camera, kept in the odometry frame. A robot seen at time
@@ -60,9 +65,11 @@ class NeighbourMemory {
  private:
   struct Entry {
     double t_seen = 0.0;
+    double heading = 0.0;
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
     Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
     bool has_velocity = false;
+    Eigen::Vector2d velocity_fast = Eigen::Vector2d::Zero();
   };
   double memory_;
   std::map<int, Entry> entries_;
@@ -78,7 +85,9 @@ struct SafetyOutcome {
 
 class SafetyFilter {
  public:
-  SafetyFilter(const SafetyConfig& cfg, const RobotLimits& limits);
+  // half_body: half the own body's length and width [m].
+  SafetyFilter(const SafetyConfig& cfg, const RobotLimits& limits,
+               const Eigen::Vector2d& half_body = {0.25, 0.23});
   // Filters the law's command `nominal` of a robot at pose `own` (odometry
   // frame) moving at v, against `neighbours`. dt: the control period, for
   // the force that goes with a filtered v.
@@ -88,8 +97,23 @@ class SafetyFilter {
  private:
   SafetyConfig cfg_;
   RobotLimits limits_;
+  Eigen::Vector2d half_body_;
 };
 
+// The gap between two box bodies (centres c1, c2, headings, half length and
+// width) along the separating axis that separates them most (the four box
+// axes; the separating axis theorem): > 0 apart, <= 0 overlapping. `axis`:
+// that axis, unit, pointing from body 2 to body 1.
+double bodyGap(const Eigen::Vector2d& c1, double heading1, const Eigen::Vector2d& half1,
+               const Eigen::Vector2d& c2, double heading2, const Eigen::Vector2d& half2,
+               Eigen::Vector2d* axis = nullptr);
+
+// Kept between the bodies themselves along their best separating axis [m].
+inline constexpr double kBodyGap = 0.02;
+// The body gap's barrier acts this much later than the axles' (its gamma is
+// this times safety.gamma): it is the last resort where the bodies' corners
+// reach past `distance`.
+inline constexpr double kBodyGapGammaScale = 4.0;
 // A neighbour whose bearing from the own heading is within acos of this of
 // ±90° is beside: the own speed cannot change its distance (safety_filter.cpp).
 inline constexpr double kBesideCosine = 1e-3;
