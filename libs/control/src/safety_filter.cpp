@@ -59,7 +59,6 @@ namespace {
 // smoothed with this time constant [s] (vision jitters by centimetres per
 // frame), and at most this fast [m/s].
 constexpr double kVelocityTau = 0.3;
-constexpr double kFastVelocityTau = 0.05;
 constexpr double kMaxNeighbourSpeed = 3.0;
 
 }  // namespace
@@ -74,7 +73,7 @@ void NeighbourMemory::see(double t, const core::Pose2& own, double d, int id, do
       own.ahead(d) + ell * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
   auto it = entries_.find(id);
   if (it == entries_.end() || t - it->second.t_seen > memory_) {
-    entries_[id] = {t, own.theta + theta, q, Eigen::Vector2d::Zero(), false, Eigen::Vector2d::Zero()};
+    entries_[id] = {t, own.theta + theta, q, Eigen::Vector2d::Zero(), false};
     return;
   }
   Entry& e = it->second;
@@ -87,10 +86,6 @@ void NeighbourMemory::see(double t, const core::Pose2& own, double d, int id, do
   const Eigen::Vector2d raw = (q - e.position) / gap;
   const double k = e.has_velocity ? 1.0 - std::exp(-gap / kVelocityTau) : 1.0;
   e.velocity += k * (raw - e.velocity);
-  const double kf = e.has_velocity ? 1.0 - std::exp(-gap / kFastVelocityTau) : 1.0;
-  e.velocity_fast += kf * (raw - e.velocity_fast);
-  if (e.velocity_fast.norm() > kMaxNeighbourSpeed)
-    e.velocity_fast *= kMaxNeighbourSpeed / e.velocity_fast.norm();
   if (e.velocity.norm() > kMaxNeighbourSpeed) e.velocity *= kMaxNeighbourSpeed / e.velocity.norm();
   e.has_velocity = true;
   e.position = q;
@@ -111,7 +106,6 @@ std::vector<Neighbour> NeighbourMemory::at(double t) {
     n.id = it->first;
     n.position = e.position + e.velocity * ahead;
     n.velocity = e.velocity;
-    n.velocity_fast = e.velocity_fast;
     n.in_view = age <= 1e-9;
     n.heading = e.heading;
     out.push_back(n);
@@ -180,9 +174,7 @@ SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& ow
     for (const auto& [u, h, gamma] : barriers) {
       const double k = u.dot(e);
       if (std::abs(k) < kBesideCosine) continue;
-      const double approach =
-          std::max(u.dot(n.velocity), n.velocity_fast ? u.dot(*n.velocity_fast) : -1e300);
-      const double bound = (approach - gamma * h) / k;
+      const double bound = (u.dot(n.velocity) - gamma * h) / k;
       if (k < 0)
         hi = std::min(hi, bound);
       else

@@ -37,9 +37,6 @@ struct Neighbour {
   int id = 0;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // its axle [m]
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // estimated [m/s]
-  // A faster, noisier estimate: a robot that stops (killed, paused) shows
-  // there first. The filter takes whichever of the two comes closer.
-  std::optional<Eigen::Vector2d> velocity_fast;
   bool in_view = true;  // false: predicted from memory
   double heading = 0.0;  // [rad]
   // Half its body's length and width [m]: a box around the axle (the
@@ -69,7 +66,6 @@ class NeighbourMemory {
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
     Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
     bool has_velocity = false;
-    Eigen::Vector2d velocity_fast = Eigen::Vector2d::Zero();
   };
   double memory_;
   std::map<int, Entry> entries_;
