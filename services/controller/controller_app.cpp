@@ -45,6 +45,11 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
     if (!trace_) throw std::runtime_error("cannot write " + opt_.trace_path);
     trace_ << "cmd_stamp_ns,frame_stamp_ns\n";
   }
+  if (!opt_.safety_log_path.empty()) {
+    safety_log_.open(opt_.safety_log_path);
+    if (!safety_log_) throw std::runtime_error("cannot write " + opt_.safety_log_path);
+    safety_log_ << "t,event,closest,distance\n" << std::flush;
+  }
 }
 
 std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) {
@@ -63,7 +68,7 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
   // tick was a camera tick.
   const std::int64_t due_ns = stamp_ns - latency_ns_;
   const bool camera_tick = due_ns >= 0 && (due_ns / dt_ns_) % ticks_per_frame_ == 0;
-  if (!core_.isLeader()) {
+  if (core_.hasCamera()) {
     if (opt_.lockstep) {
       if (camera_tick) expect = due_ns;
     } else if (newest_seen_ns_ && stamp_ns - *newest_seen_ns_ <= 5 * frame_ns) {
@@ -117,9 +122,9 @@ int ControllerApp::run() {
             << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain()
             << std::endl;
   last_mode_ = core_.mode();
-  // A follower first waits for its vision service; only then does cmd_vel
+  // A robot with a camera first waits for its vision service; only then does cmd_vel
   // exist, and so the world's start-up check covers that discovery too.
-  if (!core_.isLeader()) waitForVision();
+  if (core_.hasCamera()) waitForVision();
   if (shutdown_.requested()) return 0;
   cmd_.emplace(participant_.makeWriter<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
       dds::topics::cmdVel(opt_.robot), dds::qos::cmdVel()));
@@ -177,6 +182,16 @@ void ControllerApp::waitForVision() {
               << std::chrono::duration<double>(Clock::now() - start).count() << " s\n";
 }
 
+void ControllerApp::logSafety(double t) {
+  const control::SafetyOutcome& s = core_.safety();
+  if (!safety_log_.is_open() || s.active == safety_active_) return;
+  safety_active_ = s.active;
+  // Flushed at once: a killed controller's interventions are in its log.
+  safety_log_ << t << ',' << (s.active ? "start" : "end") << ','
+              << (s.closest ? std::to_string(*s.closest) : "") << ',' << s.min_distance << '\n'
+              << std::flush;
+}
+
 void ControllerApp::answer(const dds::OdometryMsg& odom) {
   const dds::OdometryReading reading = dds::readOdometry(odom);
   const std::int64_t stamp_ns = reading.stamp_ns;
@@ -199,6 +214,7 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
     last_mode_ = core_.mode();
   }
   last_status_ = status;
+  logSafety(static_cast<double>(stamp_ns) * 1e-9);
   geometry_msgs::msg::dds_::TwistStamped_ msg;
   msg.header().stamp(odom.header().stamp());
   msg.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");
@@ -206,7 +222,7 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
   msg.twist().angular().z(c.w);
   cmd_->write(msg);
   last_cmd_ = std::move(msg);
-  if (trace_.is_open() && used_frame_ns_ && !core_.isLeader())
+  if (trace_.is_open() && used_frame_ns_ && core_.hasCamera())
     trace_ << stamp_ns << ',' << *used_frame_ns_ << '\n';
 }
 

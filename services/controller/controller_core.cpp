@@ -35,11 +35,22 @@ std::string toString(Mode mode, const TickStatus& status) {
     out = control::toString(status.law);
   }
   if (status.clamped) out += " (clamped)";
+  if (status.safety) out += " (safety)";
   return out;
 }
 
 ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     : robot_(sc.robot(robot)), dt_(sc.time.dt), pose_(robot_.pose) {
+  // Every follower filters its law's command; a formation leader only with
+  // safety.leaders (then it has a camera too).
+  if (sc.safety.enabled && (!robot_.isLeader() || sc.safety.leaders)) {
+    const auto half = [](const scenario::BodyConfig& b) {
+      return Eigen::Vector2d(0.5 * b.length, 0.5 * b.width);
+    };
+    safety_.emplace(sc.safety, robot_.limits, half(robot_.body));
+    neighbours_ = control::NeighbourMemory(sc.safety.memory);
+    for (const auto& r : sc.robots) half_bodies_[r.id] = half(r.body);
+  }
   if (robot_.isLeader()) {
     leader_ = std::make_unique<control::LeaderController>(*robot_.trajectory, robot_.limits);
     mode_ = Mode::Leader;
@@ -91,7 +102,19 @@ control::Command ControllerCore::step(double t, double v, double w,
       leader_ ? leader_->step(t, pose_, v, w, dt_) : followerStep(t, v, w, frame);
   status_.law = c.status;
   status_.fallback_leader = fallback_leader_;
-  return sanitize(c);
+  const control::Command law = sanitize(c);
+  safety_outcome_ = {law, false, std::nullopt, 0.0};
+  if (!safety_) return law;
+  // Every robot in the frame, not only the leaders: the filter keeps clear of all.
+  if (frame)
+    for (const Seen& s : *frame)
+      neighbours_.see(t, pose_, robot_.limits.d, s.id, s.ell, s.alpha, s.theta);
+  std::vector<control::Neighbour> around = neighbours_.at(t);
+  for (auto& n : around)
+    if (auto it = half_bodies_.find(n.id); it != half_bodies_.end()) n.half_body = it->second;
+  safety_outcome_ = safety_->filter(law, pose_, v, around, dt_);
+  status_.safety = safety_outcome_.active;
+  return safety_outcome_.command;
 }
 
 control::Command ControllerCore::followerStep(double t, double v, double w,

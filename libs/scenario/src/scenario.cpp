@@ -47,6 +47,18 @@ control::StringConfig readString(MapReader& m, control::StringConfig c) {
   return c;
 }
 
+// safety: every follower's filter (control::SafetyConfig); on without the section.
+control::SafetyConfig readSafety(MapReader m, control::SafetyConfig s) {
+  s.enabled = m.boolean("enabled", s.enabled);
+  s.distance = m.positive("distance", s.distance);
+  s.gamma = m.positive("gamma", s.gamma);
+  s.memory = m.nonNegative("memory", s.memory);
+  if (s.memory > 60.0) m.fail("memory", "must be at most 60 s");
+  s.leaders = m.boolean("leaders", s.leaders);
+  m.finish();
+  return s;
+}
+
 control::LawConfig readLaw(MapReader m, control::LawConfig law) {
   const std::string type = m.choice("type", law.kind == control::LawKind::Psfb   ? "psfb"
                                             : law.kind == control::LawKind::Rsfb ? "rsfb"
@@ -293,6 +305,13 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     mk.radius = k.positive("radius", mk.radius);
     mk.mount_height = k.nonNegative("mount_height", mk.mount_height);
     mk.family = k.choice("family", mk.family, {"visform", "tag36h11", "aruco4x4_50"});
+    if (k.has("faces")) {
+      mk.faces.clear();
+      for (double f : k.numbers("faces", 1, 8)) {
+        if (f != std::floor(f) || f < 0 || f > 7) k.fail("faces", "sides are whole numbers 0..7");
+        mk.faces.push_back(static_cast<int>(f));
+      }
+    }
     k.finish();
   }
   if (top.has("world")) {
@@ -307,6 +326,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     }
     w.finish();
   }
+  if (top.has("safety")) sc.safety = readSafety(top.map("safety"), sc.safety);
 
   RobotDefaults defaults;
   if (top.has("defaults")) {
