@@ -1,5 +1,5 @@
 visform_library(scenario
-  SOURCES src/scenario.cpp src/yaml_reader.cpp src/feasibility.cpp
+  SOURCES src/scenario.cpp src/yaml_reader.cpp src/feasibility.cpp src/faults.cpp
   DEPS visform::core visform::formation visform::control visform::model yaml-cpp Eigen3::Eigen)
 
 # The scenario's marker section as libs/markers types, shared by the world's

@@ -16,14 +16,14 @@ find_package(CLI11 REQUIRED)
 
 visform_library(world
   SOURCES src/physics.cpp src/pan_joint.cpp src/oracle.cpp src/world.cpp src/run_record.cpp
-          src/window.cpp src/world_core.cpp
-  DEPS visform::core visform::model visform::control)
+          src/window.cpp src/world_core.cpp src/fault_plan.cpp
+  DEPS visform::core visform::model visform::control visform::scenario)
 target_include_directories(visform_world SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_compile_definitions(visform_world PRIVATE BT_USE_DOUBLE_PRECISION)
 target_link_libraries(visform_world PRIVATE ${BULLET_LIBRARIES})
 
 visform_program(visform-world
   SOURCES app/main.cpp app/world_app.cpp app/scenario_setup.cpp app/camera_stage.cpp
-          app/frame_pipeline.cpp app/robot_io.cpp
+          app/frame_pipeline.cpp app/robot_io.cpp app/fault_link.cpp app/world_faults.cpp
   DEPS visform::world visform::scenario visform::scenario_markers visform::metrics visform::dds
-       visform::messages visform::render visform::cli)
+       visform::messages visform::render visform::cli nlohmann_json::nlohmann_json)

@@ -6,7 +6,7 @@ import signal
 import sys
 import time
 
-from . import run, scenario, security
+from . import faultcmd, run, scenario, security
 from . import state as statefile
 from .errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE, UsageError
 from .procs import utc_now
@@ -71,7 +71,8 @@ def parser():
     # subcommand without it from overwriting the value given before the command.
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--state", default=argparse.SUPPRESS, help=state_help)
-    sub = p.add_subparsers(dest="command", metavar="{up,keys,status,down,kill}")
+    sub = p.add_subparsers(dest="command",
+                           metavar="{up,keys,status,down,kill,stop,start,restart,pause,resume,chaos}")
     sub.required = True
 
     up = sub.add_parser("up", help="run a scenario", parents=[common],
@@ -145,6 +146,7 @@ def parser():
                         description="Send SIGKILL to one process (e.g. robot2/vision, robot1/controller, world, "
                                     "audit); the launcher records it in processes.json.")
     kl.add_argument("process", help="<robot>/<service>, e.g. robot2/vision, or world, audit")
+    faultcmd.add_parsers(sub, common)
     return p
 
 
@@ -278,7 +280,9 @@ def cmd_keys(args):
 def main(argv):
     args = parser().parse_args(argv)  # bad usage: argparse prints it and exits 2
     try:
-        return {"up": cmd_up, "keys": cmd_keys, "status": cmd_status, "down": cmd_down, "kill": cmd_kill}[args.command](args)
+        commands = {"up": cmd_up, "keys": cmd_keys, "status": cmd_status, "down": cmd_down, "kill": cmd_kill}
+        commands.update({name: lambda a: faultcmd.run(a, load_running(a.state)) for name in faultcmd.NAMES})
+        return commands[args.command](args)
     except UsageError as e:
         print(f"swarm: {e}", file=sys.stderr)
         return EXIT_USAGE

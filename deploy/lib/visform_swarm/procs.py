@@ -36,10 +36,12 @@ class Child:
         self.start_utc = None
         self.end_utc = None
         self.returncode = None
-        self.stopped_by = None  # None | "launcher SIGTERM" | "launcher SIGKILL" | "swarm kill"
+        self.stopped_by = None  # None | "launcher SIGTERM" | "launcher SIGKILL" | "swarm kill" | "fault ..."
+        self.pass_fds = ()  # descriptors the child inherits (the world's fault pipes)
+        self.previous = []  # to_json() of its earlier runs (a fault restarted it)
 
     def start(self):
-        log = open(self.log_path, "wb")
+        log = open(self.log_path, "ab" if self.previous else "wb")  # a restart appends
         try:
             # A process group of its own (swarm kill/down signal the group),
             # but the launcher's session: with the kernel's autogroup
@@ -51,10 +53,17 @@ class Child:
             # context switches -20 %; autogroup switched off: 0.93 -> 1.03).
             self.proc = subprocess.Popen(self.command, stdin=subprocess.DEVNULL, stdout=log,
                                          stderr=subprocess.STDOUT, env=self.env, process_group=0,
-                                         preexec_fn=_die_with_launcher)
+                                         preexec_fn=_die_with_launcher, pass_fds=self.pass_fds)
         finally:
             log.close()  # the child holds its own descriptor
         self.start_utc = utc_now()
+
+    def restart(self):
+        """Starts it again after it ended: a new process (a fresh DDS participant, new GUID)."""
+        self.poll()
+        self.previous.append(self.to_json())
+        self.proc, self.returncode, self.end_utc, self.stopped_by = None, None, None, None
+        self.start()
 
     @property
     def pid(self):
@@ -105,6 +114,7 @@ class Child:
             "exit_code": rc if rc is not None and rc >= 0 else None,
             "signal": signal.Signals(-rc).name if rc is not None and rc < 0 else None,
             "stopped_by": self.stopped_by,
+            "previous_runs": list(self.previous),
         }
 
 

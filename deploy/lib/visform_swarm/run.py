@@ -11,7 +11,7 @@ import sys
 import tempfile
 import time
 
-from . import multihost, security, shm
+from . import faults, multihost, security, shm
 from . import state as statefile
 from .errors import EXIT_CUT_SHORT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, UsageError
 from .procs import Child, stop_all, utc_now
@@ -118,6 +118,7 @@ class Swarm:
         self.reported = set()  # names of children whose end was already reported
         self.started_utc = utc_now()
         self.last_progress = ""
+        self.agent = None  # faults.FaultAgent: the world's fault pipes
 
     # --- files --------------------------------------------------------------
     def kills(self):
@@ -156,7 +157,8 @@ class Swarm:
         statefile.write(self.opt.state_path, {
             "launcher_pid": os.getpid(), "run_dir": os.path.abspath(self.run_dir), "scenario": self.info.name,
             "started_utc": self.started_utc, "domain": self.opt.domain,
-            "processes": [{"name": c.name, "pid": c.pid, "log": c.log_path} for c in self.children]})
+            "processes": [{"name": c.name, "pid": c.pid, "log": c.log_path} for c in self.children],
+            "control": self.agent.control if self.agent else None})
 
     def world_status(self):
         try:
@@ -207,6 +209,8 @@ class Swarm:
             c.start()
             if self.opt.secure:  # one handshake wave at a time (security.START_GAP_S)
                 time.sleep(security.START_GAP_S)
+        if self.agent:
+            self.agent.started()
         self.write_state()
         self.write_processes()
         self.say(f"{len(self.children)} processes up (domain {self.opt.domain}), run folder {self.run_dir}")
@@ -224,6 +228,8 @@ class Swarm:
                     changed = True
                     if c is not world:
                         self.say(f"{c.name} ended: {describe(c)}")
+                    if self.agent:
+                        self.agent.child_ended(c)
             if changed:
                 self.write_processes()
             if world.poll() is not None:
@@ -282,6 +288,9 @@ def post_process(run_dir, say, build=None):
     if not os.path.exists(os.path.join(run_dir, "summary.json")):
         return
     jobs = [["plot_run", run_dir]]
+    fault_log = os.path.join(run_dir, "faults.jsonl")
+    if os.path.exists(fault_log) and os.path.getsize(fault_log) > 0:
+        jobs.insert(0, ["fault_report", run_dir])  # summary.json's "faults" and faults.png
     if any(f.endswith("-observations.csv") for f in os.listdir(os.path.join(run_dir, "logs"))):
         jobs.append(["vision_errors", run_dir] + (["--build", build] if build else []))
     for name, *args in jobs:
@@ -348,6 +357,7 @@ def up(info, opt):
         shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
     swarm = Swarm(info, opt, run_dir, children)
     net = multihost.setup(info, opt, run_dir, children, swarm.say)
+    swarm.agent = faults.FaultAgent(swarm)
     shm.remove_stale(swarm.say)
     launcher_fifo(info, opt, swarm.say)
     old_handlers = {s: signal.signal(s, swarm.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
@@ -359,6 +369,7 @@ def up(info, opt):
             swarm.stop()
             raise
         swarm.say(reason)
+        swarm.agent.close()
         killed = swarm.stop()
         if killed or any((c.returncode or 0) == -signal.SIGKILL for c in children):
             clean_shm(swarm.say)
@@ -371,6 +382,11 @@ def up(info, opt):
         if net:
             net.finish(run_dir, swarm.say)
     world = next(c for c in children if c.role == "world")
+    if (world.stopped_by or "").startswith("fault"):
+        for name in ("ground_truth.csv", "faults.jsonl"):
+            faults.trim_partial_line(os.path.join(run_dir, name))
+        faults.record(run_dir, {"t": (read_json(os.path.join(run_dir, "status.json")) or {}).get("t"),
+                                "kind": "world_ended", "detail": reason + "; services stopped by the launcher"})
     audit = read_json(os.path.join(run_dir, "audit.json")) if opt.audit else None
     result = {"ended_utc": utc_now(), "end_reason": reason,
               "world_exit_code": world.returncode, "audit_clean": audit.get("clean") if audit else None}

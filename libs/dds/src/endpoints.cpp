@@ -20,10 +20,11 @@ namespace {
 // Matched (and alive) peer counts, updated from Fast DDS listener threads.
 class MatchState {
  public:
-  void setMatched(int n) {
+  void setMatched(int n, int total) {
     {
       std::lock_guard lock(mutex_);
       matched_ = n;
+      total_ = total;
     }
     changed_.notify_all();
   }
@@ -34,6 +35,10 @@ class MatchState {
   int matched() const {
     std::lock_guard lock(mutex_);
     return matched_;
+  }
+  int total() const {
+    std::lock_guard lock(mutex_);
+    return total_;
   }
   int alive() const {
     std::lock_guard lock(mutex_);
@@ -48,13 +53,14 @@ class MatchState {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   int matched_ = 0;
+  int total_ = 0;  // matches ever: a restarted peer (a fresh GUID) adds one
   int alive_ = 0;
 };
 
 class WriterListener : public fdds::DataWriterListener {
  public:
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
-    state.setMatched(status.current_count);
+    state.setMatched(status.current_count, status.total_count);
   }
   MatchState state;
 };
@@ -66,7 +72,7 @@ class ReaderListener : public fdds::DataReaderListener {
     if (on_data) on_data();
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
-    state.setMatched(status.current_count);
+    state.setMatched(status.current_count, status.total_count);
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
     state.setAlive(status.alive_count);
@@ -105,6 +111,7 @@ WriterCore::~WriterCore() { impl_->publisher->delete_datawriter(impl_->writer); 
 
 bool WriterCore::write(const void* sample) { return impl_->writer->write(const_cast<void*>(sample)); }
 int WriterCore::matchedReaders() const { return impl_->listener.state.matched(); }
+int WriterCore::totalMatchedReaders() const { return impl_->listener.state.total(); }
 bool WriterCore::waitForReaders(int count, std::chrono::milliseconds timeout) const {
   return impl_->listener.state.waitFor(count, timeout);
 }
@@ -163,6 +170,7 @@ void ReaderCore::waitForUnread(std::chrono::nanoseconds timeout) {
 }
 
 int ReaderCore::matchedWriters() const { return impl_->listener.state.matched(); }
+int ReaderCore::totalMatchedWriters() const { return impl_->listener.state.total(); }
 int ReaderCore::aliveWriters() const { return impl_->listener.state.alive(); }
 bool ReaderCore::waitForWriters(int count, std::chrono::milliseconds timeout) const {
   return impl_->listener.state.waitFor(count, timeout);

@@ -9,6 +9,7 @@
 
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
+#include "faults_reader.hpp"
 #include "yaml_reader.hpp"
 
 namespace visform::scenario {
@@ -346,6 +347,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     m.finish();
     sc.robots.push_back(std::move(r));
   }
+  sc.faults = detail::readFaultSchedule(top, sc);
   top.finish();
 
   for (const auto& r : sc.robots) sc.graph.addRobot(r.id);

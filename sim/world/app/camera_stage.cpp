@@ -60,8 +60,21 @@ CameraStage::CameraStage(const scenario::Scenario& sc)
 const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
                                                           const std::vector<RobotTruth>& truth,
                                                           std::int64_t stamp_ns,
-                                                          const Window& window) {
+                                                          const Window& window,
+                                                          FrameFate fate) {
   auto& im = *impl_;
+  if (fate == FrameFate::Drop) {
+    // A frame lost on the way: the vision service gets an empty image, which
+    // it answers as one with nothing seen (lockstep goes on).
+    sensor_msgs::msg::dds_::Image_& msg = im.frame;
+    msg.data().clear();
+    msg.header().stamp(dds::toTime(stamp_ns));
+    msg.header().frame_id("robot" + std::to_string(id) + "/camera");
+    msg.height(0);
+    msg.width(0);
+    msg.step(0);
+    return msg;
+  }
   core::Pose2 self;
   double pan = 0.0;
   for (std::size_t k = 0; k < truth.size(); ++k) {
@@ -92,6 +105,7 @@ const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
   cv::Mat img(rows, cols, CV_8UC(channels), msg.data().data(), step);
   im.renderer.renderInto(im.scene, cam, im.effects, im.rngs.at(id), img);
   if (img.data != msg.data().data()) throw core::Error("world: frame not drawn into its message");
+  if (fate == FrameFate::Blind) std::fill(msg.data().begin(), msg.data().end(), std::uint8_t{0});
   msg.header().stamp(dds::toTime(stamp_ns));
   msg.header().frame_id("robot" + std::to_string(id) + "/camera");
   msg.height(static_cast<std::uint32_t>(rows));

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "visform/scenario/scenario.hpp"
+#include "visform/world/fault_plan.hpp"
 #include "visform/world/window.hpp"
 #include "visform/world/world.hpp"
 
@@ -27,7 +28,8 @@ class CameraStage {
   // in a message of this stage's own: valid until its next render(). Only
   // the window `window` (clipped) is drawn, and the frame is its size.
   const sensor_msgs::msg::dds_::Image_& render(int id, const std::vector<RobotTruth>& truth,
-                                               std::int64_t stamp_ns, const Window& window = {});
+                                               std::int64_t stamp_ns, const Window& window = {},
+                                               FrameFate fate = FrameFate::Normal);
   // K = [fx 0 cx; 0 fy cy; 0 0 1] of §4.3.1 with fx = fy = (width / 2) / tan(hfov / 2).
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const;
 

@@ -66,7 +66,8 @@ void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
     try {
       for (std::size_t k = static_cast<std::size_t>(worker); k < b.shots.size(); k += n)
         publish_(b.shots[k].id,
-                 stage.render(b.shots[k].id, b.truth, b.stamp_ns, b.shots[k].window));
+                 stage.render(b.shots[k].id, b.truth, b.stamp_ns, b.shots[k].window,
+                              b.shots[k].fate));
     } catch (...) {
       failed = std::current_exception();
     }

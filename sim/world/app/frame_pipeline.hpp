@@ -44,6 +44,7 @@ class FramePipeline {
   struct Shot {
     int id = 0;
     Window window;  // all zeros: the whole image
+    FrameFate fate = FrameFate::Normal;  // a camera fault (blind, drop) of this frame
   };
   // Starts drawing the frames `shots` (cameras of the constructor's
   // `cameras`) of the scene `truth` at `stamp_ns`.

@@ -8,10 +8,12 @@
 // Exit codes: 0 the run ended (or was stopped), 1 some robot's services never
 // came up (or another error), 2 bad command line or scenario.
 
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 
 #include "visform/cli/program.hpp"
+#include "visform/core/error.hpp"
 #include "visform/dds/dds.hpp"
 #include "visform/scenario/scenario.hpp"
 #include "world_app.hpp"
@@ -41,6 +43,9 @@ int main(int argc, char** argv) {
                  "world.command_timeout)")
       ->check(cli::positive())
       ->check(cli::inRange(0, 86400));
+  std::string fault_fds;
+  app.add_option("--fault-fds", fault_fds,
+                 "R,W: the launcher's fault pipes (deploy/swarm up passes them; docs/architecture.md §3)");
   app.add_option("--startup-timeout", startup,
                  "wall seconds to wait for every robot's services, together")
       ->check(cli::positive())
@@ -73,6 +78,13 @@ int main(int argc, char** argv) {
     opt.startup_timeout = startup;
     opt.command_delay = delay_ms * 1e-3;
     opt.command_jitter = jitter_ms * 1e-3;
+    if (!fault_fds.empty()) {
+      int r = -1, w = -1;
+      char tail = 0;
+      if (std::sscanf(fault_fds.c_str(), "%d,%d%c", &r, &w, &tail) != 2 || r < 0 || w < 0)
+        throw visform::core::InputError("--fault-fds '" + fault_fds + "': want R,W (two file descriptors)");
+      opt.fault_fds = std::make_pair(r, w);
+    }
     visform::world::WorldApp world(sc, opt, shutdown);
     return world.run();
   });

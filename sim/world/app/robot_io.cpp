@@ -46,6 +46,16 @@ std::vector<std::string> RobotIo::missing() const {
   return out;
 }
 
+std::vector<int> RobotIo::matchTotals(const std::string& service) const {
+  if (service == "vision") {
+    if (!image) return {};
+    return {image->totalMatchedReaders(), pan.totalMatchedReaders(), pan_cmd.totalMatchedWriters()};
+  }
+  std::vector<int> out{odom.totalMatchedReaders(), cmd.totalMatchedWriters()};
+  if (observations) out.push_back(observations->totalMatchedReaders());
+  return out;
+}
+
 PanCommand toPanCommand(const visform::msg::Pan& m) {
   const auto& w = m.window();
   return {dds::toNanoseconds(m.stamp()), m.command(),

@@ -30,6 +30,9 @@ struct RobotIo {
           bool camera);
   // What of this robot's services has not matched yet ("controller", "vision").
   std::vector<std::string> missing() const;
+  // Matches so far of each endpoint of `service` (controller or vision): a
+  // restarted service has matched again once every one of them grew.
+  std::vector<int> matchTotals(const std::string& service) const;
 
   int id = 0;
   std::vector<int> leaders;  // its formation leaders (oracle observations)

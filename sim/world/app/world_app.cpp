@@ -101,7 +101,10 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
           std::string(dds::topics::kClock), dds::qos::clock())),
       ground_truth_(participant_.makeWriter<visform::msg::GroundTruthPubSubType>(
           std::string(dds::topics::kGroundTruth), dds::qos::groundTruth(),
-          {std::string(dds::topics::kWorldPartition)})) {
+          {std::string(dds::topics::kWorldPartition)})),
+      faults_(sc.faults, scenario::faultTargets(sc), core::Rng(sc.seed).fork(0xFA171),
+              core_.config().dt_ns, std::llround(sc.time.duration / sc.time.dt) * core_.config().dt_ns),
+      fault_link_(opt_.fault_fds, folder_.file("faults.jsonl")) {
   log_file_.open(folder_.file("world.log"));
   if (!log_file_) throw core::Error("cannot write " + folder_.file("world.log"));
   for (const auto& r : sc.robots) {
@@ -231,7 +234,7 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
   if (camera_tick && frames_) {
     std::vector<FramePipeline::Shot> draw;
     for (const CameraShot& s : shots)
-      if (s.draw) draw.push_back({s.id, s.window});
+      if (s.draw) draw.push_back({s.id, s.window, faults_.frame(s.id, stamp_ns)});
     if (frames_->submit(stamp_ns, truth, std::move(draw), opt_.lockstep))
       core_.framesSent(stamp_ns, shots);
     else
@@ -329,6 +332,8 @@ void WorldApp::trace(int robot, const char* event, std::int64_t stamp_ns) {
 void WorldApp::drainEvents() {
   for (auto& e : core_.world().takeEvents()) {
     log("event " + describe(e));
+    if (e.kind == "dead" || e.kind == "revived")
+      fault_link_.record({{"t", e.t}, {"kind", e.kind}, {"robots", e.robots}, {"detail", e.detail}});
     events_.push_back({e.t, e.kind, e.robots, e.detail});
   }
 }
@@ -429,6 +434,7 @@ int WorldApp::run() {
       interrupted = true;
       break;
     }
+    applyFaults(stamp_ns);
     publishTick(stamp_ns, core_.isCameraTick(n));
     if (opt_.lockstep) {
       gatherLockstep(stamp_ns, n == 0);
@@ -449,6 +455,8 @@ int WorldApp::run() {
     // real time would otherwise pass whole seconds of sim time unreported,
     // and launchers and tests that act at a sim time watch this file.
     const bool sim_second = ((n + 1) * dt_ns) % 1'000'000'000 == 0;
+    // A killed world (a fault) leaves its ground truth up to the last second.
+    if (sim_second) csv_->flush();
     if (now >= next_progress || sim_second) {
       const double wall = std::chrono::duration<double>(now - wall_start_).count();
       const double rtf = wall > 0 ? world.time() / wall : 0.0;

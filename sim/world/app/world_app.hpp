@@ -11,11 +11,14 @@
 #include <chrono>
 #include <cstdint>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "fault_link.hpp"
 #include "frame_pipeline.hpp"
 #include "robot_io.hpp"
 #include "visform/dds/dds.hpp"
@@ -23,6 +26,7 @@
 #include "visform/metrics/run_log.hpp"
 #include "visform/scenario/scenario.hpp"
 #include "visform/world/delay_line.hpp"
+#include "visform/world/fault_plan.hpp"
 #include "visform/world/run_record.hpp"
 #include "visform/world/world_core.hpp"
 
@@ -42,6 +46,8 @@ struct WorldOptions {
   double progress_period = 1.0;   // wall seconds between progress lines / status writes
   std::string scheduling =
       "normal";  // the world's policy (core::useLockstepScheduling), for run.json
+  // The launcher's fault pipes (read, write): --fault-fds (fault_link.hpp).
+  std::optional<std::pair<int, int>> fault_fds;
 };
 
 // run()'s exit code when some robot's services never came up.
@@ -68,6 +74,13 @@ class WorldApp {
   void drainEvents();
   void writeStatus(metrics::RunState state, double rtf, const std::string& error = "");
   void finish(bool interrupted, double wall_s);
+  // Faults (world_faults.cpp): what the launcher sent, then the faults due now.
+  void applyFaults(std::int64_t stamp_ns);
+  void fromLauncher(const nlohmann::json& m, std::int64_t stamp_ns);
+  void execute(const scenario::Fault& f, std::int64_t stamp_ns);
+  void processDone(const scenario::Fault& f, const nlohmann::json& ack, std::int64_t stamp_ns);
+  void awaitRejoin(const scenario::Fault& f, const std::vector<int>& before, std::int64_t stamp_ns);
+  RobotIo* io(int id);
 
   const scenario::Scenario& sc_;
   WorldOptions opt_;
@@ -93,6 +106,9 @@ class WorldApp {
   void trace(int robot, const char* event, std::int64_t stamp_ns);
   metrics::TrajectoryLog trajectory_;
   std::vector<metrics::RunEvent> events_;
+  FaultPlan faults_;
+  FaultLink fault_link_;
+  std::map<int, scenario::Fault> faults_in_flight_;  // realtime: sent, not answered yet
   std::chrono::steady_clock::time_point wall_start_;
   // Vision mode only. Last member: its thread publishes through robots_ and
   // traces into timing_, so it stops before they go.

@@ -82,12 +82,17 @@ void WorldCore::framesSent(std::int64_t stamp_ns, const std::vector<CameraShot>&
 void WorldCore::expect(int id, std::int64_t stamp_ns, WallTime now, bool first_tick) {
   Robot& r = robot(id);
   r.tick_ns = stamp_ns;
+  if (r.wait && r.rejoining && answered(id)) r.rejoining = false;
   r.wait.reset();
   if (!world_.alive(id)) return;
   Wait w;
   w.stamp_ns = stamp_ns;
   w.timeout_s = config_.command_timeout_s;
   w.deadline = now + wallSeconds(config_.command_timeout_s);
+  if (r.rejoining) {
+    w.deadline += wallSeconds(config_.first_tick_grace_s);
+    w.timeout_s += config_.first_tick_grace_s;
+  }
   if (first_tick) {
     // One grace for every robot together: robots waited for in turn do not
     // each add it, and each still gets a whole command timeout of its own.
@@ -182,6 +187,17 @@ bool WorldCore::onCommand(int id, const VelocityCommand& c, WallTime now) {
   }
   apply(r, c, now);
   return true;
+}
+
+void WorldCore::rejoin(int id, const std::string& why) {
+  Robot& r = robot(id);
+  if (!world_.alive(id)) {
+    world_.revive(id, why);
+    r.pans_due.clear();
+    r.pan_answers.clear();
+    r.window = {};
+  }
+  r.rejoining = true;
 }
 
 void WorldCore::declareDead(Robot& r, const std::string& why) {

@@ -1,7 +1,7 @@
 # Pure parts of the distributed system: sim/world's physics, world and tick
 # protocol (WorldCore), and the controller service's core (closed through the
 # pure world, no DDS).
-visform_test(test_world SOURCES test_physics.cpp test_world.cpp test_world_core.cpp test_delay_line.cpp
+visform_test(test_world SOURCES test_physics.cpp test_world.cpp test_world_core.cpp test_delay_line.cpp test_fault_plan.cpp
              DEPS visform::world)
 if(TARGET visform_controller_core)
   add_subdirectory(controller)

@@ -372,3 +372,22 @@ TEST(WorldCore, AnswersOfFramesInFlightAreAppliedInFrameOrder) {
 TEST(WorldCore, RejectsACameraOfARobotItDoesNotHave) {
   EXPECT_THROW(WorldCore(threeRobots(), lockstep(), {2, 9}), core::InputError);
 }
+
+TEST(WorldCore, ARejoiningRobotIsAliveAtOnceAndItsFirstAnswerGetsTheGrace) {
+  ProtocolConfig c = lockstep();
+  c.first_tick_grace_s = 5.0;
+  Started s(c);
+  WorldCore& core = s.core;
+  core.expect(1, 0, kT0, false);
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);
+  ASSERT_FALSE(core.world().alive(1));
+  core.rejoin(1, "robot1/controller started again and matched");
+  EXPECT_TRUE(core.world().alive(1));
+  core.expect(1, 10 * kMs, kT0, false);
+  EXPECT_TRUE(core.waiting(1));
+  EXPECT_NE(core.poll(1, kT0 + milliseconds(6000)), WorldCore::Poll::Dead);  // 2 s + 5 s grace
+  EXPECT_TRUE(core.onCommand(1, {10 * kMs, 0.1, 0.0}, kT0 + milliseconds(6000)));
+  EXPECT_TRUE(core.answered(1));
+  core.expect(1, 20 * kMs, kT0 + milliseconds(6000), false);  // once answered: no more grace
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(8001)), WorldCore::Poll::Dead);
+}

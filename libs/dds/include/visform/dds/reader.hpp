@@ -64,6 +64,8 @@ class Reader {
   void onData(std::function<void()> callback) { core_->onData(std::move(callback)); }
 
   int matchedWriters() const { return core_->matchedWriters(); }
+  // Writers matched so far, ended ones included: a restarted writer adds one.
+  int totalMatchedWriters() const { return core_->totalMatchedWriters(); }
   // Writers whose liveliness is currently asserted (needs a liveliness lease in the Qos).
   int aliveWriters() const { return core_->aliveWriters(); }
   bool waitForWriters(int count, std::chrono::milliseconds timeout) const {

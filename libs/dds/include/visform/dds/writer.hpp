@@ -27,6 +27,8 @@ class Writer {
   bool write(const Message& message) { return core_->write(&message); }
 
   int matchedReaders() const { return core_->matchedReaders(); }
+  // Readers matched so far, ended ones included: a restarted reader adds one.
+  int totalMatchedReaders() const { return core_->totalMatchedReaders(); }
   // True once at least `count` readers matched, false after `timeout`.
   bool waitForReaders(int count, std::chrono::milliseconds timeout) const {
     return core_->waitForReaders(count, timeout);

@@ -14,6 +14,7 @@
 #include "visform/control/leader.hpp"
 #include "visform/core/se2.hpp"
 #include "visform/formation/graph.hpp"
+#include "visform/scenario/faults.hpp"
 
 namespace visform::scenario {
 
@@ -108,6 +109,7 @@ struct Scenario {
   CameraConfig camera;
   MarkerConfig markers;
   WorldConfig world;
+  FaultSchedule faults;  // `faults:` and `restart:` (faults.hpp)
 
   const RobotConfig& robot(int id) const;  // throws core::InputError for an unknown id
   std::vector<int> followers() const;      // in topological order

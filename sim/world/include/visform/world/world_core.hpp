@@ -134,6 +134,12 @@ class WorldCore {
   // would stall for the timeout again), or any (realtime).
   bool onCommand(int id, const VelocityCommand& c, WallTime now);
 
+  // A service of robot id was started again and has matched (lockstep): the
+  // robot is alive from this tick on (revived if it was dead) and its
+  // answers are waited for, the first one with the first tick's grace
+  // (the new process is still finishing discovery). `why` goes to events.
+  void rejoin(int id, const std::string& why);
+
   enum class Poll {
     Wait,            // keep waiting (lockstep) / nothing to do (realtime)
     ResendOdometry,  // lockstep: send the robot its odometry again
@@ -168,6 +174,7 @@ class WorldCore {
     std::map<std::int64_t, PanCommand> pan_answers;
     Window window;  // of its next frame: what its vision asked for last (clipped)
     std::optional<Wait> wait;
+    bool rejoining = false;  // rejoin(): the next waits get the first tick's grace
     bool lastFrameUnanswered() const {
       return frame_sent_ns >= 0 && frame_answered_ns < frame_sent_ns;
     }

@@ -53,6 +53,7 @@ class WriterCore {
 
   bool write(const void* sample);
   int matchedReaders() const;
+  int totalMatchedReaders() const;
   bool waitForReaders(int count, std::chrono::milliseconds timeout) const;
   const std::string& topic() const;
 
@@ -78,6 +79,7 @@ class ReaderCore {
   // no callback; returns once a running call has ended).
   void onData(std::function<void()> callback);
   int matchedWriters() const;
+  int totalMatchedWriters() const;
   int aliveWriters() const;
   bool waitForWriters(int count, std::chrono::milliseconds timeout) const;
   const std::string& topic() const;

@@ -1,0 +1,203 @@
+// WorldApp's part of fault campaigns (docs/architecture.md §3, "Faults"):
+// the plan says what is due at a tick, camera faults are the world's own,
+// process faults go to the launcher through the fault link, and in lockstep
+// the tick is held until the launcher answered (and, for a start, until the
+// new process matched), so every run of a scenario puts them on the same tick.
+#include <algorithm>
+#include <thread>
+
+#include "world_app.hpp"
+
+namespace visform::world {
+
+using Clock = std::chrono::steady_clock;
+using scenario::Fault;
+using scenario::FaultAction;
+
+namespace {
+
+constexpr std::chrono::milliseconds kAnswerWait{30'000};  // a stop may take the launcher's grace
+
+double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+std::string serviceOf(const std::string& target) {
+  const auto slash = target.find('/');
+  return slash == std::string::npos ? "" : target.substr(slash + 1);
+}
+
+nlohmann::json describeFault(const Fault& f) {
+  nlohmann::json j{{"t", seconds(f.at_ns)}, {"kind", "fault"}, {"action", toString(f.action)},
+                   {"target", f.target}, {"origin", f.origin}};
+  if (f.action == FaultAction::Pause || isCameraAction(f.action)) j["duration"] = f.duration;
+  if (f.action == FaultAction::Drop) j["fraction"] = f.fraction;
+  return j;
+}
+
+}  // namespace
+
+RobotIo* WorldApp::io(int id) {
+  for (auto& r : robots_)
+    if (r->id == id) return r.get();
+  return nullptr;
+}
+
+void WorldApp::applyFaults(std::int64_t stamp_ns) {
+  for (const auto& m : fault_link_.poll()) fromLauncher(m, stamp_ns);
+  for (const Fault& f : faults_.takeDue(stamp_ns)) execute(f, stamp_ns);
+}
+
+void WorldApp::fromLauncher(const nlohmann::json& m, std::int64_t stamp_ns) {
+  const std::string type = m.value("type", "");
+  const double t = seconds(stamp_ns);
+  if (type == "ack") {  // realtime: a fault sent earlier
+    const auto it = faults_in_flight_.find(m.value("seq", -1));
+    if (it == faults_in_flight_.end()) return;
+    processDone(it->second, m, stamp_ns);
+    faults_in_flight_.erase(it);
+  } else if (type == "exited") {
+    // A process ended outside the schedule (a crash, `kill -9` by hand).
+    const std::string target = m.value("target", "");
+    const bool failure = m.value("failure", true);
+    nlohmann::json line = m;
+    line["t"] = t;
+    line["kind"] = "exited";
+    line.erase("type");
+    fault_link_.record(line);
+    if (const auto next = faults_.ended(target, failure, stamp_ns))
+      fault_link_.record({{"t", t}, {"kind", "restart_scheduled"}, {"target", target},
+                          {"at", seconds(next->at_ns)}, {"origin", next->origin}});
+  } else if (type == "inject") {
+    const auto action = scenario::faultActionFromString(m.value("action", ""));
+    const std::string pattern = m.value("target", "");
+    const auto targets =
+        action ? scenario::targetsFor(*action, pattern, faults_.names()) : std::vector<std::string>{};
+    if (targets.empty()) {
+      fault_link_.record({{"t", t}, {"kind", "rejected"}, {"request", m},
+                          {"detail", "no target of this action matches"}});
+      return;
+    }
+    for (const auto& target : targets) {
+      Fault f;
+      f.at_ns = stamp_ns;
+      f.target = target;
+      f.action = *action;
+      f.duration = m.value("duration", 0.0);
+      f.fraction = m.value("fraction", 1.0);
+      f.origin = "swarm " + toString(*action);
+      faults_.inject(f);
+    }
+  } else if (type == "chaos") {
+    scenario::FaultEntry e;
+    const double rate = m.value("rate", 1.0);
+    e.every = 1.0 / rate;
+    e.jitter = 0.45 / rate;
+    e.until = m.value("duration", 60.0);
+    e.target = m.value("targets", "robot*/*");
+    e.action = FaultAction::Kill;
+    scenario::RestartPolicy p;
+    p.pattern = e.target;
+    p.delay = m.value("restart_delay", 0.5);
+    p.max = 0;
+    const int n = faults_.addCampaign(e, m.value("seed", std::uint64_t{1}), stamp_ns, p);
+    nlohmann::json line = m;
+    line["t"] = t;
+    line["kind"] = "chaos";
+    line["faults"] = n;
+    line.erase("type");
+    fault_link_.record(line);
+  } else if (!type.empty()) {  // resumed, note: what the launcher saw, at this tick
+    nlohmann::json line = m;
+    line["t"] = t;
+    line["kind"] = type;
+    line.erase("type");
+    fault_link_.record(line);
+  }
+}
+
+void WorldApp::execute(const Fault& f, std::int64_t stamp_ns) {
+  nlohmann::json line = describeFault(f);
+  if (isCameraAction(f.action)) {
+    faults_.beginCamera(f);
+    line["result"] = "applied";
+    fault_link_.record(line);
+    log("fault: " + toString(f.action) + " " + f.target + " for " + std::to_string(f.duration) + " s");
+    return;
+  }
+  if (!fault_link_.connected()) {
+    line["result"] = "skipped";
+    line["detail"] = "no launcher to carry it out (visform-world --fault-fds; deploy/swarm up)";
+    fault_link_.record(line);
+    return;
+  }
+  log("fault: " + toString(f.action) + " " + f.target + " at t=" + std::to_string(seconds(stamp_ns)));
+  nlohmann::json req{{"type", "fault"},          {"t", seconds(stamp_ns)}, {"action", toString(f.action)},
+                     {"target", f.target},       {"duration", f.duration}};
+  if (f.target == "world") {  // no answer will come: the log line goes first
+    line["result"] = "requested";
+    fault_link_.record(line);
+    fault_link_.send(req);
+    const auto until = Clock::now() + kAnswerWait;
+    while (Clock::now() < until && !shutdown_.requested())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    return;
+  }
+  const auto id = robotOf(f.target);
+  RobotIo* r = id ? io(*id) : nullptr;
+  const bool starts = f.action == FaultAction::Start || f.action == FaultAction::Restart;
+  const std::vector<int> before = r && starts ? r->matchTotals(serviceOf(f.target)) : std::vector<int>{};
+  if (!opt_.lockstep) {
+    faults_in_flight_[fault_link_.send(req)] = f;
+    return;
+  }
+  const auto ack = fault_link_.request(req, kAnswerWait);
+  processDone(f, ack.value_or(nlohmann::json{{"ok", false}, {"detail", "no answer from the launcher"}}),
+              stamp_ns);
+  if (starts && r && ack && ack->value("ok", false)) awaitRejoin(f, before, stamp_ns);
+}
+
+void WorldApp::processDone(const Fault& f, const nlohmann::json& ack, std::int64_t stamp_ns) {
+  nlohmann::json line = describeFault(f);
+  line["t"] = seconds(stamp_ns);
+  line["result"] = ack.value("ok", false) ? "done" : "failed";
+  for (const char* k : {"pid_before", "pid_after", "detail"})
+    if (ack.contains(k)) line[k] = ack[k];
+  fault_link_.record(line);
+  if (!ack.value("ok", false)) return;
+  if (f.action == FaultAction::Kill || f.action == FaultAction::Stop)
+    if (const auto next = faults_.ended(f.target, f.action == FaultAction::Kill, stamp_ns))
+      fault_link_.record({{"t", seconds(stamp_ns)}, {"kind", "restart_scheduled"}, {"target", f.target},
+                          {"at", seconds(next->at_ns)}, {"origin", next->origin}});
+}
+
+void WorldApp::awaitRejoin(const Fault& f, const std::vector<int>& before, std::int64_t stamp_ns) {
+  // Lockstep: the tick waits until the new process matched every endpoint of
+  // its service (a fresh participant adds a match to each), then the robot
+  // is alive from this tick on: the same tick on every run.
+  RobotIo& r = *io(*robotOf(f.target));
+  const std::string service = serviceOf(f.target);
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
+  bool matched = false;
+  while (!shutdown_.requested() && Clock::now() < deadline) {
+    const auto now_totals = r.matchTotals(service);
+    matched = now_totals.size() == before.size() &&
+              std::equal(now_totals.begin(), now_totals.end(), before.begin(),
+                         [](int a, int b) { return a > b; });
+    if (matched) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const double waited = std::chrono::duration<double>(Clock::now() - start).count();
+  fault_link_.record({{"t", seconds(stamp_ns)}, {"kind", matched ? "matched" : "not_matched"},
+                      {"target", f.target}, {"wait_s", waited}});
+  if (!matched) {
+    log("world: " + f.target + " did not match again within " + std::to_string(opt_.startup_timeout) +
+        " s of its start");
+    return;
+  }
+  // Matched on our side is not yet matched on the peer's: a beat, as at start-up.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  core_.rejoin(r.id, f.target + " started again and matched");
+  drainEvents();
+}
+
+}  // namespace visform::world
