@@ -1,5 +1,5 @@
-# The demo (demo.yaml) under a fault campaign in simulation time: robot 2's
-# vision is killed and started again, robot 3's controller is paused (shorter
+# The demo (demo.yaml) under a fault campaign in simulation time: robot 3's
+# vision is killed and started again, robot 2's controller is paused (shorter
 # than world.command_timeout: no death), robot 3's camera goes blind for a
 # second, and near the end the leader's controller is killed (its restart
 # policy starts it again). In lockstep two runs give the same
@@ -19,9 +19,9 @@ robots:
   - {id: 2, pose: [-2, -1, 0], speed: 0.01, follow: {leader: 1, ell: 2.0, alpha_deg: 45}}
   - {id: 3, pose: [-2, 1, 0], speed: 0.01, follow: {leader: 1, ell: 2.0, alpha_deg: -45}}
 faults:
-  - {at: 6.0, target: robot2/vision, action: kill}
-  - {at: 6.5, target: robot2/vision, action: start}
-  - {at: 9.0, target: robot3/controller, action: pause, duration: 0.3}
+  - {at: 6.0, target: robot3/vision, action: kill}
+  - {at: 6.5, target: robot3/vision, action: start}
+  - {at: 9.0, target: robot2/controller, action: pause, duration: 0.3}
   - {at: 11.0, target: robot3/camera, action: blind, duration: 1.0}
   - {at: 16.0, target: robot1/controller, action: kill}
 restart:
