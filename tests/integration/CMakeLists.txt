@@ -66,3 +66,8 @@ visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world/CMakeLists.txt)
   add_subdirectory(world)
 endif()
+# Fault campaigns (README "Fault experiments"): ctest -L faults, under 3 minutes.
+visform_integration_test(swarm_faults_demo swarm_faults_demo_test.py DOMAIN 60 TIMEOUT 400)
+visform_integration_test(swarm_faults_seven swarm_faults_seven_test.py DOMAIN 70 TIMEOUT 300)
+visform_integration_test(swarm_faults_chaos swarm_faults_chaos_test.py DOMAIN 71 TIMEOUT 300)
+set_tests_properties(swarm_faults_demo swarm_faults_seven swarm_faults_chaos PROPERTIES LABELS "integration;faults")

@@ -11,12 +11,16 @@ campaigns (these come in through the control FIFO next to the state file).
 """
 import json
 import os
+import re
 import signal
 import stat
 import threading
 import time
 
 from .procs import utc_now
+
+
+MODE_LINE = re.compile(rb"controller robot(\d+): t=([0-9.eE+-]+) s: mode ([A-Za-z-]+)")
 
 
 def control_path(state_path):
@@ -55,6 +59,7 @@ class FaultAgent:
         threading.Thread(target=self._world_loop, daemon=True).start()
         if self.control:
             threading.Thread(target=self._control_loop, daemon=True).start()
+        threading.Thread(target=self._mode_loop, daemon=True).start()
 
     def close(self):
         self.stopping = True
@@ -122,6 +127,27 @@ class FaultAgent:
                                by="swarm " + str(req.get("action")))
                 if ack is not None:
                     self.send(dict(ack, type="command", action=req.get("action"), target=req.get("target")))
+
+    def _mode_loop(self):
+        """A follower's mode changes (stopped, lf-fallback, re-acquired: tracking ...) as its
+        controller logs them, with the controller's own sim time, to faults.jsonl."""
+        offsets = {}
+        while not self.stopping:
+            for c in list(self.swarm.children):
+                if not c.name.endswith("/controller"):
+                    continue
+                try:
+                    with open(c.log_path, "rb") as f:
+                        f.seek(offsets.get(c.name, 0))
+                        data = f.read()
+                except OSError:
+                    continue
+                end = data.rfind(b"\n") + 1
+                offsets[c.name] = offsets.get(c.name, 0) + end
+                for m in MODE_LINE.finditer(data[:end]):
+                    self.send({"type": "mode", "target": c.name, "t": round(float(m.group(2)), 6),
+                               "mode": m.group(3).decode()})
+            time.sleep(0.2)
 
     # --- actions ----------------------------------------------------------------
     def _child(self, name):

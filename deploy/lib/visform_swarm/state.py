@@ -5,6 +5,7 @@ or --state FILE choose another (tests use their own).
 """
 import json
 import os
+import threading
 
 
 def default_path():
@@ -28,7 +29,7 @@ def pid_alive(pid):
 
 
 def write(path, data):
-    tmp = path + ".tmp"
+    tmp = f"{path}.{os.getpid()}.{threading.get_ident()}.tmp"  # the launcher writes from two threads
     with open(tmp, "w") as f:
         json.dump(data, f, indent=2)
         f.write("\n")

@@ -217,7 +217,7 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
                                  static_cast<double>(core_.config().dt_ns) * 1e-9);
     io->last_rates = o;
     io->last_odom = dds::makeOdometry(io->id, {stamp_ns, o.v, o.w}, io->dead_reckoning.pose());
-    io->odom.write(io->last_odom);
+    if (core_.odometryDue(io->id, stamp_ns)) io->odom.write(io->last_odom);
     if (!camera_tick) continue;
     if (io->observations)
       io->observations->write(oracleObservations(io->id, io->leaders, truth,
@@ -333,7 +333,7 @@ void WorldApp::drainEvents() {
   for (auto& e : core_.world().takeEvents()) {
     log("event " + describe(e));
     if (e.kind == "dead" || e.kind == "revived")
-      fault_link_.record({{"t", e.t}, {"kind", e.kind}, {"robots", e.robots}, {"detail", e.detail}});
+      fault_link_.record({{"t", std::round(e.t * 1e6) / 1e6}, {"kind", e.kind}, {"robots", e.robots}, {"detail", e.detail}});
     events_.push_back({e.t, e.kind, e.robots, e.detail});
   }
 }

@@ -17,8 +17,11 @@ using scenario::FaultAction;
 namespace {
 
 constexpr std::chrono::milliseconds kAnswerWait{30'000};  // a stop may take the launcher's grace
+constexpr std::chrono::milliseconds kRejoinWait{8'000};
+constexpr int kRejoinTries = 3;
 
-double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+// Divided, not multiplied by 1e-9: 5.72 s prints as 5.72, not 5.720000000000001.
+double seconds(std::int64_t ns) { return static_cast<double>(ns) / 1e9; }
 
 std::string serviceOf(const std::string& target) {
   const auto slash = target.find('/');
@@ -105,9 +108,9 @@ void WorldApp::fromLauncher(const nlohmann::json& m, std::int64_t stamp_ns) {
     line["faults"] = n;
     line.erase("type");
     fault_link_.record(line);
-  } else if (!type.empty()) {  // resumed, note: what the launcher saw, at this tick
+  } else if (!type.empty()) {  // resumed, mode: what the launcher saw, at this tick
     nlohmann::json line = m;
-    line["t"] = t;
+    if (!line.contains("t")) line["t"] = t;  // a mode change carries its controller's time
     line["kind"] = type;
     line.erase("type");
     fault_link_.record(line);
@@ -173,27 +176,44 @@ void WorldApp::awaitRejoin(const Fault& f, const std::vector<int>& before, std::
   // Lockstep: the tick waits until the new process matched every endpoint of
   // its service (a fresh participant adds a match to each), then the robot
   // is alive from this tick on: the same tick on every run.
+  // A process that has not matched within kRejoinWait is started once more
+  // (seen now and then: a new participant whose endpoints never reach the
+  // world), at most kRejoinTries times.
   RobotIo& r = *io(*robotOf(f.target));
   const std::string service = serviceOf(f.target);
-  const auto start = Clock::now();
-  const auto deadline = start + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
   bool matched = false;
-  while (!shutdown_.requested() && Clock::now() < deadline) {
-    const auto now_totals = r.matchTotals(service);
-    matched = now_totals.size() == before.size() &&
-              std::equal(now_totals.begin(), now_totals.end(), before.begin(),
-                         [](int a, int b) { return a > b; });
-    if (matched) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::vector<int> totals = before;
+  for (int attempt = 1; attempt <= kRejoinTries && !matched && !shutdown_.requested(); ++attempt) {
+    const auto start = Clock::now();
+    const auto deadline = start + std::min(kRejoinWait, std::chrono::milliseconds(std::llround(
+                                                            opt_.startup_timeout * 1e3)));
+    while (!shutdown_.requested() && Clock::now() < deadline) {
+      const auto now_totals = r.matchTotals(service);
+      matched = now_totals.size() == totals.size() &&
+                std::equal(now_totals.begin(), now_totals.end(), totals.begin(),
+                           [](int a, int b) { return a > b; });
+      if (matched) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    const double waited = std::chrono::duration<double>(Clock::now() - start).count();
+    nlohmann::json line{{"t", seconds(stamp_ns)}, {"kind", matched ? "matched" : "not_matched"},
+                        {"target", f.target}, {"wait_s", waited}};
+    if (!matched) line["match_totals"] = {{"before", totals}, {"now", r.matchTotals(service)}};
+    fault_link_.record(line);
+    if (matched || attempt == kRejoinTries) break;
+    log("world: " + f.target + " did not match again within " + std::to_string(waited) +
+        " s of its start: restarting it");
+    totals = r.matchTotals(service);
+    nlohmann::json req{{"type", "fault"}, {"t", seconds(stamp_ns)}, {"action", "restart"},
+                       {"target", f.target}, {"duration", 0.0}};
+    Fault again = f;
+    again.action = FaultAction::Restart;
+    again.origin = "rejoin retry " + std::to_string(attempt);
+    const auto ack = fault_link_.request(req, kAnswerWait);
+    processDone(again, ack.value_or(nlohmann::json{{"ok", false}}), stamp_ns);
+    if (!ack || !ack->value("ok", false)) break;
   }
-  const double waited = std::chrono::duration<double>(Clock::now() - start).count();
-  fault_link_.record({{"t", seconds(stamp_ns)}, {"kind", matched ? "matched" : "not_matched"},
-                      {"target", f.target}, {"wait_s", waited}});
-  if (!matched) {
-    log("world: " + f.target + " did not match again within " + std::to_string(opt_.startup_timeout) +
-        " s of its start");
-    return;
-  }
+  if (!matched) return;
   // Matched on our side is not yet matched on the peer's: a beat, as at start-up.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   core_.rejoin(r.id, f.target + " started again and matched");

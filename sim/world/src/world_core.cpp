@@ -62,11 +62,25 @@ std::vector<CameraShot> WorldCore::cameraTick(std::int64_t stamp_ns) {
     if (!r.camera) continue;
     const bool live = config_.lockstep && world_.alive(r.id);
     if (!live && r.lastFrameUnanswered()) r.window = {};
-    const bool due = live || r.frame_sent_ns < 0 || r.frame_answered_ns >= r.frame_sent_ns ||
+    // Lockstep, dead: probes only, answered or not (a frame per answer would
+    // make what its vision saw depend on how fast it answered).
+    const bool answered_last = !config_.lockstep && r.frame_answered_ns >= r.frame_sent_ns;
+    const bool due = live || r.frame_sent_ns < 0 || answered_last ||
                      stamp_ns - r.frame_sent_ns >= config_.probe_ns;
     shots.push_back({r.id, r.window, due});
   }
   return shots;
+}
+
+bool WorldCore::odometryDue(int id, std::int64_t stamp_ns) {
+  Robot& r = robot(id);
+  if (!config_.lockstep || world_.alive(id)) {
+    r.odom_probe_ns = -1;
+    return true;
+  }
+  if (r.odom_probe_ns >= 0 && stamp_ns - r.odom_probe_ns < config_.probe_ns) return false;
+  r.odom_probe_ns = stamp_ns;
+  return true;
 }
 
 void WorldCore::framesSent(std::int64_t stamp_ns, const std::vector<CameraShot>& shots) {
@@ -90,8 +104,8 @@ void WorldCore::expect(int id, std::int64_t stamp_ns, WallTime now, bool first_t
   w.timeout_s = config_.command_timeout_s;
   w.deadline = now + wallSeconds(config_.command_timeout_s);
   if (r.rejoining) {
-    w.deadline += wallSeconds(config_.first_tick_grace_s);
-    w.timeout_s += config_.first_tick_grace_s;
+    w.deadline += wallSeconds(config_.rejoin_grace_s);
+    w.timeout_s += config_.rejoin_grace_s;
   }
   if (first_tick) {
     // One grace for every robot together: robots waited for in turn do not

@@ -375,7 +375,7 @@ TEST(WorldCore, RejectsACameraOfARobotItDoesNotHave) {
 
 TEST(WorldCore, ARejoiningRobotIsAliveAtOnceAndItsFirstAnswerGetsTheGrace) {
   ProtocolConfig c = lockstep();
-  c.first_tick_grace_s = 5.0;
+  c.rejoin_grace_s = 5.0;
   Started s(c);
   WorldCore& core = s.core;
   core.expect(1, 0, kT0, false);
@@ -390,4 +390,20 @@ TEST(WorldCore, ARejoiningRobotIsAliveAtOnceAndItsFirstAnswerGetsTheGrace) {
   EXPECT_TRUE(core.answered(1));
   core.expect(1, 20 * kMs, kT0 + milliseconds(6000), false);  // once answered: no more grace
   EXPECT_EQ(core.poll(1, kT0 + milliseconds(8001)), WorldCore::Poll::Dead);
+}
+
+TEST(WorldCore, InLockstepADeadRobotGetsFramesAndOdometryOnlyAsProbes) {
+  Started s(lockstep());
+  WorldCore& core = s.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(2, 0, kT0, false);
+  ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  EXPECT_TRUE(core.odometryDue(2, 10 * kMs));  // the first after its death
+  EXPECT_FALSE(core.odometryDue(2, 20 * kMs));
+  EXPECT_TRUE(core.odometryDue(3, 20 * kMs));  // a live robot: every tick
+  EXPECT_TRUE(core.odometryDue(2, 1010 * kMs));
+  // Its vision answering at once does not bring the next frame sooner.
+  core.onPanCommand(2, {0, 0.0, {}});
+  EXPECT_FALSE(shotOf(core.cameraTick(30 * kMs), 2).draw);
+  EXPECT_TRUE(shotOf(core.cameraTick(1000 * kMs), 2).draw);
 }

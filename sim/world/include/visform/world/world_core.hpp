@@ -48,6 +48,9 @@ struct ProtocolConfig {
   // answers. Unbounded, frames pushed to a killed reader fill the world's
   // shared-memory segment until discovery drops the reader.
   std::int64_t probe_ns = 1'000'000'000;
+  // Lockstep: a rejoining robot's first answer may take this long (wall):
+  // its surviving service works through what came while the robot was dead.
+  double rejoin_grace_s = 10.0;
   // Lockstep: a dead robot is alive again once its services answer a tick
   // at most this many ticks old (at least two camera periods).
   std::int64_t revive_ticks = 10;
@@ -110,6 +113,11 @@ class WorldCore {
   // (a restarted vision service has no region yet), and so is a dead
   // robot's in lockstep.
   std::vector<CameraShot> cameraTick(std::int64_t stamp_ns);
+  // Whether robot id's odometry of stamp_ns is sent: always, but a dead
+  // robot's in lockstep only every probe_ns (from its death on), like its
+  // frames, so that what its surviving services get while it is dead is the
+  // same on every run (they answer those samples before it rejoins).
+  bool odometryDue(int id, std::int64_t stamp_ns);
   // The shots of cameraTick(stamp_ns) were sent to be drawn / were dropped.
   void framesSent(std::int64_t stamp_ns, const std::vector<CameraShot>& shots);
   void framesDropped() { ++counts_.frames_dropped; }
@@ -174,7 +182,8 @@ class WorldCore {
     std::map<std::int64_t, PanCommand> pan_answers;
     Window window;  // of its next frame: what its vision asked for last (clipped)
     std::optional<Wait> wait;
-    bool rejoining = false;  // rejoin(): the next waits get the first tick's grace
+    bool rejoining = false;
+    std::int64_t odom_probe_ns = -1;  // lockstep, dead: the last odometry sent  // rejoin(): the next waits get the first tick's grace
     bool lastFrameUnanswered() const {
       return frame_sent_ns >= 0 && frame_answered_ns < frame_sent_ns;
     }

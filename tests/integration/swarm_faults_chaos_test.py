@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""`deploy/swarm chaos` on seven.yaml (issue "Fault campaigns", must-show):
+a bounded random campaign of >= 20 kills, each followed by a start, over 64 s
+simulated. No hang (the launcher ends within a bound), no process left, a
+complete run folder, every follower back in spec within 5 s (sim) of the
+last recovery. --measure oracle, so that it fits the test budget (every
+process kind but the world is then the controllers; the vision services'
+campaign is the longer documented run, README "Fault experiments").
+Skipped (77; under CI=true a failure) when not built.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import domain_spread  # noqa: E402
+from fault_helpers import BIN, PROGRAMS, SRC, SWARM, complete, fault_lines, leftover_processes  # noqa: E402
+from swarm_helpers import Checks, load_json, skip_unless_built, wait_running  # noqa: E402
+
+check = Checks()
+BOUND_S = 170  # wall seconds the whole run may take
+
+
+def main():
+    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    if rc is not None:
+        return rc
+    domain_spread.apply()
+    with tempfile.TemporaryDirectory(prefix="visform-faults-chaos-") as tmp:
+        with open(os.path.join(SRC, "deploy", "scenarios", "seven.yaml")) as f:
+            text = f.read().replace("duration: 30", "duration: 64")
+        scen = os.path.join(tmp, "seven-chaos.yaml")
+        with open(scen, "w") as f:
+            f.write(text + "\nworld: {command_timeout: 0.5}\n")
+        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
+        run = os.path.join(tmp, "run")
+        t0 = time.monotonic()
+        p = subprocess.Popen([SWARM, "up", scen, "--build", BIN, "--out", run, "--mode", "lockstep",
+                              "--measure", "oracle", "--no-plots", "--timeout", str(BOUND_S)],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        check(wait_running(run, p, 0.5), "the swarm runs")
+        c = subprocess.run([SWARM, "chaos", "--rate", "0.6", "--seed", "7", "--duration", "42"],
+                           capture_output=True, text=True, env=env, timeout=30)
+        check(c.returncode == 0, f"swarm chaos accepted ({c.stdout.strip()}{c.stderr.strip()})")
+        try:
+            out, _ = p.communicate(timeout=BOUND_S + 60)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            out, _ = p.communicate()
+            check(False, "no hang: the launcher ended within its bound")
+        print(out[-2000:])
+        check(p.returncode == 0, f"swarm up exit 0 (got {p.returncode}) after {time.monotonic() - t0:.0f} s")
+        check(not complete(run), f"run folder complete: {complete(run)}")
+        check(not leftover_processes(run), f"no process left: {leftover_processes(run)}")
+        lines = fault_lines(run)
+        faults = [x for x in lines if x.get("kind") == "fault" and x.get("result") == "done"]
+        kills = [x for x in faults if x["action"] == "kill"]
+        starts = [x for x in faults if x["action"] in ("start", "restart")]
+        print(f"{len(kills)} kills, {len(starts)} starts, "
+              f"{sum(1 for x in lines if x.get('kind') == 'not_matched')} starts that did not match at once")
+        check(len(kills) >= 20 and len(starts) >= 20, f">= 20 kills and >= 20 restarts ({len(kills)}, {len(starts)})")
+        status = load_json(os.path.join(run, "status.json"))
+        check(status.get("state") == "done" and not status.get("dead"), f"ran to its end, nobody dead ({status})")
+        last = max([x["t"] for x in lines if x.get("kind") == "revived"] or [0.0])
+        head, cols = None, None
+        with open(os.path.join(run, "errors.csv")) as f:
+            head = f.readline().strip().split(",")
+            cols = [[] for _ in head]
+            for line in f:
+                for i, v in enumerate(line.strip().split(",")):
+                    cols[i].append(float(v))
+        err = dict(zip(head, cols))
+        for fid in sorted({int(h[3:]) for h in head if h.startswith("e1_")}):
+            n = inside = 0
+            for t, e1, e2 in zip(err["t"], err[f"e1_{fid}"], err[f"e2_{fid}"]):
+                if t >= last + 5.0:
+                    n += 1
+                    inside += abs(e1) < 0.05 and abs(e2) < 0.05
+            check(n and inside / n >= 0.95,
+                  f"robot {fid} in spec from 5 s after the last recovery (t={last:.2f} s): {inside}/{n}")
+    return check.result()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
