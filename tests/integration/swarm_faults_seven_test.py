@@ -46,7 +46,7 @@ def main():
     domain_spread.apply()
     with tempfile.TemporaryDirectory(prefix="visform-faults-seven-") as tmp:
         with open(os.path.join(SRC, "deploy", "scenarios", "seven.yaml")) as f:
-            text = f.read().replace("duration: 30", "duration: 26")
+            text = f.read()
         scen = os.path.join(tmp, "seven-fault.yaml")
         with open(scen, "w") as f:
             f.write(text + FAULTS)
@@ -93,8 +93,8 @@ def main():
             check(max(d) - min(d) < 0.05, f"robot {k} settled on robot {leader} during the fallback "
                                           f"(distance {min(d):.3f}-{max(d):.3f} m)")
         for k in (2, 3, 4, 5, 6, 7):
-            frac = band_since(err, k, 23.0, 26.0)
-            check(frac > 0.9, f"robot {k} back in its band at the end (23-26 s: {frac:.0%})")
+            frac = band_since(err, k, 27.0, 30.0)
+            check(frac > 0.9, f"robot {k} back in its band at the end (27-30 s: {frac:.0%})")
         s = load_json(os.path.join(run, "summary.json"))
         check(s.get("collisions") == 0, f"no collision ({s.get('collisions')})")
         check(max(f["max_abs_v"] for f in s["followers"]) <= 1.6 + 1e-9, "no follower above vmax")

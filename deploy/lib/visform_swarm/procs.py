@@ -61,7 +61,7 @@ class Child:
     def restart(self):
         """Starts it again after it ended: a new process (a fresh DDS participant, new GUID)."""
         self.poll()
-        self.previous.append(self.to_json())
+        self.previous.append(self.to_json(previous=False))
         self.proc, self.returncode, self.end_utc, self.stopped_by = None, None, None, None
         self.start()
 
@@ -100,9 +100,9 @@ class Child:
             time.sleep(0.05)
         return self.poll() is not None
 
-    def to_json(self):
+    def to_json(self, previous=True):
         rc = self.returncode
-        return {
+        j = {
             "name": self.name,
             "role": self.role,
             "command": self.command,
@@ -114,8 +114,10 @@ class Child:
             "exit_code": rc if rc is not None and rc >= 0 else None,
             "signal": signal.Signals(-rc).name if rc is not None and rc < 0 else None,
             "stopped_by": self.stopped_by,
-            "previous_runs": list(self.previous),
         }
+        if previous:
+            j["previous_runs"] = list(self.previous)
+        return j
 
 
 def _group_alive(pgid):

@@ -65,6 +65,16 @@ std::vector<int> cameras(const scenario::Scenario& sc, bool oracle) {
   return out;
 }
 
+// The processes and cameras faults may target; with --measure oracle no
+// vision service runs and no frames are drawn.
+std::vector<std::string> faultTargets(const scenario::Scenario& sc, bool oracle) {
+  std::vector<std::string> out;
+  for (auto& n : scenario::faultTargets(sc))
+    if (!oracle || (n.find("/vision") == std::string::npos && n.find("/camera") == std::string::npos))
+      out.push_back(std::move(n));
+  return out;
+}
+
 metrics::RunInfo runInfo(const scenario::Scenario& sc, const WorldOptions& opt) {
   const ProtocolConfig p = protocolFromScenario(sc, opt.lockstep);
   metrics::RunInfo i;
@@ -102,7 +112,7 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
       ground_truth_(participant_.makeWriter<visform::msg::GroundTruthPubSubType>(
           std::string(dds::topics::kGroundTruth), dds::qos::groundTruth(),
           {std::string(dds::topics::kWorldPartition)})),
-      faults_(sc.faults, scenario::faultTargets(sc), core::Rng(sc.seed).fork(0xFA171),
+      faults_(sc.faults, faultTargets(sc, opt_.oracle), core::Rng(sc.seed).fork(0xFA171),
               core_.config().dt_ns, std::llround(sc.time.duration / sc.time.dt) * core_.config().dt_ns),
       fault_link_(opt_.fault_fds, folder_.file("faults.jsonl")) {
   log_file_.open(folder_.file("world.log"));
