@@ -9,6 +9,7 @@ campaign is the longer documented run, README "Fault experiments").
 Skipped (77; under CI=true a failure) when not built.
 """
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -33,7 +34,7 @@ def main():
             text = f.read().replace("duration: 30", "duration: 64")
         scen = os.path.join(tmp, "seven-chaos.yaml")
         with open(scen, "w") as f:
-            f.write(text + "\nworld: {command_timeout: 0.5}\n")
+            f.write(text + "\nworld: {command_timeout: 1.0}\n")
         env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
         run = os.path.join(tmp, "run")
         t0 = time.monotonic()
@@ -99,6 +100,10 @@ def main():
             check(took is not None and took <= 12.0,
                   f"robot {fid} back in spec {took if took is None else round(took, 2)} s after the last recovery "
                   f"in its chain (t={last:.2f} s){'' if took is not None and took <= 5.0 else '  [> 5 s]'}")
+        if check.failures:  # kept for a look: the temporary folder goes
+            keep = os.path.join(tempfile.gettempdir(), f"visform-faults-chaos-failed-{os.getpid()}")
+            shutil.copytree(run, keep, ignore=shutil.ignore_patterns("*.csv"), dirs_exist_ok=True)
+            print(f"run folder kept in {keep} (without its CSV files)")
     return check.result()
 
 
