@@ -63,6 +63,8 @@ class Child:
         self.poll()
         self.previous.append(self.to_json(previous=False))
         self.proc, self.returncode, self.end_utc, self.stopped_by = None, None, None, None
+        # UDP only (libs/dds participant_core.cpp says why).
+        self.env = dict(self.env, VISFORM_DDS_SHM="0")
         self.start()
 
     @property

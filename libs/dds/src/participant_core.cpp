@@ -22,6 +22,7 @@
 #include <fstream>
 #include <iterator>
 #include <regex>
+#include <string_view>
 
 #include "visform/dds/error.hpp"
 #include "visform/dds/tid_cache.hpp"
@@ -44,7 +45,13 @@ void applyTransport(fdds::DomainParticipantQos& qos, const TransportOptions& t) 
   // the machine): never (PLATFORM-NOTES, docs/architecture.md §6).
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();
-  if (t.shared_memory) {
+  // VISFORM_DDS_SHM=0: UDP only. The launcher sets it for a process it
+  // starts again after a fault: a new process that pushes to a peer's
+  // shared-memory port a SIGKILLed one left broken ("SHM Port ... failure:
+  // the port is marked as not ok!") was at times never matched by the world.
+  const char* shm_env = std::getenv("VISFORM_DDS_SHM");
+  const bool use_shm = t.shared_memory && !(shm_env != nullptr && std::string_view(shm_env) == "0");
+  if (use_shm) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(t.shm_segment_size);
     shm->max_message_size(t.shm_segment_size);
