@@ -79,5 +79,5 @@ def run(args, state):
             return EXIT_FAILED
         print(f"swarm: {args.process} started again, pid {pid}")
     else:
-        print(f"swarm: {args.command} {getattr(args, 'process', args.targets)}: sent to the launcher")
+        print(f"swarm: {args.command} {getattr(args, 'process', None) or args.targets}: sent to the launcher")
     return EXIT_OK

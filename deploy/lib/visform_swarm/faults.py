@@ -123,10 +123,10 @@ class FaultAgent:
             if kind in ("inject", "chaos"):
                 self.send(req)  # the world schedules them in sim time
             elif kind == "act":
-                ack = self.act(req.get("action"), req.get("target"), float(req.get("duration") or 0),
-                               by="swarm " + str(req.get("action")))
-                if ack is not None:
-                    self.send(dict(ack, type="command", action=req.get("action"), target=req.get("target")))
+                # Through the world, like a scheduled fault: it lands on a tick, and a
+                # start gets the world's rejoin (it holds the tick until the new process matched).
+                self.send({"type": "inject", "action": req.get("action"), "target": req.get("target"),
+                           "duration": float(req.get("duration") or 0)})
 
     def _mode_loop(self):
         """A follower's mode changes (stopped, lf-fallback, re-acquired: tracking ...) as its

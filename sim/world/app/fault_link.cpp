@@ -40,7 +40,7 @@ FaultLink::FaultLink(std::optional<std::pair<int, int>> fds, const std::string& 
     fcntl(read_fd_, F_SETFD, FD_CLOEXEC);
     fcntl(write_fd_, F_SETFD, FD_CLOEXEC);
   }
-  log_.open(log_path, std::ios::app);
+  log_.open(log_path, std::ios::trunc);  // --out may be a folder used before
   if (!log_) throw core::Error("cannot write " + log_path);
 }
 
