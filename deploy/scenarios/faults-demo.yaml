@@ -8,7 +8,7 @@
 name: faults-demo
 seed: 1
 time: {dt: 0.01, duration: 20, substeps: 10, measurement_period: 0.03}
-world: {command_timeout: 1.0}
+world: {command_timeout: 2.0}  # a pause of 0.3 s is far below it, under load too
 defaults:
   d: 0.1
   vmax: 1.6

@@ -120,14 +120,20 @@ void VisionApp::pump() {
 
 void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan,
                             const std::optional<PanState>& state) {
-  if (!have_info_)
-    if (auto info = info_.takeLatest()) {
+  if (!have_info_) {
+    // A restarted service can get its first frame before the camera_info
+    // (transient local) that came with the match: a frame read without the
+    // intrinsics would give other observations than on another run (lockstep).
+    auto info = info_.takeLatest();
+    if (!info && opt_.lockstep) info = info_.waitForSample(std::chrono::seconds(2));
+    if (info) {
       const auto& k = info->k();
       Eigen::Matrix3d K;
       K << k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8];
       core_.setIntrinsics(K);
       have_info_ = true;
     }
+  }
   const std::int64_t stamp_ns = dds::toNanoseconds(frame.header().stamp());
   std::vector<vision::RobotObservation> seen;
   // A frame whose header does not match its bytes is answered as one with
