@@ -68,6 +68,16 @@ std::vector<int> cameras(const scenario::Scenario& sc, bool oracle) {
   return out;
 }
 
+// The processes and cameras faults may target; with --measure oracle no
+// vision service runs and no frames are drawn.
+std::vector<std::string> faultTargets(const scenario::Scenario& sc, bool oracle) {
+  std::vector<std::string> out;
+  for (auto& n : scenario::faultTargets(sc))
+    if (!oracle || (n.find("/vision") == std::string::npos && n.find("/camera") == std::string::npos))
+      out.push_back(std::move(n));
+  return out;
+}
+
 metrics::RunInfo runInfo(const scenario::Scenario& sc, const WorldOptions& opt) {
   const ProtocolConfig p = protocolFromScenario(sc, opt.lockstep);
   metrics::RunInfo i;
@@ -104,7 +114,10 @@ WorldApp::WorldApp(const scenario::Scenario& sc, WorldOptions options,
           std::string(dds::topics::kClock), dds::qos::clock())),
       ground_truth_(participant_.makeWriter<visform::msg::GroundTruthPubSubType>(
           std::string(dds::topics::kGroundTruth), dds::qos::groundTruth(),
-          {std::string(dds::topics::kWorldPartition)})) {
+          {std::string(dds::topics::kWorldPartition)})),
+      faults_(sc.faults, faultTargets(sc, opt_.oracle), core::Rng(sc.seed).fork(0xFA171),
+              core_.config().dt_ns, std::llround(sc.time.duration / sc.time.dt) * core_.config().dt_ns),
+      fault_link_(opt_.fault_fds, folder_.file("faults.jsonl")) {
   log_file_.open(folder_.file("world.log"));
   if (!log_file_) throw core::Error("cannot write " + folder_.file("world.log"));
   for (const auto& r : sc.robots) {
@@ -217,7 +230,7 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
                                  static_cast<double>(core_.config().dt_ns) * 1e-9);
     io->last_rates = o;
     io->last_odom = dds::makeOdometry(io->id, {stamp_ns, o.v, o.w}, io->dead_reckoning.pose());
-    io->odom.write(io->last_odom);
+    if (core_.odometryDue(io->id, stamp_ns)) io->odom.write(io->last_odom);
     if (!camera_tick) continue;
     if (io->observations)
       io->observations->write(oracleObservations(io->id, io->leaders, truth,
@@ -234,7 +247,7 @@ void WorldApp::publishTick(std::int64_t stamp_ns, bool camera_tick) {
   if (camera_tick && frames_) {
     std::vector<FramePipeline::Shot> draw;
     for (const CameraShot& s : shots)
-      if (s.draw) draw.push_back({s.id, s.window});
+      if (s.draw) draw.push_back({s.id, s.window, faults_.frame(s.id, stamp_ns)});
     if (frames_->submit(stamp_ns, truth, std::move(draw), opt_.lockstep))
       core_.framesSent(stamp_ns, shots);
     else
@@ -332,6 +345,8 @@ void WorldApp::trace(int robot, const char* event, std::int64_t stamp_ns) {
 void WorldApp::drainEvents() {
   for (auto& e : core_.world().takeEvents()) {
     log("event " + describe(e));
+    if (e.kind == "dead" || e.kind == "revived")
+      fault_link_.record({{"t", std::round(e.t * 1e6) / 1e6}, {"kind", e.kind}, {"robots", e.robots}, {"detail", e.detail}});
     events_.push_back({e.t, e.kind, e.robots, e.detail});
   }
 }
@@ -432,6 +447,7 @@ int WorldApp::run() {
       interrupted = true;
       break;
     }
+    applyFaults(stamp_ns);
     publishTick(stamp_ns, core_.isCameraTick(n));
     if (opt_.lockstep) {
       gatherLockstep(stamp_ns, n == 0);
@@ -452,6 +468,8 @@ int WorldApp::run() {
     // real time would otherwise pass whole seconds of sim time unreported,
     // and launchers and tests that act at a sim time watch this file.
     const bool sim_second = ((n + 1) * dt_ns) % 1'000'000'000 == 0;
+    // A killed world (a fault) leaves its ground truth up to the last second.
+    if (sim_second) csv_->flush();
     if (now >= next_progress || sim_second) {
       const double wall = std::chrono::duration<double>(now - wall_start_).count();
       const double rtf = wall > 0 ? world.time() / wall : 0.0;

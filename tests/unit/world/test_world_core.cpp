@@ -372,3 +372,38 @@ TEST(WorldCore, AnswersOfFramesInFlightAreAppliedInFrameOrder) {
 TEST(WorldCore, RejectsACameraOfARobotItDoesNotHave) {
   EXPECT_THROW(WorldCore(threeRobots(), lockstep(), {2, 9}), core::InputError);
 }
+
+TEST(WorldCore, ARejoiningRobotIsAliveAtOnceAndItsFirstAnswerGetsTheGrace) {
+  ProtocolConfig c = lockstep();
+  c.rejoin_grace_s = 5.0;
+  Started s(c);
+  WorldCore& core = s.core;
+  core.expect(1, 0, kT0, false);
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);
+  ASSERT_FALSE(core.world().alive(1));
+  core.rejoin(1, "robot1/controller started again and matched");
+  EXPECT_TRUE(core.world().alive(1));
+  core.expect(1, 10 * kMs, kT0, false);
+  EXPECT_TRUE(core.waiting(1));
+  EXPECT_NE(core.poll(1, kT0 + milliseconds(6000)), WorldCore::Poll::Dead);  // 2 s + 5 s grace
+  EXPECT_TRUE(core.onCommand(1, {10 * kMs, 0.1, 0.0}, kT0 + milliseconds(6000)));
+  EXPECT_TRUE(core.answered(1));
+  core.expect(1, 20 * kMs, kT0 + milliseconds(6000), false);  // once answered: no more grace
+  EXPECT_EQ(core.poll(1, kT0 + milliseconds(8001)), WorldCore::Poll::Dead);
+}
+
+TEST(WorldCore, InLockstepADeadRobotGetsFramesAndOdometryOnlyAsProbes) {
+  Started s(lockstep());
+  WorldCore& core = s.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(2, 0, kT0, false);
+  ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  EXPECT_TRUE(core.odometryDue(2, 10 * kMs));  // the first after its death
+  EXPECT_FALSE(core.odometryDue(2, 20 * kMs));
+  EXPECT_TRUE(core.odometryDue(3, 20 * kMs));  // a live robot: every tick
+  EXPECT_TRUE(core.odometryDue(2, 1010 * kMs));
+  // Its vision answering at once does not bring the next frame sooner.
+  core.onPanCommand(2, {0, 0.0, {}});
+  EXPECT_FALSE(shotOf(core.cameraTick(30 * kMs), 2).draw);
+  EXPECT_TRUE(shotOf(core.cameraTick(1000 * kMs), 2).draw);
+}

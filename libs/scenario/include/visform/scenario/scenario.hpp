@@ -15,6 +15,7 @@
 #include "visform/control/safety_filter.hpp"
 #include "visform/core/se2.hpp"
 #include "visform/formation/graph.hpp"
+#include "visform/scenario/faults.hpp"
 
 namespace visform::scenario {
 
@@ -113,6 +114,7 @@ struct Scenario {
   MarkerConfig markers;
   WorldConfig world;
   control::SafetyConfig safety;  // every follower's safety filter (`safety:`)
+  FaultSchedule faults;  // `faults:` and `restart:` (faults.hpp)
 
   const RobotConfig& robot(int id) const;  // throws core::InputError for an unknown id
   std::vector<int> followers() const;      // in topological order
