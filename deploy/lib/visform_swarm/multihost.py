@@ -56,6 +56,7 @@ def _wrap(child, host, env, profile):
     child.command = host.exec + cmd
     child.env = dict(env, **({"VISFORM_DDS_PROFILE": profile} if profile else {}))
     child.host = host.name
+    child.ssh = host.ssh
 
 
 def _push_to_ssh_hosts(run_dir, info, where, say):

@@ -259,7 +259,10 @@ class Swarm:
             group = [c for c in self.children if c.role == role]
             killed += stop_all(group, self.opt.grace, log=self.say)
         for c in self.children:
-            if c.name not in self.reported and c.name not in killed and c.returncode not in (None, 0, -signal.SIGTERM):
+            # 255: an ssh client's own exit when the launcher ends it (the remote
+            # service then stops on SIGHUP and writes its log through it).
+            ok = (None, 0, -signal.SIGTERM) + ((255,) if getattr(c, "ssh", False) else ())
+            if c.name not in self.reported and c.name not in killed and c.returncode not in ok:
                 self.reported.add(c.name)
                 self.say(f"{c.name} ended badly while stopping: {describe(c)} (log {c.log_path})")
         return killed

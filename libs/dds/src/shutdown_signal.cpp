@@ -18,6 +18,7 @@ std::atomic<int> gSignal{0};
 int gPipe[2] = {-1, -1};  // self-pipe: written once, never drained, so every waiter wakes
 struct sigaction gOldInt {};
 struct sigaction gOldTerm {};
+struct sigaction gOldHup {};
 std::atomic<bool> gInstalled{false};
 
 void wake() {
@@ -50,11 +51,15 @@ ShutdownSignal::ShutdownSignal() {
   sa.sa_flags = SA_RESTART;
   ::sigaction(SIGINT, &sa, &gOldInt);
   ::sigaction(SIGTERM, &sa, &gOldTerm);
+  // SIGHUP too: a service started through `ssh -tt` (a multi-host run) gets it
+  // when the launcher ends the ssh client, and should stop as cleanly as on SIGTERM.
+  ::sigaction(SIGHUP, &sa, &gOldHup);
 }
 
 ShutdownSignal::~ShutdownSignal() {
   ::sigaction(SIGINT, &gOldInt, nullptr);
   ::sigaction(SIGTERM, &gOldTerm, nullptr);
+  ::sigaction(SIGHUP, &gOldHup, nullptr);
   ::close(gPipe[0]);
   ::close(gPipe[1]);
   gPipe[0] = gPipe[1] = -1;

@@ -35,6 +35,14 @@ TEST(ShutdownSignal, SigtermWakesWaiter) {
   EXPECT_TRUE(s.waitFor(milliseconds(0)));  // stays requested
 }
 
+// A service started through `ssh -tt` (multi-host) gets SIGHUP when the launcher ends ssh.
+TEST(ShutdownSignal, SighupRequestsShutdownToo) {
+  ShutdownSignal s;
+  ::kill(::getpid(), SIGHUP);
+  EXPECT_TRUE(s.waitFor(milliseconds(2000)));
+  EXPECT_EQ(s.signalNumber(), SIGHUP);
+}
+
 TEST(ShutdownSignal, RequestFromCode) {
   ShutdownSignal s;
   s.request();

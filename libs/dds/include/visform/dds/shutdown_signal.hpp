@@ -1,7 +1,7 @@
-// Clean shutdown on SIGINT/SIGTERM. Construct one in main before creating any
+// Clean shutdown on SIGINT/SIGTERM/SIGHUP. Construct one in main before creating any
 // participant; services poll requested() or wait on waitFor(timeout) in their
 // loop, then return from main so every DDS entity is destroyed in order.
-// A second SIGINT/SIGTERM ends the process immediately (default action).
+// A second such signal ends the process immediately (default action).
 #pragma once
 
 #include <chrono>
