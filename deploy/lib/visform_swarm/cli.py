@@ -10,16 +10,7 @@ from . import faultcmd, run, scenario, security
 from . import state as statefile
 from .errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE, UsageError
 from .procs import utc_now
-
-
-def positive(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number")
-    if v <= 0:
-        raise argparse.ArgumentTypeError(f"'{text}' must be > 0")
-    return v
+from .argtypes import positive
 
 
 def domain(text):

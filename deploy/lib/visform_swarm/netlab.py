@@ -40,6 +40,8 @@ import sys
 import threading
 import time
 
+from .state import pid_alive
+
 SUBNET = "10.77.0"           # private /24; hosts are .1 .. .N
 STATE_DIR = os.environ.get("VISFORM_NETLAB_DIR", "/run/visform-netlab")
 DEFAULT_LAB = "vfnet"
@@ -77,22 +79,6 @@ def _write_state(lab, data):
         json.dump(data, f, indent=2)
         f.write("\n")
     os.replace(tmp, state_path(lab))
-
-
-def _pid_alive(pid):
-    if not pid:
-        return False
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
 
 
 def switch_ns(lab):
@@ -200,7 +186,7 @@ def cleanup_stale(say=None):
     for f in files:
         lab = f[:-5]
         s = read_state(lab)
-        if s is None or (s.get("owner_pid") and not _pid_alive(s["owner_pid"])):
+        if s is None or (s.get("owner_pid") and not pid_alive(s["owner_pid"])):
             down(lab)
             removed.append(lab)
             if say:
@@ -400,9 +386,9 @@ def link_stats(lab, host):
 
 def wait_gone(pid, timeout):
     deadline = time.monotonic() + timeout
-    while _pid_alive(pid) and time.monotonic() < deadline:
+    while pid_alive(pid) and time.monotonic() < deadline:
         time.sleep(0.05)
-    return not _pid_alive(pid)
+    return not pid_alive(pid)
 
 
 if __name__ == "__main__":

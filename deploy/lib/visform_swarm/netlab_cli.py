@@ -7,6 +7,7 @@ import time
 
 from . import netlab
 from .errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE
+from .argtypes import positive
 
 
 def rate_value(text):
@@ -44,16 +45,6 @@ def hosts_count(text):
         raise argparse.ArgumentTypeError(f"'{text}' is not an integer")
     if not 1 <= v <= netlab.MAX_HOSTS:
         raise argparse.ArgumentTypeError(f"{v} hosts: want 1..{netlab.MAX_HOSTS}")
-    return v
-
-
-def positive(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number")
-    if v <= 0:
-        raise argparse.ArgumentTypeError(f"'{text}' must be > 0")
     return v
 
 
