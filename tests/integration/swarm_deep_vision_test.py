@@ -4,17 +4,15 @@ down (deploy/scenarios/column10-profile.yaml, law.string), through
 deploy/swarm with vision in the loop, lockstep, the first 30 s: every
 follower first settles and then stays inside the settle band >= 90 % of the
 time; the launcher warns of nothing (every spec is feasible).
-Exit 77 (ctest: skipped) when the world, controller or vision is not built.
+Skipped (exit 77; under CI=true a failure) when the world, controller or vision is not built.
 """
 import os
-import re
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json  # noqa: E402
+from swarm_helpers import Checks, load_json, skip_unless_built, up_shortened  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -27,22 +25,12 @@ check = Checks()
 
 def main():
     print(f"DDS domain {domain_spread.apply()}")
-    if not all(os.access(os.path.join(BIN, "bin", n), os.X_OK)
-               for n in ("visform-world", "visform-controller", "visform-vision", "visform-audit")):
-        print("world / controller / vision / audit not built: skipped")
-        return 77
+    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-controller", "visform-vision",
+                           "visform-audit")
+    if rc is not None:
+        return rc
     with tempfile.TemporaryDirectory() as tmp:
-        with open(SCENARIO) as f:
-            text = re.sub(r"duration: \d+", f"duration: {DURATION}", f.read())
-        scenario = os.path.join(tmp, "column.yaml")
-        with open(scenario, "w") as f:
-            f.write(text)
-        out = os.path.join(tmp, "run")
-        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
-        p = subprocess.run([SWARM, "up", scenario, "--build", BIN, "--out", out, "--no-plots", "--mode", "lockstep",
-                            "--measure", "vision", "--timeout", "300"],
-                           capture_output=True, text=True, env=env, timeout=360)
-        print(p.stdout, p.stderr)
+        p, out = up_shortened(SWARM, BIN, SCENARIO, DURATION, tmp, 300)
         check(p.returncode == 0, f"swarm up exits 0 (got {p.returncode})")
         check("WARNING" not in p.stderr, "no feasibility warning")
         s = load_json(os.path.join(out, "summary.json"))

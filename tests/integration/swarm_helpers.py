@@ -3,6 +3,8 @@ skip rule, and bounded waits (a test polls for what it waits for; it never
 sleeps a fixed time and hopes)."""
 import json
 import os
+import re
+import subprocess
 import time
 
 SKIP = 77  # ctest: skipped (SKIP_RETURN_CODE in CMakeLists.txt)
@@ -92,3 +94,22 @@ def wait_running(run_dir, proc, past_t, timeout=90.0, poll=0.05):
             pass
         time.sleep(poll)
     return False
+
+
+def up_shortened(swarm, bin_dir, scenario, duration, tmp, timeout, *extra):
+    """Runs `swarm up` (lockstep, vision in the loop, no plots) on a copy of
+    `scenario` cut to `duration` simulated seconds, in tmp with its own state
+    file; returns (CompletedProcess, run folder). The output is printed."""
+    with open(scenario) as f:
+        text, n = re.subn(r"(time: \{[^}]*duration: )[0-9.e+]+", rf"\g<1>{duration}", f.read(), count=1)
+    assert n == 1, f"{scenario}: no time: {{... duration: ...}} to shorten"
+    path = os.path.join(tmp, "scenario.yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    out = os.path.join(tmp, "run")
+    env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
+    p = subprocess.run([swarm, "up", path, "--build", bin_dir, "--out", out, "--no-plots", "--mode", "lockstep",
+                        "--measure", "vision", "--timeout", str(timeout)] + list(extra),
+                       capture_output=True, text=True, env=env, timeout=timeout + 60)
+    print(p.stdout, p.stderr)
+    return p, out

@@ -7,14 +7,12 @@ measurements need eps = 0.1 (libs/control law_config.hpp).
 Skipped (exit 77; under CI=true a failure) when the world, controller or vision is not built.
 """
 import os
-import re
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json, skip_unless_built  # noqa: E402
+from swarm_helpers import Checks, load_json, skip_unless_built, up_shortened  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -32,17 +30,7 @@ def main():
     if rc is not None:
         return rc
     with tempfile.TemporaryDirectory() as tmp:
-        with open(SCENARIO) as f:
-            text = re.sub(r"duration: \d+", f"duration: {DURATION}", f.read())
-        scenario = os.path.join(tmp, "rsfb.yaml")
-        with open(scenario, "w") as f:
-            f.write(text)
-        out = os.path.join(tmp, "run")
-        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
-        p = subprocess.run([SWARM, "up", scenario, "--build", BIN, "--out", out, "--no-plots", "--mode", "lockstep",
-                            "--measure", "vision", "--timeout", "150"],
-                           capture_output=True, text=True, env=env, timeout=200)
-        print(p.stdout, p.stderr)
+        p, out = up_shortened(SWARM, BIN, SCENARIO, DURATION, tmp, 150)
         check(p.returncode == 0, f"swarm up exits 0 (got {p.returncode})")
         s = load_json(os.path.join(out, "summary.json"))
         followers = {f["id"]: f for f in s["followers"]}
