@@ -28,15 +28,15 @@ VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
       core_(sc, options.robot, PanConfig{}, RoiConfig{options.roi}),
       participant_(dds::Participant::forRobot(options.robot, "vision")),
       image_(participant_.makeReader<sensor_msgs::msg::dds_::Image_PubSubType>(
-          dds::topics::image(options.robot), dds::qos::image(options.lockstep))),
+          dds::topics::image(options.robot), dds::qos::image(options.lockstep, dds::lossyLinksFromEnv()))),
       info_(participant_.makeReader<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
           dds::topics::cameraInfo(options.robot), dds::qos::cameraInfo())),
       pan_state_(participant_.makeReader<visform::msg::PanPubSubType>(
-          dds::topics::pan(options.robot), dds::qos::pan())),
+          dds::topics::pan(options.robot), dds::qos::pan(dds::lossyLinksFromEnv()))),
       observations_(participant_.makeWriter<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
       pan_cmd_(participant_.makeWriter<visform::msg::PanPubSubType>(
-          dds::topics::panCommand(options.robot), dds::qos::pan())),
+          dds::topics::panCommand(options.robot), dds::qos::pan(dds::lossyLinksFromEnv()))),
       status_(participant_, options.robot, "vision") {
   if (!opt_.log_path.empty()) {
     log_.open(opt_.log_path);
@@ -193,7 +193,9 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
 
 int VisionApp::run() {
   std::cout << "vision robot" << opt_.robot << ": " << (opt_.lockstep ? "lockstep" : "realtime")
-            << ", domain " << participant_.domain() << std::endl;
+            << ", domain " << participant_.domain()
+            << (dds::lossyLinksFromEnv() ? ", lossy links: frames reliable, prompt repair" : "")
+            << std::endl;
   image_.onData([this] { pump_.kick(); });
   pan_state_.onData([this] { pump_.kick(); });
   // The main thread's kicks serve the pan timeouts (pump() says why).

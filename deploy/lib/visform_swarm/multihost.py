@@ -24,7 +24,7 @@ from . import netlab, profiles
 from .errors import UsageError
 from .procs import Child
 
-ENV_KEYS = ("VISFORM_DOMAIN", "VISFORM_SCHED", "VISFORM_DDS_LOG", "VISFORM_NET_DELAY")
+ENV_KEYS = ("VISFORM_DOMAIN", "VISFORM_SCHED", "VISFORM_DDS_LOG", "VISFORM_NET_DELAY", "VISFORM_DDS_LOSSY")
 
 
 class MultiHost:
@@ -115,6 +115,10 @@ def setup(info, opt, run_dir, children, say):
                                       str(profiles.SERVER_PORT), "-x", paths["discovery"]],
                                      os.path.join(run_dir, "logs", "discovery.log"), base_env))
         for c in children:
+            # Links between hosts may lose packets (and netlab's faults do): frames and pan go
+            # reliable with prompt repair (libs/dds qos::image; VISFORM_DDS_LOSSY=0 turns it off).
+            c.env = dict(c.env)
+            c.env.setdefault("VISFORM_DDS_LOSSY", "1")
             _wrap(c, where[c.name], c.env, paths.get(c.name) if c.name != "discovery" else None)
         record = {"source": layout.source, "discovery": discovery, "lab": lab["lab"] if lab else None,
                   "hosts": [h.to_json() for h in layout.hosts],

@@ -42,10 +42,16 @@ def peer_range(counts):
     return max(counts.values(), default=0) + PEER_ID_MARGIN
 
 
+# One RTPS message per IP packet at MTU 1500: a packet lost on a link then costs one
+# fragment of a frame, which the reliable frame writer sends again (VISFORM_DDS_LOSSY),
+# not a 64 KB datagram of 44 IP fragments (lost with 59 % at 2 % packet loss).
+DEFAULT_MAX_MESSAGE = 1400
+
+
 def max_message_size():
-    """Largest RTPS datagram. VISFORM_UDP_MAX_MESSAGE env overrides the default 65500."""
+    """Largest RTPS datagram. VISFORM_UDP_MAX_MESSAGE env overrides DEFAULT_MAX_MESSAGE."""
     env = os.environ.get("VISFORM_UDP_MAX_MESSAGE", "")
-    return int(env) if env.isdigit() and 1000 <= int(env) <= 65500 else 65500
+    return int(env) if env.isdigit() and 1000 <= int(env) <= 65500 else DEFAULT_MAX_MESSAGE
 
 
 def _locator(address, port=None):

@@ -61,6 +61,15 @@ int domainFromEnv() {
   return d;
 }
 
+bool lossyLinksFromEnv() {
+  const char* env = std::getenv("VISFORM_DDS_LOSSY");
+  if (env == nullptr || *env == '\0') return false;
+  const std::string_view s(env);
+  if (s == "1") return true;
+  if (s == "0") return false;
+  throw core::InputError("VISFORM_DDS_LOSSY='" + std::string(s) + "': use 1 or 0");
+}
+
 ParticipantOptions robotOptions(int robot, const std::string& service) {
   ParticipantOptions o;
   o.name = topics::robotParticipantName(robot, service);

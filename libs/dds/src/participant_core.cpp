@@ -303,7 +303,8 @@ fdds::DataWriterQos writerQos(const Qos& qos) {
   // between a big swarm's frames, so the timer keeps running. A NACK within
   // 200 ms of a sample's first sending is ignored; the next heartbeat asks
   // again.
-  q.reliable_writer_qos().times.nackSupressionDuration = toDuration(std::chrono::milliseconds(200));
+  q.reliable_writer_qos().times.nackSupressionDuration =
+      toDuration(std::chrono::milliseconds(qos.prompt_repair ? 0 : 200));
   if (qos.heartbeat_period.count() > 0)
     q.reliable_writer_qos().times.heartbeatPeriod = toDuration(qos.heartbeat_period);
   return q;
@@ -318,7 +319,8 @@ fdds::DataReaderQos readerQos(const Qos& qos) {
   // when it fired, then an ACKNACK). With 50 ms, heartbeats of the next
   // samples find it running, and one ACKNACK answers them all; a lost sample
   // is asked for 50 ms later.
-  q.reliable_reader_qos().times.heartbeatResponseDelay = toDuration(std::chrono::milliseconds(50));
+  q.reliable_reader_qos().times.heartbeatResponseDelay =
+      toDuration(std::chrono::milliseconds(qos.prompt_repair ? 5 : 50));
   return q;
 }
 

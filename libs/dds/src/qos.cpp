@@ -16,12 +16,24 @@ constexpr auto kReliable = Qos::Reliability::Reliable;
 
 Qos clock() { return make(kReliable, 1); }
 
-Qos image(bool lockstep) {
+Qos image(bool lockstep, bool lossy) {
   // Lockstep: the world waits for every robot's answer before the next frame,
   // so a reliable depth of 2 never drops one; realtime: only the newest matters.
   // A lost fragment of a frame (over UDP: 5 datagrams of 44 IP packets
   // each) waits for the next heartbeat: with the default 3 s, longer than
   // the world's command timeout, so the robot was declared dead.
+  if (lossy) {
+    // Over lossy links a best-effort frame is lost when any of its packets
+    // is (2 % loss: 98 % of whole frames). Reliable keep-last 1 repairs the
+    // lost fragments within a few ms and still never queues an old frame:
+    // the next write replaces one not yet repaired. The heartbeat: a frame
+    // whose last fragment (and its piggybacked heartbeat) was lost is asked
+    // for this long after, well within a camera period.
+    Qos q = make(kReliable, lockstep ? 2 : 1);
+    q.heartbeat_period = std::chrono::milliseconds(10);
+    q.prompt_repair = true;
+    return q;
+  }
   if (!lockstep) return make(Qos::Reliability::BestEffort, 1);
   Qos q = make(kReliable, 2);
   q.heartbeat_period = std::chrono::milliseconds(100);
@@ -37,9 +49,10 @@ Qos cameraInfo() {
 // Lockstep waits for both directions of pan (the world's pan state of a
 // frame, the vision service's pan command for it): the image's short
 // heartbeat for them too.
-Qos pan() {
+Qos pan(bool lossy) {
   Qos q = make(kReliable, 5);
-  q.heartbeat_period = std::chrono::milliseconds(100);
+  q.heartbeat_period = std::chrono::milliseconds(lossy ? 20 : 100);
+  q.prompt_repair = lossy;  // a realtime window waits for its pan state
   return q;
 }
 // Odometry and cmd_vel, one each per robot and control tick: best effort.

@@ -13,12 +13,12 @@ RobotIo::RobotIo(dds::Participant& p, int robot, std::vector<int> leaders_of, bo
       leaders(std::move(leaders_of)),
       odom(p.makeWriter<nav_msgs::msg::dds_::Odometry_PubSubType>(
           dds::topics::odom(robot), dds::qos::odom(), {dds::topics::robotPartition(robot)})),
-      pan(p.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(robot), dds::qos::pan(),
+      pan(p.makeWriter<visform::msg::PanPubSubType>(dds::topics::pan(robot), dds::qos::pan(dds::lossyLinksFromEnv()),
                                                     {dds::topics::robotPartition(robot)})),
       cmd(p.makeReader<geometry_msgs::msg::dds_::TwistStamped_PubSubType>(
           dds::topics::cmdVel(robot), dds::qos::cmdVel(), {dds::topics::robotPartition(robot)})),
       pan_cmd(p.makeReader<visform::msg::PanPubSubType>(dds::topics::panCommand(robot),
-                                                        dds::qos::pan(),
+                                                        dds::qos::pan(dds::lossyLinksFromEnv()),
                                                         {dds::topics::robotPartition(robot)})) {
   const std::vector<std::string> part{dds::topics::robotPartition(robot)};
   if (oracle) {
@@ -26,7 +26,7 @@ RobotIo::RobotIo(dds::Participant& p, int robot, std::vector<int> leaders_of, bo
         dds::topics::observations(robot), dds::qos::observations(), part));
   } else if (camera) {
     image.emplace(p.makeWriter<sensor_msgs::msg::dds_::Image_PubSubType>(
-        dds::topics::image(robot), dds::qos::image(lockstep), part));
+        dds::topics::image(robot), dds::qos::image(lockstep, dds::lossyLinksFromEnv()), part));
     info.emplace(p.makeWriter<sensor_msgs::msg::dds_::CameraInfo_PubSubType>(
         dds::topics::cameraInfo(robot), dds::qos::cameraInfo(), part));
   }

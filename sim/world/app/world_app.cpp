@@ -418,6 +418,8 @@ int WorldApp::run() {
       fmt(std::chrono::duration<double>(Clock::now() - discovery_start).count(), 2) + " s");
   for (auto& io : robots_)
     if (io->info) io->info->write(frames_->info(io->id));
+  if (dds::lossyLinksFromEnv())
+    log("world: lossy links (VISFORM_DDS_LOSSY=1): frames and pan reliable with prompt repair");
   const std::int64_t dt_ns = core_.config().dt_ns;
   const std::int64_t last_tick = std::llround(sc_.time.duration / sc_.time.dt);
   if (!opt_.lockstep) {

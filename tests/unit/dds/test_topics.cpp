@@ -51,6 +51,21 @@ TEST(QosPresets, MatchDesignTable) {
   EXPECT_EQ(qos::cmdVel().reliability, Qos::Reliability::BestEffort);
   EXPECT_EQ(qos::observations().reliability, Qos::Reliability::Reliable);
   EXPECT_EQ(qos::status().liveliness_lease, std::chrono::milliseconds(1000));
+  EXPECT_FALSE(qos::image(false).prompt_repair);
+  EXPECT_FALSE(qos::pan().prompt_repair);
+}
+
+TEST(QosPresets, LossyLinksRepairFramesAndPanPromptly) {
+  // Realtime frames go reliable keep-last 1 (a best-effort frame of ~210
+  // packets is lost whenever one of them is), repaired at once.
+  const Qos rt = qos::image(false, true);
+  EXPECT_EQ(rt.reliability, Qos::Reliability::Reliable);
+  EXPECT_EQ(rt.depth, 1);
+  EXPECT_TRUE(rt.prompt_repair);
+  EXPECT_GT(rt.heartbeat_period.count(), 0);
+  EXPECT_LT(rt.heartbeat_period, std::chrono::milliseconds(30)) << "within a camera period";
+  EXPECT_EQ(qos::image(true, true).depth, 2);
+  EXPECT_TRUE(qos::pan(true).prompt_repair);
 }
 
 }  // namespace
@@ -88,6 +103,29 @@ TEST(Isolation, NonRobotParticipantsAreFree) {
   EXPECT_EQ(isolationViolation("world", "rt/world/ground_truth", {"world"}), std::nullopt);
   EXPECT_EQ(isolationViolation("world", "rt/robot1/cmd_vel", {"robot1"}), std::nullopt);
   EXPECT_EQ(isolationViolation("audit", "rt/robot7/status", {}), std::nullopt);
+}
+
+}  // namespace
+}  // namespace visform::dds
+
+#include <cstdlib>
+
+#include "visform/core/error.hpp"
+#include "visform/dds/domain.hpp"
+
+namespace visform::dds {
+namespace {
+
+TEST(LossyLinks, FromTheEnvironment) {
+  ::unsetenv("VISFORM_DDS_LOSSY");
+  EXPECT_FALSE(lossyLinksFromEnv());
+  ::setenv("VISFORM_DDS_LOSSY", "1", 1);
+  EXPECT_TRUE(lossyLinksFromEnv());
+  ::setenv("VISFORM_DDS_LOSSY", "0", 1);
+  EXPECT_FALSE(lossyLinksFromEnv());
+  ::setenv("VISFORM_DDS_LOSSY", "yes", 1);
+  EXPECT_THROW(lossyLinksFromEnv(), core::InputError);
+  ::unsetenv("VISFORM_DDS_LOSSY");
 }
 
 }  // namespace

@@ -14,6 +14,9 @@
 //                        mode, docs/security.md): identity_ca.pem, cert.pem,
 //                        key.pem, permissions_ca.pem, governance.p7s,
 //                        permissions.p7s, as `deploy/swarm keys` writes them.
+//   VISFORM_DDS_LOSSY    1: the links may lose packets (deploy/swarm sets it
+//                        for multi-host runs): frames and pan go reliable with
+//                        prompt repair (qos::image, qos::pan).
 #pragma once
 
 #include <chrono>
@@ -29,6 +32,8 @@ inline constexpr int kDefaultDomain = 42;
 // VISFORM_DOMAIN or kDefaultDomain; throws core::InputError when set but not
 // an integer in [0, 232].
 int domainFromEnv();
+// VISFORM_DDS_LOSSY: 1 true, 0 or unset false; throws core::InputError otherwise.
+bool lossyLinksFromEnv();
 
 struct TransportOptions {
   bool shared_memory = true;

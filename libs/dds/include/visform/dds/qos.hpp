@@ -22,14 +22,22 @@ struct Qos {
   // default (3 s). A lost fragment is repaired only after the reader hears
   // one, so a writer whose sample the reader waits for sets it short.
   std::chrono::milliseconds heartbeat_period{0};
+  // Reliable over links that lose packets (lossyLinksFromEnv): the reader
+  // answers a heartbeat after 5 ms instead of 50, the writer repairs at once
+  // (no 200 ms NACK suppression). Costs event-thread wakes per sample, so
+  // only where packets are lost (libs/dds/README.md, "Lossy links").
+  bool prompt_repair = false;
 };
 
 namespace qos {
 
 Qos clock();               // reliable, keep-last 1
-Qos image(bool lockstep);  // best-effort keep-last 1 (realtime) / reliable keep-last 2 (lockstep)
+// lossy (lossyLinksFromEnv): frames and pan go reliable with prompt repair,
+// realtime frames too (reliable keep-last 1): a 640x480 frame is ~210 UDP
+// packets, so best effort loses nearly every frame at 2 % packet loss.
+Qos image(bool lockstep, bool lossy = false);  // best-effort keep-last 1 (realtime) / reliable keep-last 2 (lockstep)
 Qos cameraInfo();          // reliable, transient-local, keep-last 1
-Qos pan();                 // reliable, keep-last 5
+Qos pan(bool lossy = false);  // reliable, keep-last 5
 Qos odom();                // best-effort, keep-last 10 (lockstep: the world resends)
 Qos observations();        // reliable, keep-last 10
 Qos cmdVel();              // best-effort, keep-last 1 (lockstep: answers resent odometry)
