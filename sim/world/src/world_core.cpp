@@ -61,11 +61,20 @@ std::vector<CameraShot> WorldCore::cameraTick(std::int64_t stamp_ns) {
   for (auto& r : robots_) {
     if (!r.camera) continue;
     const bool live = config_.lockstep && world_.alive(r.id);
-    if (!live && r.lastFrameUnanswered()) r.window = {};
+    // Realtime: a vision service that answered a frame within answer_grace
+    // is there; a frame of its it did not answer was lost on the way (a lossy
+    // link) or came too late: after two camera periods the next goes anyway,
+    // in the window it asked for last. (Waiting for the probe instead, and
+    // then whole frames, turned every lost frame into a second of blindness.)
+    const bool listening = !config_.lockstep && r.frame_answered_ns >= 0 &&
+                           stamp_ns - r.frame_answered_ns <= config_.answer_grace_ns;
+    if (!live && !listening && r.lastFrameUnanswered()) r.window = {};
     // Lockstep, dead: probes only, answered or not (a frame per answer would
     // make what its vision saw depend on how fast it answered).
     const bool answered_last = !config_.lockstep && r.frame_answered_ns >= r.frame_sent_ns;
-    const bool due = live || r.frame_sent_ns < 0 || answered_last ||
+    const bool lost = listening && stamp_ns - r.frame_sent_ns >=
+                                       2 * std::int64_t{config_.ticks_per_frame} * config_.dt_ns;
+    const bool due = live || r.frame_sent_ns < 0 || answered_last || lost ||
                      stamp_ns - r.frame_sent_ns >= config_.probe_ns;
     shots.push_back({r.id, r.window, due});
   }

@@ -254,12 +254,22 @@ TEST(WorldCore, InRealtimeAFrameIsDueWhenTheLastIsAnsweredOrAfterTheProbeTime) {
   EXPECT_EQ(shotOf(shots, 2).window, (Window{10, 10, 100, 100}));
   EXPECT_FALSE(shotOf(shots, 3).draw) << "robot 3's vision has not answered frame 0";
   core.framesSent(30 * kMs, shots);
-  // Frame 30 goes unanswered: robot 2's next frame waits for the probe, whole.
+  // Frame 30 goes unanswered (lost on the way): robot 2's vision answered
+  // frame 0, so its next frame goes two camera periods later, in its window.
   shots = core.cameraTick(60 * kMs);
+  EXPECT_FALSE(shotOf(shots, 2).draw);
+  shots = core.cameraTick(90 * kMs);
+  EXPECT_TRUE(shotOf(shots, 2).draw) << "a lost frame is followed by the next";
+  EXPECT_EQ(shotOf(shots, 2).window, (Window{10, 10, 100, 100}));
+  EXPECT_FALSE(shotOf(shots, 3).draw) << "robot 3's vision never answered: probes only";
+  core.framesSent(90 * kMs, shots);
+  // No answer for longer than answer_grace (0.5 s): only probes, whole.
+  shots = core.cameraTick(600 * kMs);
   EXPECT_FALSE(shotOf(shots, 2).draw);
   EXPECT_TRUE(shotOf(shots, 2).window.whole());
   EXPECT_TRUE(shotOf(core.cameraTick(1000 * kMs), 3).draw);
-  EXPECT_TRUE(shotOf(core.cameraTick(1030 * kMs), 2).draw);
+  EXPECT_FALSE(shotOf(core.cameraTick(1080 * kMs), 2).draw);
+  EXPECT_TRUE(shotOf(core.cameraTick(1090 * kMs), 2).draw);
 }
 
 TEST(WorldCore, ARevivedRobotIsAcceptedAgain) {

@@ -48,6 +48,11 @@ struct ProtocolConfig {
   // answers. Unbounded, frames pushed to a killed reader fill the world's
   // shared-memory segment until discovery drops the reader.
   std::int64_t probe_ns = 1'000'000'000;
+  // Realtime: a vision service that answered a frame at most this long ago
+  // (sim time) gets the next frame two camera periods after an unanswered
+  // one, in its window (a frame lost on a lossy link), not only a probe.
+  // Short: frames to a killed reader are what probe_ns bounds.
+  std::int64_t answer_grace_ns = 500'000'000;
   // Lockstep: a rejoining robot's first answer may take this long (wall):
   // its surviving service works through what came while the robot was dead.
   double rejoin_grace_s = 10.0;
@@ -108,10 +113,12 @@ class WorldCore {
   // A camera tick at stamp_ns: every camera's window and whether it draws a
   // frame (constructor's order). A live lockstep robot's camera draws every
   // frame (its vision answers each one, or the robot is declared dead);
-  // otherwise a camera draws once its vision answered the last frame, or
-  // probe_ns after it. A frame nobody answered is followed by whole ones
-  // (a restarted vision service has no region yet), and so is a dead
-  // robot's in lockstep.
+  // otherwise a camera draws once its vision answered the last frame, two
+  // camera periods after it while its vision answered within
+  // answer_grace_ns (realtime: a lost frame), or probe_ns after it. A frame
+  // nobody answered (beyond that grace) is followed by whole ones (a
+  // restarted vision service has no region yet), and so is a dead robot's
+  // in lockstep.
   std::vector<CameraShot> cameraTick(std::int64_t stamp_ns);
   // Whether robot id's odometry of stamp_ns is sent: always, but a dead
   // robot's in lockstep only every probe_ns (from its death on), like its
