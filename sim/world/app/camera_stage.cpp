@@ -116,6 +116,22 @@ const sensor_msgs::msg::dds_::Image_& CameraStage::render(int id,
   return msg;
 }
 
+void CameraStage::warmUp() {
+  auto& im = *impl_;
+  for (std::size_t k = 0; k < im.scene.robots.size() && k < sc_.robots.size(); ++k)
+    im.scene.robots[k].pose = sc_.robots[k].pose;
+  core::Rng scratch(0);  // not a camera's stream: the run's frames stay what they were
+  cv::Mat out;
+  for (const auto& r : sc_.robots) {
+    render::CameraSpec cam;
+    cam.intrinsics = im.intrinsics;
+    cam.world_from_camera = render::cameraWorldPose(r.pose, im.mounts.at(r.id), 0.0);
+    cam.format = sc_.camera.rgb ? render::PixelFormat::Rgb8 : render::PixelFormat::Mono8;
+    cam.hide_robot = r.id;
+    im.renderer.renderInto(im.scene, cam, im.effects, scratch, out);
+  }
+}
+
 CameraStage::~CameraStage() = default;
 
 sensor_msgs::msg::dds_::CameraInfo_ CameraStage::info(int id) const {

@@ -30,6 +30,12 @@ class CameraStage {
   const sensor_msgs::msg::dds_::Image_& render(int id, const std::vector<RobotTruth>& truth,
                                                std::int64_t stamp_ns, const Window& window = {},
                                                FrameFate fate = FrameFate::Normal);
+  // Draws every camera's whole view of the scenario's start once and throws
+  // the frames away, touching no camera's noise stream: the renderer's first
+  // draws (llvmpipe compiles its shaders, textures are uploaded) took 0.4-0.8 s
+  // on this VM, and in realtime the leaders drive off while the first frame
+  // is drawn. Called before the run starts; results are unchanged.
+  void warmUp();
   // K = [fx 0 cx; 0 fy cy; 0 0 1] of §4.3.1 with fx = fy = (width / 2) / tan(hfov / 2).
   sensor_msgs::msg::dds_::CameraInfo_ info(int id) const;
 

@@ -44,6 +44,7 @@ void FramePipeline::loop(const scenario::Scenario& sc, int worker) {
   if (nice_ > 0) setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), nice_);
   try {
     stages_[static_cast<std::size_t>(worker)] = std::make_unique<CameraStage>(sc);
+    stages_[static_cast<std::size_t>(worker)]->warmUp();
   } catch (...) {
     std::lock_guard lock(mutex_);
     if (!error_) error_ = std::current_exception();
