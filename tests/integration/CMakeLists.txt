@@ -59,6 +59,9 @@ set_tests_properties(swarm_multihost PROPERTIES LABELS "integration;multihost")
 # No DDS (domain unused): hosts files, placement, generated profiles.
 visform_integration_test(swarm_hosts_file swarm_hosts_file_test.py DOMAIN 76 TIMEOUT 120)
 set_tests_properties(swarm_hosts_file PROPERTIES LABELS "integration;multihost")
+# Link faults on the namespace testbed (2 % loss, delay, partitions): < 2 minutes.
+visform_integration_test(swarm_netfaults swarm_netfaults_test.py DOMAIN 79 TIMEOUT 240)
+set_tests_properties(swarm_netfaults PROPERTIES LABELS "integration;multihost;faults")
 visform_integration_test(swarm_safety swarm_safety_test.py DOMAIN 75 TIMEOUT 900)
 set_tests_properties(swarm_safety PROPERTIES LABELS "integration;safety")
 # No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).

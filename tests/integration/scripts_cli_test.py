@@ -33,6 +33,7 @@ SCRIPTS = {
     "scripts/swarm_ab": ["--robots", "3", "--a-env", "NOEQUALS"],
     "deploy/swarm": ["up"],                            # scenario missing
     "deploy/netlab": ["up", "0"],                      # no hosts
+    "scripts/net_bench": ["faults", "--loss", "200"],  # loss outside 0..100 (checked before root)
 }
 
 

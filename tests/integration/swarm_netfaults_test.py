@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""Network faults on the namespace testbed (issue 16, part 3): the demo in
+realtime, the world and audit on h1 and one robot per host (h2..h4), every
+robot's link losing 2 % of its packets (nftables) and the world holding
+commands 20 ms +- 5 ms (swarm up --delay 20:5).
+
+1. A 1 s partition of robot 2's host (shorter than world.command_timeout,
+   2 s) at t = 6 s: no robot declared dead; both followers settle and are in
+   their band at the end; each follower's frames mostly answered (frame loss
+   < 35 %) at a measured packet loss of 1-3.5 %; latency p50 >= the 20 ms delay.
+2. A 4 s partition of robot 2's host at t = 5 s: robot 2 declared dead once
+   (and no other robot), revived after the heal, back in its band after it
+   and to the end; robot 3 undisturbed.
+The lab is removed however the test ends (a reaper as well). Needs root,
+ip netns and nft; skipped without (exit 77; under CI=true a failure).
+"""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import domain_spread  # noqa: E402
+from swarm_helpers import Checks, skip, skip_unless_built  # noqa: E402
+
+SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
+SWARM = os.path.join(SRC, "deploy", "swarm")
+sys.path.insert(0, os.path.join(SRC, "deploy", "lib"))
+from visform_swarm import netlab, netrun  # noqa: E402
+
+check = Checks()
+ROBOT_HOSTS = {2: "h3", 3: "h4"}
+
+
+def run(tmp, lab, label, duration, partition_at, partition_s):
+    name = lab["lab"]
+    hosts = os.path.join(tmp, "hosts.yaml")
+    with open(hosts, "w") as f:
+        f.write(netlab.hosts_yaml(lab) + "placement:\n  world: h1\n  audit: h1\n  \"robot1/*\": h2\n"
+                "  \"robot2/*\": h3\n  \"robot3/*\": h4\n")
+    scen = os.path.join(tmp, f"{label}.yaml")
+    with open(os.path.join(SRC, "deploy", "scenarios", "demo.yaml")) as f:
+        text = f.read().replace("duration: 20", f"duration: {duration:g}")
+    with open(scen, "w") as f:
+        f.write(text)
+    for h in ("h2", "h3", "h4"):
+        netlab.clear(name, h)
+        netlab.loss(name, h, 2.0)
+    out = os.path.join(tmp, label)
+    before = netrun.snapshot(name, list(ROBOT_HOSTS.values()))
+    sched = netrun.SimTimeSchedule(out)
+    sched.at(partition_at, lambda: netlab.partition(name, "h3"), lambda: netlab.heal(name, "h3"),
+             hold=partition_s, label="partition")
+    env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, f"{label}.state"))
+    t0 = time.monotonic()
+    sched.start()
+    try:
+        r = subprocess.run([SWARM, "up", scen, "--build", BIN, "--out", out, "--mode", "realtime", "--no-plots",
+                            "--hosts", hosts, "--delay", "20:5", "--timeout", str(int(duration + 40))],
+                           capture_output=True, text=True, env=env, timeout=duration + 80)
+    finally:
+        sched.stop()
+    print(f"--- {label} ({time.monotonic() - t0:.1f} s, exit {r.returncode})\n" + r.stdout[-1200:] + r.stderr[-1200:])
+    links = netrun.link_report(out, name, ROBOT_HOSTS, before)
+    for k, x in links.items():
+        print(f"robot {k}: latency p50 {x['lat_p50_ms']} p99 {x['lat_p99_ms']} ms ({x['lat_samples']} frames), "
+              f"packet loss {x['packet_loss']}, frames drawn {x['frames_drawn']} answered {x['frames_answered']} "
+              f"(frame loss {x['frame_loss']})")
+    heal = next((e["sim_t"] for e in sched.log if e["what"] == "end"), None)
+    print(f"faults: {sched.log}")
+    return r.returncode, out, links, netrun.errors(out), netrun.world_events(out), heal
+
+
+def part_short(tmp, lab):
+    rc, out, links, err, events, heal = run(tmp, lab, "short", 14.0, 6.0, 1.0)
+    check(rc == 0, f"realtime demo with 2 % loss, 20+-5 ms delay and a 1 s partition ends cleanly (exit {rc})")
+    check(heal is not None, f"robot 2's host was partitioned and healed ({heal})")
+    dead = [e for e in events if e[1] == "dead"]
+    check(not dead, f"a 1 s partition (< command_timeout 2 s) declares no robot dead ({dead})")
+    for k in ROBOT_HOSTS:
+        s = err.get(k, [])
+        check(netrun.settled_from(s, 0.0) is not None and netrun.in_band_at_end(s),
+              f"robot {k} settles and is in its band at the end (settled from {netrun.settled_from(s, 0.0)})")
+        x = links.get(k, {})
+        pl, fl = x.get("packet_loss"), x.get("frame_loss")
+        check(pl is not None and 0.01 <= pl <= 0.035, f"robot {k}'s link lost {pl} of its packets (2 % set)")
+        check(fl is not None and fl < 0.35, f"robot {k}'s vision answered most frames (frame loss {fl})")
+        p50 = x.get("lat_p50_ms")
+        check(p50 is not None and 20.0 <= p50 <= 80.0 and x.get("lat_p99_ms") is not None,
+              f"robot {k}'s camera-to-command latency p50 {p50} ms (>= the 20 ms delay), p99 {x.get('lat_p99_ms')}")
+
+
+def part_long(tmp, lab):
+    rc, out, links, err, events, heal = run(tmp, lab, "long", 16.0, 5.0, 4.0)
+    check(rc == 0, f"realtime demo with a 4 s partition ends cleanly (exit {rc})")
+    dead = [e for e in events if e[1] == "dead"]
+    revived = [e for e in events if e[1] == "revived"]
+    check(len(dead) == 1 and dead[0][2] == [2] and 5.0 < dead[0][0] < 9.5,
+          f"a 4 s partition declares robot 2, and only it, dead once, during the partition ({dead})")
+    check(len(revived) == 1 and revived[0][2] == [2] and heal is not None and revived[0][0] >= heal - 0.2,
+          f"robot 2 revived after the heal at {heal} ({revived})")
+    s = err.get(2, [])
+    back = netrun.settled_from(s, heal) if heal is not None else None
+    check(back is not None and netrun.in_band_at_end(s),
+          f"robot 2 re-settles after the heal ({None if back is None else round(back - heal, 2)} s after it) "
+          f"and is in its band at the end")
+    s3 = err.get(3, [])
+    check(netrun.settled_from(s3, 0.0) is not None and netrun.in_band_at_end(s3), "robot 3 settled, in band at the end")
+
+
+def main():
+    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
+                           "visform-audit", "visform-scenario-info")
+    if rc is not None:
+        return rc
+    if os.geteuid() != 0 or not shutil.which("nft") or subprocess.run(["ip", "netns", "list"],
+                                                                    capture_output=True).returncode != 0:
+        return skip("needs root, ip netns and nft (scripts/setup)")
+    domain = domain_spread.apply()
+    print(f"DDS domain {domain}")
+    name = f"vfn{os.getpid() % 100000}"
+    lab = netlab.up(4, name, owner_pid=os.getpid())
+    netlab.spawn_reaper(name)  # removes the lab if this test is killed
+    try:
+        with tempfile.TemporaryDirectory(prefix="visform-netfaults-") as tmp:
+            part_short(tmp, lab)
+            part_long(tmp, lab)
+    finally:
+        netlab.down(name)
+    check(not [ns for ns in netlab.existing_namespaces() if ns.startswith(name + "-")],
+          f"the test's lab {name} is removed")
+    return check.result()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
