@@ -40,6 +40,7 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
       observations_(participant_.makeReader<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
       status_(participant_, options.robot, "controller") {
+  core_.setDelayedActuation(opt_.delayed_actuation);
   if (!opt_.trace_path.empty()) {
     trace_.open(opt_.trace_path);
     if (!trace_) throw std::runtime_error("cannot write " + opt_.trace_path);
@@ -120,6 +121,7 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
 int ControllerApp::run() {
   std::cout << "controller robot" << opt_.robot << ": " << toString(core_.mode()) << ", "
             << (opt_.lockstep ? "lockstep" : "realtime") << ", domain " << participant_.domain()
+            << (opt_.delayed_actuation ? ", delayed actuation (law on the last command sent)" : "")
             << std::endl;
   last_mode_ = core_.mode();
   // A robot with a camera first waits for its vision service; only then does cmd_vel

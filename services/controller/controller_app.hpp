@@ -31,6 +31,8 @@ struct ControllerOptions {
   // keeps the previous one meanwhile) [wall s]; unset: 0.9 control periods.
   std::optional<double> realtime_wait;
   bool verbose = false;
+  // Realtime over links that delay commands: ControllerCore::setDelayedActuation.
+  bool delayed_actuation = false;
   std::string trace_path;  // if set: CSV of each command and the frame it used
   // If set: CSV of the safety filter's interventions, a line when one starts
   // and when it ends (t, event, closest robot, its distance); the launcher

@@ -98,13 +98,19 @@ control::Command ControllerCore::step(double t, double v, double w,
   }
   pose_.theta = core::wrapAngle(th + w * dt_);
   status_ = {};
-  const control::Command c =
-      leader_ ? leader_->step(t, pose_, v, w, dt_) : followerStep(t, v, w, frame);
+  const bool from_sent = delayed_actuation_ && !leader_;
+  const control::Command c = leader_ ? leader_->step(t, pose_, v, w, dt_)
+                                     : followerStep(t, from_sent ? sent_v_ : v,
+                                                    from_sent ? sent_w_ : w, frame);
   status_.law = c.status;
   status_.fallback_leader = fallback_leader_;
   const control::Command law = sanitize(c);
   safety_outcome_ = {law, false, std::nullopt, 0.0};
-  if (!safety_) return law;
+  if (!safety_) {
+    sent_v_ = law.v;
+    sent_w_ = law.w;
+    return law;
+  }
   // Every robot in the frame, not only the leaders: the filter keeps clear of all.
   if (frame)
     for (const Seen& s : *frame)
@@ -114,6 +120,8 @@ control::Command ControllerCore::step(double t, double v, double w,
     if (auto it = half_bodies_.find(n.id); it != half_bodies_.end()) n.half_body = it->second;
   safety_outcome_ = safety_->filter(law, pose_, v, around, dt_);
   status_.safety = safety_outcome_.active;
+  sent_v_ = safety_outcome_.command.v;
+  sent_w_ = safety_outcome_.command.w;
   return safety_outcome_.command;
 }
 

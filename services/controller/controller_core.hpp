@@ -84,8 +84,17 @@ class ControllerCore {
   // The safety filter's part in the last step() (a follower's; a formation
   // leader has no camera and no filter).
   const control::SafetyOutcome& safety() const { return safety_outcome_; }
+  // Delayed actuation (realtime over a link that delays commands): a
+  // follower's law integrates its force on the last command it sent
+  // (v = v_cmd + F dt) instead of on odometry's velocity, which lags the
+  // commands still on their way; with 20 +- 5 ms of delay the demo's
+  // followers never settled on odometry's (docs/multihost.md). Dead
+  // reckoning stays on odometry. Off by default (lockstep results unchanged).
+  void setDelayedActuation(bool on) { delayed_actuation_ = on; }
 
  private:
+  bool delayed_actuation_ = false;
+  double sent_v_ = 0.0, sent_w_ = 0.0;  // the last command step() returned
   control::Command followerStep(double t, double v, double w,
                                 const std::optional<std::vector<Seen>>& frame);
   control::Command sanitize(control::Command c);

@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
                  "lockstep: wall seconds to wait for a frame's observations")
       ->check(cli::positive());
   app.add_flag("-v,--verbose", verbose, "print every change of the law's status");
+  bool delayed = false;
+  app.add_flag("--delayed-actuation", delayed,
+               "realtime: the law integrates on the last command sent, not on odometry's velocity "
+               "(links that delay commands; deploy/swarm up --delay sets it)");
   std::string trace_path;
   app.add_option("--trace", trace_path,
                  "write a CSV of each command's stamp and the frame it used (latency)");
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
     program.schedule(opt.lockstep);
     opt.observation_timeout = obs_timeout;
     opt.verbose = verbose;
+    opt.delayed_actuation = delayed && !opt.lockstep;
     opt.trace_path = trace_path;
     opt.safety_log_path = safety_log;
     visform::controller_service::ControllerApp service(sc, opt, shutdown);

@@ -91,6 +91,8 @@ def plan(info, opt, run_dir):
             if s == "controller" and (opt.mode or info.mode) == "realtime":
                 # with the world's timing.csv: camera-to-command latency (scripts/swarm_bench)
                 log = ["--trace", os.path.join(logs, f"robot{k}-commands.csv")]
+                if opt.delay:  # commands held on their way: the law integrates on what it sent
+                    log.append("--delayed-actuation")
             if s == "controller" and k in info.watchers:
                 # its safety filter's interventions, merged into events.json and summary.json after the run
                 log += ["--safety-log", safety.log_path(run_dir, k)]

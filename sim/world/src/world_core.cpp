@@ -187,6 +187,7 @@ void WorldCore::onPanCommand(int id, const PanCommand& m) {
 void WorldCore::apply(Robot& r, const VelocityCommand& c, WallTime now) {
   world_.setCommand(r.id, c.v, c.w);
   r.last_command = now;
+  r.held_stop = false;
 }
 
 bool WorldCore::onCommand(int id, const VelocityCommand& c, WallTime now) {
@@ -239,6 +240,14 @@ WorldCore::Poll WorldCore::poll(int id, WallTime now) {
     if (now - r.last_command > wallSeconds(config_.command_timeout_s)) {
       world_.kill(id, "no cmd_vel for " + fixed(config_.command_timeout_s, 1) + " s (realtime)");
       return Poll::Dead;
+    }
+    // A command no newer one followed for command_hold is not held: the
+    // robot stops, as a motor controller's watchdog stops it (a robot cut off
+    // by a 4 s partition drove its last command blind until it was declared
+    // dead, 2 s at full speed, and lost its leader for good).
+    if (!r.held_stop && now - r.last_command > wallSeconds(config_.command_hold_s)) {
+      world_.setCommand(id, 0.0, 0.0);
+      r.held_stop = true;
     }
     return Poll::Wait;
   }

@@ -272,6 +272,25 @@ TEST(WorldCore, InRealtimeAFrameIsDueWhenTheLastIsAnsweredOrAfterTheProbeTime) {
   EXPECT_TRUE(shotOf(core.cameraTick(1090 * kMs), 2).draw);
 }
 
+TEST(WorldCore, InRealtimeARobotWithoutFreshCommandsStopsBeforeItIsDeclaredDead) {
+  Started started(realtime());
+  WorldCore& core = started.core;
+  World& world = core.world();
+  ASSERT_TRUE(core.onCommand(2, {0, 0.8, 0.0}, kT0));
+  for (int i = 0; i < 20; ++i) world.advance();
+  core.poll(2, kT0 + milliseconds(499));
+  for (int i = 0; i < 20; ++i) world.advance();
+  EXPECT_NEAR(world.truth(2).v, 0.8, 0.05) << "its command is held for command_hold (0.5 s)";
+  EXPECT_EQ(core.poll(2, kT0 + milliseconds(501)), WorldCore::Poll::Wait);
+  for (int i = 0; i < 50; ++i) world.advance();
+  EXPECT_NEAR(world.truth(2).v, 0.0, 0.05) << "then it stops";
+  EXPECT_TRUE(world.alive(2)) << "and is declared dead only after command_timeout";
+  ASSERT_TRUE(core.onCommand(2, {1000 * kMs, 0.5, 0.0}, kT0 + milliseconds(1000)));
+  core.poll(2, kT0 + milliseconds(1010));
+  for (int i = 0; i < 50; ++i) world.advance();
+  EXPECT_NEAR(world.truth(2).v, 0.5, 0.05) << "a fresh command moves it again";
+}
+
 TEST(WorldCore, ARevivedRobotIsAcceptedAgain) {
   Started started(lockstep());
   WorldCore& core = started.core;

@@ -53,6 +53,10 @@ struct ProtocolConfig {
   // one, in its window (a frame lost on a lossy link), not only a probe.
   // Short: frames to a killed reader are what probe_ns bounds.
   std::int64_t answer_grace_ns = 500'000'000;
+  // Realtime: a robot whose last command is older than this (wall s) stops
+  // (zero command) until the next one comes, as a base driver's cmd_vel
+  // watchdog stops it; it is declared dead only after command_timeout_s.
+  double command_hold_s = 0.5;
   // Lockstep: a rejoining robot's first answer may take this long (wall):
   // its surviving service works through what came while the robot was dead.
   double rejoin_grace_s = 10.0;
@@ -177,6 +181,7 @@ class WorldCore {
     int id = 0;
     bool camera = false;
     WallTime last_command;
+    bool held_stop = false;  // realtime: stopped for want of a fresh command
     std::int64_t tick_ns = -1;             // lockstep: the tick expected last
     std::int64_t last_pan_answer_ns = -1;  // lockstep, dead: newest recent pan command
     // Frames in flight: the newest sent and the newest its vision answered.
