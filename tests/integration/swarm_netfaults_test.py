@@ -102,7 +102,7 @@ def part_short(tmp, lab):
 
 
 def part_long(tmp, lab):
-    rc, out, links, err, events, heal = run(tmp, lab, "long", 20.0, 5.0, 4.0, 3)
+    rc, out, links, err, events, heal = run(tmp, lab, "long", 24.0, 5.0, 4.0, 3)
     check(rc == 0, f"realtime demo with a 4 s partition ends cleanly (exit {rc})")
     dead = [e for e in events if e[1] == "dead"]
     revived = [e for e in events if e[1] == "revived"]
