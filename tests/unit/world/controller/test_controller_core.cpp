@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -336,4 +338,46 @@ TEST(ControllerCore, WithoutTheSafetySectionOffTheFollowerDrivesThrough) {
   std::string status;
   EXPECT_LT(closestTo9(sc, 8.0, &ticks, &status), 0.5);
   EXPECT_EQ(ticks, 0);
+}
+
+TEST(ControllerCore, DelayedActuationConvergesWithCommandsAppliedTwoTicksLate) {
+  // Commands reach the robot 20 ms (two ticks) after they were computed, as
+  // over a link that delays them (swarm up --delay): with delayed actuation
+  // the law integrates on what it sent, and both followers still converge.
+  const auto sc = scenario::parseScenario(kThree);
+  world::World w(setupOf(sc));
+  std::map<int, controller_service::ControllerCore> cores;
+  for (const auto& r : sc.robots) {
+    cores.emplace(r.id, controller_service::ControllerCore(sc, r.id));
+    cores.at(r.id).setDelayedActuation(true);
+  }
+  std::map<int, std::deque<control::Command>> on_the_way;
+  for (int n = 0; n < 800; ++n) {
+    const double t = n * sc.time.dt;
+    const auto truth = w.truth();
+    for (auto& [id, core] : cores) {
+      std::optional<std::vector<controller_service::Seen>> frame;
+      if (n % 3 == 0) {
+        frame.emplace();
+        for (const auto& other : truth) {
+          if (other.id == id) continue;
+          const auto o = world::oracleObservation(other.id, other.pose, w.truth(id).pose, 0.0, 0.0);
+          frame->push_back({other.id, o.ell, o.alpha, o.theta});
+        }
+      }
+      const auto odo = w.odometry(id);
+      auto& q = on_the_way[id];
+      q.push_back(core.step(t, odo.v, odo.w, frame));
+      if (q.size() > 2) {
+        w.setCommand(id, q.front().v, q.front().w);
+        q.pop_front();
+      }
+    }
+    w.advance();
+  }
+  const auto o21 = world::oracleObservation(1, w.truth(1).pose, w.truth(2).pose, 0.0, 0.0);
+  EXPECT_LT(std::hypot(o21.ell - 1.2, core::angleDiff(o21.alpha, core::deg2rad(45))), 0.05);
+  const auto o31 = world::oracleObservation(1, w.truth(1).pose, w.truth(3).pose, 0.0, 0.0);
+  const auto o32 = world::oracleObservation(2, w.truth(2).pose, w.truth(3).pose, 0.0, 0.0);
+  EXPECT_LT(std::hypot(o31.ell - 1.2, o32.ell - 1.4), 0.05);
 }
