@@ -7,8 +7,6 @@
 
 namespace visform::controller_service {
 
-using Clock = std::chrono::steady_clock;
-
 namespace {
 
 // The controller's readers receive over UDP (dds::TransportOptions::
@@ -39,7 +37,9 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
           dds::topics::odom(options.robot), dds::qos::odom())),
       observations_(participant_.makeReader<visform::msg::ObservationsPubSubType>(
           dds::topics::observations(options.robot), dds::qos::observations())),
-      status_(participant_, options.robot, "controller") {
+      status_(participant_, options.robot, "controller"),
+      observation_wait_s_(options.observation_timeout.value_or(
+          dds::qos::lockstepAnswerBound(sc.world.command_timeout))) {
   core_.setDelayedActuation(opt_.delayed_actuation);
   if (!opt_.trace_path.empty()) {
     trace_.open(opt_.trace_path);
@@ -80,10 +80,9 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
     return std::any_of(pending_.begin(), pending_.end(),
                        [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= *expect; });
   };
-  if (expect && (!newest_seen_ns_ || *expect > *newest_seen_ns_) && !has()) {
-    const double wait = opt_.lockstep ? opt_.observation_timeout
-                                      : opt_.realtime_wait.value_or(
-                                            0.9 * static_cast<double>(dt_ns_) * 1e-9);
+  // (Lockstep waited in readyInLockstep, off the receive thread's back.)
+  if (!opt_.lockstep && expect && (!newest_seen_ns_ || *expect > *newest_seen_ns_) && !has()) {
+    const double wait = opt_.realtime_wait.value_or(0.9 * static_cast<double>(dt_ns_) * 1e-9);
     const auto deadline = Clock::now() + std::chrono::microseconds(std::llround(wait * 1e6));
     while (!has() && Clock::now() < deadline && !shutdown_.requested())
       if (auto m = observations_.waitForSample(
@@ -136,6 +135,8 @@ int ControllerApp::run() {
   // receive thread of its own (receive_thread_per_reader), so frameFor may wait
   // there. This thread only writes the status.
   odom_.onData([this] { pump_.kick(); });
+  // Lockstep: a tick held for its frame's observations is answered when they come.
+  if (opt_.lockstep && core_.hasCamera()) observations_.onData([this] { pump_.kick(); });
   dds::serve(
       pump_, shutdown_, status_,
       [this] {
@@ -143,16 +144,67 @@ int ControllerApp::run() {
         return dds::ServiceState{last_stamp_.value_or(0), toString(core_.mode()),
                                  last_status_ == "ok" ? "" : last_status_};
       },
-      [this] { odom_.onData({}); });  // waits for a running call
+      [this] {  // each waits for a running call
+        odom_.onData({});
+        observations_.onData({});
+      });
   return 0;
 }
 
 void ControllerApp::onOdometry() {
-  while (!shutdown_.requested())
-    if (auto odom = odom_.take())
-      answer(*odom);
-    else
-      break;
+  if (!opt_.lockstep) {
+    while (!shutdown_.requested())
+      if (auto odom = odom_.take())
+        answer(*odom);
+      else
+        break;
+    return;
+  }
+  // Lockstep never waits here, on a receive thread that would then take no
+  // more odometry: a camera tick whose observations are still to come stays
+  // in inbox_, and this runs again when they come (the observations'
+  // onData) or at run()'s next kick (100 ms, for the bound).
+  while (auto odom = odom_.take()) {
+    const std::int64_t stamp_ns = dds::readOdometry(*odom).stamp_ns;
+    if (!inbox_.empty() && dds::readOdometry(inbox_.back()).stamp_ns == stamp_ns)
+      continue;  // the world sent a tick we hold again: it is answered once ready
+    if (inbox_.empty()) held_since_ = Clock::now();
+    inbox_.push_back(std::move(*odom));
+  }
+  while (!inbox_.empty() && !shutdown_.requested()) {
+    const std::int64_t stamp_ns = dds::readOdometry(inbox_.front()).stamp_ns;
+    const bool answered_before = last_stamp_ && stamp_ns <= *last_stamp_;
+    if (!answered_before && !readyInLockstep(stamp_ns)) return;
+    answer(inbox_.front());
+    inbox_.pop_front();
+    held_since_ = Clock::now();
+  }
+}
+
+bool ControllerApp::readyInLockstep(std::int64_t stamp_ns) {
+  // The world holds the tick for our cmd_vel up to its command timeout (the
+  // first tick and a restarted service's first answers longer); waiting
+  // here at least as long means that whether the frame was used never
+  // depends on how fast the vision service was when the world got the
+  // answer in time. The world going on without us (it declared the robot
+  // dead, its vision killed, say) shows as a later tick's odometry.
+  const std::int64_t due_ns = stamp_ns - latency_ns_;
+  const bool camera_tick = due_ns >= 0 && (due_ns / dt_ns_) % ticks_per_frame_ == 0;
+  if (!core_.hasCamera() || !camera_tick) return true;
+  for (auto& m : observations_.takeAll()) pending_.push_back(std::move(m));
+  if (std::any_of(pending_.begin(), pending_.end(),
+                  [&](const auto& m) { return dds::toNanoseconds(m.stamp()) >= due_ns; }))
+    return true;
+  if (std::any_of(inbox_.begin(), inbox_.end(), [&](const dds::OdometryMsg& o) {
+        return dds::readOdometry(o).stamp_ns > stamp_ns;
+      }))
+    return true;
+  if (Clock::now() < held_since_ + std::chrono::duration<double>(observation_wait_s_)) return false;
+  if (overdue_++ % 100 == 0)
+    std::cerr << "controller robot" << opt_.robot << ": no observations for the frame of t="
+              << static_cast<double>(due_ns) * 1e-9 << " s within " << observation_wait_s_
+              << " s; going on without (" << overdue_ << " so far)\n";
+  return true;
 }
 
 void ControllerApp::waitForVision() {

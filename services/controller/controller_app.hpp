@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -22,9 +23,12 @@ namespace visform::controller_service {
 struct ControllerOptions {
   int robot = 0;
   bool lockstep = true;
-  // Lockstep: how long to wait for the observation of a camera tick before
-  // predicting without it (vision slow or dead) [wall s].
-  double observation_timeout = 1.0;
+  // Lockstep: how long a camera tick waits for its frame's observations
+  // before predicting without them [wall s]. It ends sooner when the world
+  // went on without the tick's answer (a later tick's odometry came: it
+  // declared the robot dead). Unset: dds::qos::lockstepAnswerBound of the
+  // scenario's world.command_timeout, never shorter than the world waits.
+  std::optional<double> observation_timeout;
   // Realtime: on a camera tick, wait up to this long for that frame's
   // observation before computing the tick's command, so the command already
   // uses it (the world applies the newest command at every physics step and
@@ -42,6 +46,7 @@ struct ControllerOptions {
 
 class ControllerApp {
  public:
+  using Clock = std::chrono::steady_clock;
   ControllerApp(const scenario::Scenario& sc, ControllerOptions options,
                 const dds::ShutdownSignal& shutdown);
   int run();
@@ -49,6 +54,9 @@ class ControllerApp {
  private:
   std::optional<std::vector<Seen>> frameFor(std::int64_t stamp_ns);
   void onOdometry();     // takes and answers every odometry sample that has come
+  // Lockstep: whether the tick stamp_ns can be answered now (its frame's
+  // observations came, it has no frame, or the world went on / waited too long).
+  bool readyInLockstep(std::int64_t stamp_ns);
   void waitForVision();  // before cmd_vel exists (see there)
   void answer(const dds::OdometryMsg& odom);
   void logSafety(double t);  // a line per start and end of an intervention
@@ -78,6 +86,12 @@ class ControllerApp {
   // that run() uses too.
   dds::Pump pump_{[this] { onOdometry(); }};
   std::optional<std::int64_t> last_stamp_;  // of the newest odometry answered
+  // Lockstep: odometry taken, not answered yet (the oldest waits for its
+  // frame's observations; a later tick behind it means the world went on).
+  std::deque<dds::OdometryMsg> inbox_;
+  Clock::time_point held_since_;  // when inbox_.front() began to wait
+  double observation_wait_s_ = 0.0;  // ControllerOptions::observation_timeout, resolved
+  std::uint64_t overdue_ = 0;        // ticks answered after observation_wait_s_ without their frame
   std::string last_status_ = "ok";          // ControllerCore::statusText()
   Mode last_mode_ = Mode::Leader;
 };

@@ -4,6 +4,8 @@
 // in, its cmd_vel out, one per world control tick. A formation leader runs its
 // reference trajectory; a follower its law (PSFB / RSFB / OFB) from the scenario.
 
+#include <optional>
+
 #include "controller_app.hpp"
 #include "visform/cli/program.hpp"
 
@@ -16,14 +18,15 @@ int main(int argc, char** argv) {
   CLI::App& app = program.app();
   int robot = 0;
   std::string scenario_path, mode;
-  double obs_timeout = 1.0;
+  std::optional<double> obs_timeout;
   bool verbose = false;
   app.add_option("--robot", robot, "robot id K")->required()->check(cli::nonNegative());
   app.add_option("scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--mode", mode, "lockstep or realtime (default: the scenario's world.mode)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--observation-timeout", obs_timeout,
-                 "lockstep: wall seconds to wait for a frame's observations")
+                 "lockstep: wall seconds a tick waits for its frame's observations (default: "
+                 "the scenario's world.command_timeout + 11, longer than the world waits)")
       ->check(cli::positive());
   app.add_flag("-v,--verbose", verbose, "print every change of the law's status");
   bool delayed = false;

@@ -37,7 +37,9 @@ VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
           dds::topics::observations(options.robot), dds::qos::observations())),
       pan_cmd_(participant_.makeWriter<visform::msg::PanPubSubType>(
           dds::topics::panCommand(options.robot), dds::qos::pan(dds::lossyLinksFromEnv()))),
-      status_(participant_, options.robot, "vision") {
+      status_(participant_, options.robot, "vision"),
+      lockstep_wait_s_(options.lockstep_wait.value_or(
+          dds::qos::lockstepAnswerBound(sc.world.command_timeout))) {
   if (!opt_.log_path.empty()) {
     log_.open(opt_.log_path);
     if (!log_) throw std::runtime_error("cannot write " + opt_.log_path);
@@ -104,9 +106,9 @@ void VisionApp::pump() {
     // resolution, sends no windows either: its frames are whole.)
     const bool window = pan_states_ && (static_cast<int>(front.width()) < full.width ||
                                         static_cast<int>(front.height()) < full.height);
-    if (it == pan_by_stamp_.end() && (opt_.lockstep || window) &&
-        Clock::now() < waiting_since_ + timeout)
-      return;  // its pan state comes later
+    if (opt_.lockstep ? !readyInLockstep(stamp_ns, it != pan_by_stamp_.end())
+                      : it == pan_by_stamp_.end() && window && Clock::now() < waiting_since_ + timeout)
+      return;  // its pan state (lockstep: or what a new process needs first) comes later
     std::optional<PanState> state;
     if (it != pan_by_stamp_.end()) state = it->second;
     const double pan = state ? state->angle : last_pan_;
@@ -118,22 +120,44 @@ void VisionApp::pump() {
   }
 }
 
+bool VisionApp::readyInLockstep(std::int64_t stamp_ns, bool have_pan) {
+  // The world holds the tick for this frame's pan command up to its command
+  // timeout (a restarted service's first one longer); nothing here decides
+  // on a shorter wall time, so the answer is the same however loaded the
+  // machine. A new process also needs its camera_info (transient local:
+  // it can come after the first frame) and its answers' readers matched
+  // (an answer written before the match is lost to that reader).
+  if (!have_info_)
+    if (auto info = info_.takeLatest()) takeInfo(*info);
+  const bool ready = have_pan && have_info_ && pan_cmd_.matchedReaders() > 0 &&
+                     observations_.matchedReaders() > 0;
+  if (ready) return true;
+  // The world went on without this frame's answer (it declared the robot
+  // dead): a later tick's pan state came, and the pan states come in order.
+  if (!have_pan && !pan_by_stamp_.empty() && pan_by_stamp_.rbegin()->first > stamp_ns) return true;
+  if (Clock::now() < waiting_since_ + std::chrono::duration<double>(lockstep_wait_s_)) return false;
+  if (overdue_++ % 100 == 0)
+    std::cerr << "vision robot" << opt_.robot << ": frame of t=" << static_cast<double>(stamp_ns) * 1e-9
+              << " s answered after " << lockstep_wait_s_ << " s without "
+              << (!have_pan ? "its pan state" : !have_info_ ? "camera_info" : "its readers matched")
+              << "; " << overdue_ << " so far\n";
+  return true;
+}
+
+void VisionApp::takeInfo(const sensor_msgs::msg::dds_::CameraInfo_& info) {
+  const auto& k = info.k();
+  Eigen::Matrix3d K;
+  K << k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8];
+  core_.setIntrinsics(K);
+  have_info_ = true;
+}
+
 void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double pan,
                             const std::optional<PanState>& state) {
-  if (!have_info_) {
-    // A restarted service can get its first frame before the camera_info
-    // (transient local) that came with the match: a frame read without the
-    // intrinsics would give other observations than on another run (lockstep).
-    auto info = info_.takeLatest();
-    if (!info && opt_.lockstep) info = info_.waitForSample(std::chrono::seconds(2));
-    if (info) {
-      const auto& k = info->k();
-      Eigen::Matrix3d K;
-      K << k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8];
-      core_.setIntrinsics(K);
-      have_info_ = true;
-    }
-  }
+  // (Lockstep waited for it in readyInLockstep: a frame read without the
+  // intrinsics would give other observations than on another run.)
+  if (!have_info_)
+    if (auto info = info_.takeLatest()) takeInfo(*info);
   const std::int64_t stamp_ns = dds::toNanoseconds(frame.header().stamp());
   std::vector<vision::RobotObservation> seen;
   // A frame whose header does not match its bytes is answered as one with

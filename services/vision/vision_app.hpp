@@ -34,7 +34,13 @@ const char* toString(VisionMode mode);
 struct VisionOptions {
   int robot = 0;
   bool lockstep = true;
-  double pan_timeout = 0.5;  // lockstep: wall s to wait for the pan state of a frame
+  // Realtime: wall s a readout-window frame waits for its pan state.
+  double pan_timeout = 0.5;
+  // Lockstep: wall s a frame waits for its pan state, and a new process's
+  // first frame for its camera_info and its answers' readers, before it is
+  // answered without (unset: dds::qos::lockstepAnswerBound of the scenario's
+  // world.command_timeout, never shorter than the world waits for it).
+  std::optional<double> lockstep_wait;
   std::string log_path;      // if set: every observation as CSV (what this robot believed)
   bool roi = true;           // search around the last frame's leaders (RoiConfig)
 };
@@ -47,6 +53,9 @@ class VisionApp {
 
  private:
   void pump();  // takes what has come and answers every frame it can
+  // Lockstep: whether the oldest waiting frame (stamp_ns) can be answered now.
+  bool readyInLockstep(std::int64_t stamp_ns, bool have_pan);
+  void takeInfo(const sensor_msgs::msg::dds_::CameraInfo_& info);
   // The world's camera state of a frame's tick.
   struct PanState {
     double angle = 0.0;
@@ -81,6 +90,8 @@ class VisionApp {
   double processing_ms_ = 0.0;  // running mean
   std::size_t last_seen_ = 0;
   bool have_info_ = false;
+  double lockstep_wait_s_ = 0.0;  // VisionOptions::lockstep_wait, resolved
+  std::uint64_t overdue_ = 0;     // lockstep frames answered after lockstep_wait_s_
   std::ofstream log_;
 };
 

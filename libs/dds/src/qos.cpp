@@ -67,6 +67,12 @@ Qos odom() { return make(Qos::Reliability::BestEffort, 10); }
 Qos observations() {  // the controller waits for them every camera tick
   Qos q = make(kReliable, 10);
   q.heartbeat_period = std::chrono::milliseconds(100);
+  // A restarted controller's reader can match the (surviving) vision
+  // service's writer before that writer has matched it: the frame answered
+  // meanwhile would be lost to it, and its tick decided by a timeout. With
+  // the writer's history it comes on the match (older ones are dropped by
+  // stamp).
+  q.durability = Qos::Durability::TransientLocal;
   return q;
 }
 Qos cmdVel() { return make(Qos::Reliability::BestEffort, 1); }

@@ -53,6 +53,7 @@ ProtocolConfig protocol(const scenario::Scenario& sc, const WorldOptions& opt) {
   // load in CI, seconds). Declaring a robot dead at t = 0 for that would
   // make the run depend on discovery timing.
   p.first_tick_grace_s = static_cast<double>(dds::qos::kFirstAnswerWait.count());
+  p.rejoin_grace_s = p.first_tick_grace_s;
   return p;
 }
 
@@ -292,8 +293,18 @@ void WorldApp::gatherLockstep(std::int64_t stamp_ns, bool first_tick) {
       while (auto m = io->cmd.take()) takeCommand(*io, *m);
       if (core_.answered(io->id)) break;
       const auto now = Clock::now();
+      const auto restarted = core_.rejoining(io->id);
       const WorldCore::Poll step = core_.poll(io->id, now);
-      if (step == WorldCore::Poll::Dead) break;
+      if (step == WorldCore::Poll::Dead) {
+        // The bound of holding the tick for a restarted process: a fault
+        // event of its own (the start that never came), then the run goes on.
+        for (const auto& service : restarted)
+          fault_link_.record({{"t", static_cast<double>(stamp_ns) / 1e9},
+                              {"kind", "rejoin_timeout"},
+                              {"target", "robot" + std::to_string(io->id) + "/" + service},
+                              {"wait_s", std::chrono::duration<double>(now - asked).count()}});
+        break;
+      }
       if (step == WorldCore::Poll::ResendOdometry) io->odom.write(io->last_odom);
       // Whichever arrives first wakes us; the other reader is polled right after.
       if (!core_.hasCommand(io->id)) {

@@ -216,7 +216,9 @@ void WorldApp::awaitRejoin(const Fault& f, const std::vector<int>& before, std::
   if (!matched) return;
   // Matched on our side is not yet matched on the peer's: a beat, as at start-up.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  core_.rejoin(r.id, f.target + " started again and matched");
+  // From here the tick is also held for the new process's first answer
+  // (WorldCore::rejoin): gatherLockstep records a rejoin_timeout when it never comes.
+  core_.rejoin(r.id, service, f.target + " started again and matched");
   drainEvents();
 }
 

@@ -105,14 +105,17 @@ void WorldCore::framesSent(std::int64_t stamp_ns, const std::vector<CameraShot>&
 void WorldCore::expect(int id, std::int64_t stamp_ns, WallTime now, bool first_tick) {
   Robot& r = robot(id);
   r.tick_ns = stamp_ns;
-  if (r.wait && r.rejoining && answered(id)) r.rejoining = false;
+  if (r.wait) {  // what the last tick's answer says of a restarted service
+    if (r.wait->got_cmd) r.rejoin_controller = false;
+    if (r.wait->pan_due && !r.wait->pan_frame) r.rejoin_vision = false;
+  }
   r.wait.reset();
   if (!world_.alive(id)) return;
   Wait w;
   w.stamp_ns = stamp_ns;
   w.timeout_s = config_.command_timeout_s;
   w.deadline = now + wallSeconds(config_.command_timeout_s);
-  if (r.rejoining) {
+  if (r.rejoin_vision || r.rejoin_controller) {
     w.deadline += wallSeconds(config_.rejoin_grace_s);
     w.timeout_s += config_.rejoin_grace_s;
   }
@@ -127,6 +130,7 @@ void WorldCore::expect(int id, std::int64_t stamp_ns, WallTime now, bool first_t
   w.next_resend = now + config_.resend_period;
   if (!r.pans_due.empty() && r.pans_due.front() + config_.latency_ns <= stamp_ns)
     w.pan_frame = r.pans_due.front();
+  w.pan_due = w.pan_frame.has_value();
   r.wait = w;
   takeDuePan(r);  // its answer may have come while the world waited for others
 }
@@ -213,19 +217,33 @@ bool WorldCore::onCommand(int id, const VelocityCommand& c, WallTime now) {
   return true;
 }
 
-void WorldCore::rejoin(int id, const std::string& why) {
+void WorldCore::rejoin(int id, const std::string& service, const std::string& why) {
   Robot& r = robot(id);
+  if (service != "vision" && service != "controller")
+    throw core::InputError("world: rejoin of robot" + std::to_string(id) + "'s '" + service +
+                           "': not a service (vision, controller)");
   if (!world_.alive(id)) {
     world_.revive(id, why);
     r.pans_due.clear();
     r.pan_answers.clear();
     r.window = {};
   }
-  r.rejoining = true;
+  (service == "vision" ? r.rejoin_vision : r.rejoin_controller) = true;
+}
+
+std::vector<std::string> WorldCore::rejoining(int id) const {
+  const Robot& r = robot(id);
+  std::vector<std::string> out;
+  if (r.rejoin_vision) out.emplace_back("vision");
+  if (r.rejoin_controller) out.emplace_back("controller");
+  return out;
 }
 
 void WorldCore::declareDead(Robot& r, const std::string& why) {
   world_.kill(r.id, why);
+  // A restart that did not answer within its grace is over: the next one
+  // (or an answer that revives the robot) starts afresh.
+  r.rejoin_vision = r.rejoin_controller = false;
   // A revived robot starts afresh: no frames in flight, a whole frame first.
   r.pans_due.clear();
   r.pan_answers.clear();
@@ -257,7 +275,11 @@ WorldCore::Poll WorldCore::poll(int id, WallTime now) {
     const std::string why = w.got_cmd ? "no pan command for the frame of t=" +
                                             seconds(*w.pan_frame) + " s"
                                       : "no cmd_vel for t=" + seconds(w.stamp_ns) + " s";
-    declareDead(r, why + " within " + fixed(w.timeout_s, 1) + " s");
+    std::string restarted;
+    for (const auto& service : rejoining(id))
+      restarted += (restarted.empty() ? "" : " and ") + service;
+    declareDead(r, why + " within " + fixed(w.timeout_s, 1) + " s" +
+                       (restarted.empty() ? "" : " (the restarted " + restarted + " never answered)"));
     return Poll::Dead;
   }
   if (!w.got_cmd && now >= w.next_resend) {

@@ -410,7 +410,8 @@ TEST(WorldCore, ARejoiningRobotIsAliveAtOnceAndItsFirstAnswerGetsTheGrace) {
   core.expect(1, 0, kT0, false);
   EXPECT_EQ(core.poll(1, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);
   ASSERT_FALSE(core.world().alive(1));
-  core.rejoin(1, "robot1/controller started again and matched");
+  core.rejoin(1, "controller", "robot1/controller started again and matched");
+  EXPECT_EQ(core.rejoining(1), std::vector<std::string>{"controller"});
   EXPECT_TRUE(core.world().alive(1));
   core.expect(1, 10 * kMs, kT0, false);
   EXPECT_TRUE(core.waiting(1));
@@ -418,7 +419,60 @@ TEST(WorldCore, ARejoiningRobotIsAliveAtOnceAndItsFirstAnswerGetsTheGrace) {
   EXPECT_TRUE(core.onCommand(1, {10 * kMs, 0.1, 0.0}, kT0 + milliseconds(6000)));
   EXPECT_TRUE(core.answered(1));
   core.expect(1, 20 * kMs, kT0 + milliseconds(6000), false);  // once answered: no more grace
+  EXPECT_TRUE(core.rejoining(1).empty());
   EXPECT_EQ(core.poll(1, kT0 + milliseconds(8001)), WorldCore::Poll::Dead);
+}
+
+TEST(WorldCore, ARestartedVisionKeepsTheGraceUntilItAnsweredAFrame) {
+  // Its robot's controller answers the ticks between frames at once: that
+  // says nothing of the new vision process, whose first frame may come
+  // ticks later and take long (discovery, its first whole frame).
+  ProtocolConfig c = lockstep();
+  c.rejoin_grace_s = 5.0;
+  Started s(c);
+  WorldCore& core = s.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(2, 0, kT0, false);
+  core.onCommand(2, {0, 0.0, 0.0}, kT0);
+  ASSERT_EQ(core.poll(2, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);  // no pan command
+  core.rejoin(2, "vision", "robot2/vision started again and matched");
+  for (std::int64_t t : {10 * kMs, 20 * kMs}) {  // not camera ticks: the controller answers
+    core.expect(2, t, kT0, false);
+    EXPECT_TRUE(core.onCommand(2, {t, 0.0, 0.0}, kT0));
+    EXPECT_TRUE(core.answered(2));
+  }
+  core.framesSent(30 * kMs, core.cameraTick(30 * kMs));
+  core.expect(2, 30 * kMs, kT0, false);
+  core.onCommand(2, {30 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_EQ(core.rejoining(2), std::vector<std::string>{"vision"});
+  EXPECT_NE(core.poll(2, kT0 + milliseconds(6900)), WorldCore::Poll::Dead);  // 2 s + 5 s
+  core.onPanCommand(2, {30 * kMs, 0.1, {}});
+  EXPECT_TRUE(core.answered(2));
+  core.expect(2, 40 * kMs, kT0 + milliseconds(6900), false);
+  EXPECT_TRUE(core.rejoining(2).empty());
+  EXPECT_EQ(core.poll(2, kT0 + milliseconds(8901)), WorldCore::Poll::Dead);  // no grace now
+}
+
+TEST(WorldCore, ARestartThatNeverAnswersIsDeclaredDeadAfterItsGraceAndSaysSo) {
+  ProtocolConfig c = lockstep();
+  c.rejoin_grace_s = 5.0;
+  Started s(c);
+  WorldCore& core = s.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(3, 0, kT0, false);
+  core.onCommand(3, {0, 0.0, 0.0}, kT0);
+  ASSERT_EQ(core.poll(3, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);
+  core.world().takeEvents();
+  core.rejoin(3, "vision", "robot3/vision started again and matched");
+  core.framesSent(30 * kMs, core.cameraTick(30 * kMs));
+  core.expect(3, 30 * kMs, kT0, false);
+  core.onCommand(3, {30 * kMs, 0.0, 0.0}, kT0);
+  EXPECT_EQ(core.poll(3, kT0 + milliseconds(7001)), WorldCore::Poll::Dead);
+  const auto dead = eventsOf(core, "dead");
+  ASSERT_EQ(dead.size(), 1u);
+  EXPECT_NE(dead[0].detail.find("the restarted vision never answered"), std::string::npos) << dead[0].detail;
+  EXPECT_TRUE(core.rejoining(3).empty());
+  EXPECT_THROW(core.rejoin(3, "camera", "?"), core::InputError);
 }
 
 TEST(WorldCore, InLockstepADeadRobotGetsFramesAndOdometryOnlyAsProbes) {

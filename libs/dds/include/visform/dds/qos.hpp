@@ -39,7 +39,7 @@ Qos image(bool lockstep, bool lossy = false);  // best-effort keep-last 1 (realt
 Qos cameraInfo();          // reliable, transient-local, keep-last 1
 Qos pan(bool lossy = false);  // reliable, keep-last 5
 Qos odom();                // best-effort, keep-last 10 (lockstep: the world resends)
-Qos observations();        // reliable, keep-last 10
+Qos observations();        // reliable, keep-last 10, transient local
 Qos cmdVel();              // best-effort, keep-last 1 (lockstep: answers resent odometry)
 Qos status();              // reliable, keep-last 1, liveliness lease 1 s
 Qos groundTruth();         // reliable, keep-last 100
@@ -50,7 +50,21 @@ Qos groundTruth();         // reliable, keep-last 100
 // check, which waits for cmd_vel, covers that discovery); and the world
 // allows this much more than its command timeout for the first tick's
 // answers. One constant, two processes.
+// A restarted service's first answers get the same grace (the world holds
+// the tick for it: sim/world WorldCore::rejoin).
 inline constexpr std::chrono::seconds kFirstAnswerWait{10};
+
+// Lockstep: the longest the world waits for one tick's answer of a robot,
+// its command timeout plus kFirstAnswerWait (the first tick, a restarted
+// service) [wall s]. A service waiting for an input of the tick (the
+// controller for its frame's observations, the vision service for its
+// frame's pan state) waits at least this long before it goes on without:
+// whenever the world got the robot's answer in time, the answer used that
+// input, whatever the load. (It stops waiting sooner when the world went
+// on: a later tick's input came.)
+inline double lockstepAnswerBound(double command_timeout_s) {
+  return command_timeout_s + static_cast<double>(kFirstAnswerWait.count()) + 1.0;
+}
 
 }  // namespace qos
 }  // namespace visform::dds

@@ -57,8 +57,10 @@ struct ProtocolConfig {
   // (zero command) until the next one comes, as a base driver's cmd_vel
   // watchdog stops it; it is declared dead only after command_timeout_s.
   double command_hold_s = 0.5;
-  // Lockstep: a rejoining robot's first answer may take this long (wall):
-  // its surviving service works through what came while the robot was dead.
+  // Lockstep: while a restarted service of a rejoining robot has not
+  // answered yet, each wait for the robot may take this much longer (wall):
+  // the new process finishes discovery and reads its first input, and its
+  // surviving service works through what came while the robot was dead.
   double rejoin_grace_s = 10.0;
   // Lockstep: a dead robot is alive again once its services answer a tick
   // at most this many ticks old (at least two camera periods).
@@ -153,11 +155,15 @@ class WorldCore {
   // would stall for the timeout again), or any (realtime).
   bool onCommand(int id, const VelocityCommand& c, WallTime now);
 
-  // A service of robot id was started again and has matched (lockstep): the
-  // robot is alive from this tick on (revived if it was dead) and its
-  // answers are waited for, the first one with the first tick's grace
-  // (the new process is still finishing discovery). `why` goes to events.
-  void rejoin(int id, const std::string& why);
+  // Robot id's `service` ("vision" or "controller") was started again and
+  // has matched (lockstep): the robot is alive from this tick on (revived if
+  // it was dead), and every wait for it gets rejoin_grace_s more until that
+  // service has answered once (vision: a frame's pan command; controller: a
+  // cmd_vel), so the world holds the tick for the new process instead of
+  // declaring the robot dead on how fast it started. `why` goes to events.
+  void rejoin(int id, const std::string& service, const std::string& why);
+  // The restarted services of robot id that have not answered yet.
+  std::vector<std::string> rejoining(int id) const;
 
   enum class Poll {
     Wait,            // keep waiting (lockstep) / nothing to do (realtime)
@@ -175,6 +181,7 @@ class WorldCore {
     WallTime next_resend;
     double timeout_s = 0.0;
     std::optional<std::int64_t> pan_frame;  // the frame whose pan command is due now
+    bool pan_due = false;                   // a frame's pan command was due at this tick
     bool got_cmd = false;
   };
   struct Robot {
@@ -194,8 +201,9 @@ class WorldCore {
     std::map<std::int64_t, PanCommand> pan_answers;
     Window window;  // of its next frame: what its vision asked for last (clipped)
     std::optional<Wait> wait;
-    bool rejoining = false;
-    std::int64_t odom_probe_ns = -1;  // lockstep, dead: the last odometry sent  // rejoin(): the next waits get the first tick's grace
+    // rejoin(): restarted services whose first answer is still to come.
+    bool rejoin_vision = false, rejoin_controller = false;
+    std::int64_t odom_probe_ns = -1;  // lockstep, dead: the last odometry sent
     bool lastFrameUnanswered() const {
       return frame_sent_ns >= 0 && frame_answered_ns < frame_sent_ns;
     }
