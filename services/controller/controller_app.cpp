@@ -25,7 +25,7 @@ dds::ParticipantOptions controllerParticipant(int robot) {
 }  // namespace
 
 ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions options,
-                             const dds::ShutdownSignal& shutdown)
+                             dds::ShutdownSignal& shutdown)
     : opt_(options),
       shutdown_(shutdown),
       core_(sc, options.robot),
@@ -141,6 +141,7 @@ int ControllerApp::run() {
       pump_, shutdown_, status_,
       [this] {
         if (trace_.is_open()) trace_.flush();  // a killed service loses at most a status period
+        watchWorld();
         return dds::ServiceState{last_stamp_.value_or(0), toString(core_.mode()),
                                  last_status_ == "ok" ? "" : last_status_};
       },
@@ -149,6 +150,29 @@ int ControllerApp::run() {
         observations_.onData({});
       });
   return 0;
+}
+
+void ControllerApp::watchWorld() {
+  // The world gone (its odometry writer unmatched: it stopped, or its
+  // participant's lease ran out after a kill): nothing will read a command
+  // again, and a robot whose world is gone must not keep its last one. The
+  // last command is a zero, then the service ends by itself (exit 0).
+  if (odom_.matchedWriters() > 0) {
+    world_seen_ = true;
+    return;
+  }
+  if (!world_seen_ || shutdown_.requested()) return;
+  if (cmd_) {
+    geometry_msgs::msg::dds_::TwistStamped_ zero;
+    zero.header().stamp(dds::toTime(last_stamp_.value_or(0)));
+    zero.header().frame_id("robot" + std::to_string(opt_.robot) + "/base_link");
+    cmd_->write(zero);
+  }
+  std::cout << "controller robot" << opt_.robot
+            << ": world gone (no odometry writer; its lease ran out or it stopped): holding zero "
+               "commands, exiting"
+            << std::endl;
+  shutdown_.request();
 }
 
 void ControllerApp::onOdometry() {

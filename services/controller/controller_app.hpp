@@ -48,7 +48,7 @@ class ControllerApp {
  public:
   using Clock = std::chrono::steady_clock;
   ControllerApp(const scenario::Scenario& sc, ControllerOptions options,
-                const dds::ShutdownSignal& shutdown);
+                dds::ShutdownSignal& shutdown);
   int run();
 
  private:
@@ -60,9 +60,10 @@ class ControllerApp {
   void waitForVision();  // before cmd_vel exists (see there)
   void answer(const dds::OdometryMsg& odom);
   void logSafety(double t);  // a line per start and end of an intervention
+  void watchWorld();  // every status period: ends the service once the world is gone
 
   ControllerOptions opt_;
-  const dds::ShutdownSignal& shutdown_;
+  dds::ShutdownSignal& shutdown_;
   ControllerCore core_;
   std::int64_t dt_ns_;
   int ticks_per_frame_;
@@ -92,6 +93,7 @@ class ControllerApp {
   Clock::time_point held_since_;  // when inbox_.front() began to wait
   double observation_wait_s_ = 0.0;  // ControllerOptions::observation_timeout, resolved
   std::uint64_t overdue_ = 0;        // ticks answered after observation_wait_s_ without their frame
+  bool world_seen_ = false;          // the world's odometry writer was matched once
   std::string last_status_ = "ok";          // ControllerCore::statusText()
   Mode last_mode_ = Mode::Leader;
 };

@@ -22,7 +22,7 @@ const char* toString(VisionMode mode) {
 }
 
 VisionApp::VisionApp(const scenario::Scenario& sc, VisionOptions options,
-                     const dds::ShutdownSignal& shutdown)
+                     dds::ShutdownSignal& shutdown)
     : opt_(options),
       shutdown_(shutdown),
       core_(sc, options.robot, PanConfig{}, RoiConfig{options.roi}),
@@ -227,6 +227,16 @@ int VisionApp::run() {
       pump_, shutdown_, status_,
       [this] {
         if (log_.is_open()) log_.flush();  // a killed service loses at most a status period
+        // The world gone (its camera writer unmatched: it stopped, or its
+        // lease ran out after a kill): no frame will come; end by itself.
+        if (image_.matchedWriters() > 0) {
+          world_seen_ = true;
+        } else if (world_seen_ && !shutdown_.requested()) {
+          std::cout << "vision robot" << opt_.robot
+                    << ": world gone (no camera writer; its lease ran out or it stopped): exiting"
+                    << std::endl;
+          shutdown_.request();
+        }
         const VisionMode mode = frames_ == 0      ? VisionMode::Waiting
                                 : last_seen_ == 0 ? VisionMode::Searching
                                                   : VisionMode::Tracking;

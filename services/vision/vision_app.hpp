@@ -48,7 +48,7 @@ struct VisionOptions {
 class VisionApp {
  public:
   VisionApp(const scenario::Scenario& sc, VisionOptions options,
-            const dds::ShutdownSignal& shutdown);
+            dds::ShutdownSignal& shutdown);
   int run();
 
  private:
@@ -68,7 +68,7 @@ class VisionApp {
                 const std::vector<vision::RobotObservation>& seen);
 
   VisionOptions opt_;
-  const dds::ShutdownSignal& shutdown_;
+  dds::ShutdownSignal& shutdown_;
   VisionCore core_;
   dds::Participant participant_;
   dds::Reader<sensor_msgs::msg::dds_::Image_PubSubType> image_;
@@ -90,6 +90,7 @@ class VisionApp {
   double processing_ms_ = 0.0;  // running mean
   std::size_t last_seen_ = 0;
   bool have_info_ = false;
+  bool world_seen_ = false;  // the world's camera writer was matched once
   double lockstep_wait_s_ = 0.0;  // VisionOptions::lockstep_wait, resolved
   std::uint64_t overdue_ = 0;     // lockstep frames answered after lockstep_wait_s_
   std::ofstream log_;

@@ -75,8 +75,7 @@ endif()
 visform_integration_test(swarm_faults_demo swarm_faults_demo_test.py DOMAIN 60 TIMEOUT 400)
 visform_integration_test(swarm_faults_seven swarm_faults_seven_test.py DOMAIN 70 TIMEOUT 300)
 visform_integration_test(swarm_faults_chaos swarm_faults_chaos_test.py DOMAIN 71 TIMEOUT 300)
-set_tests_properties(swarm_faults_demo swarm_faults_seven swarm_faults_chaos PROPERTIES LABELS "integration;faults")
-# The demo's two runs must give the same ground truth; next to another swarm on
-# a 2-core machine a restarted service can miss the lockstep command timeout
-# (wall time) and the runs differ. Alone, they are identical.
-set_tests_properties(swarm_faults_demo PROPERTIES RUN_SERIAL TRUE)
+# The world and the launcher killed; the seven-robot fallback with vision in the loop.
+visform_integration_test(swarm_faults_world swarm_faults_world_test.py DOMAIN 78 TIMEOUT 300)
+set_tests_properties(swarm_faults_demo swarm_faults_seven swarm_faults_chaos swarm_faults_world
+                     PROPERTIES LABELS "integration;faults")

@@ -9,6 +9,7 @@ tells the world what happened outside the schedule: a process that ended by
 itself or by `swarm kill`, the command-line actions and `swarm chaos`
 campaigns (these come in through the control FIFO next to the state file).
 """
+import datetime
 import json
 import os
 import re
@@ -17,7 +18,6 @@ import stat
 import threading
 import time
 
-from .procs import utc_now
 
 
 MODE_LINE = re.compile(rb"controller robot(\d+): t=([0-9.eE+-]+) s: mode ([A-Za-z-]+)")
@@ -108,8 +108,11 @@ class FaultAgent:
         for req in self._lines(self.from_world):
             if req.get("type") != "fault":
                 continue
-            ack = self.act(req.get("action"), req.get("target"), float(req.get("duration") or 0),
-                           by="fault schedule")
+            try:
+                ack = self.act(req.get("action"), req.get("target"), float(req.get("duration") or 0),
+                               by="fault schedule")
+            except OSError as e:  # e.g. the program cannot be started again: the world hears why
+                ack = {"ok": False, "detail": f"{req.get('action')} {req.get('target')}: {e}"}
             if ack is not None:
                 self.send(dict(ack, type="ack", seq=req.get("seq")))
 
@@ -233,17 +236,26 @@ class FaultAgent:
             self.expected.discard(c.name)
             return
         rc = c.poll()
-        self.send({"type": "exited", "target": c.name, "pid": c.pid,
+        # `swarm kill` (cli.py) signals the process itself and notes it in kills.jsonl:
+        # the world records it as a fault like a scheduled kill.
+        by = "swarm kill" if self.swarm.killed_by_cli(c) else c.stopped_by
+        self.send({"type": "exited", "target": c.name, "pid": c.pid, "by": by,
                    "exit_code": rc if rc is not None and rc >= 0 else None,
                    "signal": signal.Signals(-rc).name if rc is not None and rc < 0 else None,
-                   "failure": rc != 0, "by": c.stopped_by})
+                   "failure": rc != 0})
+
+
+def wall_utc():
+    """faults.jsonl's wall time, the world's format (fault_link.cpp utcNow):
+    2025-03-14T09:15:02.123Z."""
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%f")[:-3] + "Z"
 
 
 def record(run_dir, obj):
     """One line of faults.jsonl from the launcher (only once the world has ended:
     the world is its writer while it runs)."""
     with open(os.path.join(run_dir, "faults.jsonl"), "a") as f:
-        f.write(json.dumps(dict(obj, wall_utc=utc_now())) + "\n")
+        f.write(json.dumps(dict(obj, wall_utc=wall_utc())) + "\n")
         f.flush()
 
 

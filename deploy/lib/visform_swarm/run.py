@@ -17,6 +17,9 @@ from .errors import EXIT_CUT_SHORT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, Usag
 from .procs import Child, stop_all, utc_now
 
 POLL_S = 0.2
+# A DDS participant's lease (libs/dds domain.hpp, ParticipantOptions::lease):
+# a killed world is noticed by the services within it.
+DDS_LEASE_S = 10.0
 
 
 class Options:
@@ -141,6 +144,21 @@ class Swarm:
             pass
         return out
 
+    def killed_by_cli(self, c):
+        """Whether `swarm kill` (kills.jsonl) killed this run of child c."""
+        try:
+            with open(os.path.join(self.run_dir, "kills.jsonl")) as f:
+                for line in f:
+                    try:
+                        k = json.loads(line)
+                    except ValueError:
+                        continue
+                    if k.get("name") == c.name and k.get("pid") == c.pid:
+                        return True
+        except FileNotFoundError:
+            pass
+        return False
+
     def write_processes(self, extra=None):
         kills = self.kills()
         procs = []
@@ -251,6 +269,22 @@ class Swarm:
                 self.progress()
                 next_progress = now + (1.0 if sys.stdout.isatty() else 5.0)
             time.sleep(POLL_S)
+
+    def await_services(self, limit):
+        """The world was killed or stopped by a fault: each service notices within the
+        DDS lease (its world's writers unmatched), holds a zero command and ends by itself
+        (exit 0); only what is left after `limit` s is stopped by stop()."""
+        services = [c for c in self.children if c.role == "service" and c.poll() is None]
+        t0 = time.monotonic()
+        while any(c.poll() is None for c in services) and time.monotonic() - t0 < limit \
+                and self.stop_signal is None:
+            time.sleep(POLL_S)
+        took = time.monotonic() - t0
+        by_itself = [c for c in services if c.poll() == 0]
+        rest = [c.name for c in services if c not in by_itself]
+        self.say(f"world gone: {len(by_itself)} of {len(services)} services noticed within {took:.1f} s and "
+                 f"ended by themselves" + (f"; stopping the rest: {', '.join(rest)}" if rest else ""))
+        return len(by_itself), len(services)
 
     def stop(self):
         """World first (it writes its outputs), then services, audit last. A process that ends
@@ -378,6 +412,10 @@ def up(info, opt):
             raise
         swarm.say(reason)
         swarm.agent.close()
+        world = next(c for c in children if c.role == "world")
+        noticed = None
+        if (world.stopped_by or "").startswith("fault") and swarm.stop_signal is None:
+            noticed = swarm.await_services(DDS_LEASE_S + 5.0)
         killed = swarm.stop()
         if killed or any((c.returncode or 0) == -signal.SIGKILL for c in children):
             clean_shm(swarm.say)
@@ -390,11 +428,16 @@ def up(info, opt):
         if net:
             net.finish(run_dir, swarm.say)
     world = next(c for c in children if c.role == "world")
+    ended_by_fault = None
     if (world.stopped_by or "").startswith("fault"):
         for name in ("ground_truth.csv", "faults.jsonl"):
             faults.trim_partial_line(os.path.join(run_dir, name))
-        faults.record(run_dir, {"t": (read_json(os.path.join(run_dir, "status.json")) or {}).get("t"),
-                                "kind": "world_ended", "detail": reason + "; services stopped by the launcher"})
+        t_end = (read_json(os.path.join(run_dir, "status.json")) or {}).get("t")
+        ended_by_fault = f"world {world.stopped_by[len('fault '):]} by a fault at t={float(t_end or 0):.2f} s"
+        line = {"t": t_end, "kind": "world_ended", "detail": reason}
+        if noticed:
+            line["services_ended_by_themselves"], line["services"] = noticed
+        faults.record(run_dir, line)
     audit = read_json(os.path.join(run_dir, "audit.json")) if opt.audit else None
     result = {"ended_utc": utc_now(), "end_reason": reason,
               "world_exit_code": world.returncode, "audit_clean": audit.get("clean") if audit else None}
@@ -419,6 +462,7 @@ def up(info, opt):
     dead = (read_json(os.path.join(run_dir, "status.json")) or {}).get("dead") or []
     # A run that did not reach its duration is no success, however cleanly it stopped.
     verdict = ("interrupted" if swarm.stop_signal else "CUT SHORT by --timeout" if swarm.timed_out
+               else f"ENDED EARLY: {ended_by_fault}" if ended_by_fault
                else "FAILED" if failed else "done")
     swarm.say(f"{verdict}: world {describe(world)}"
               + (f", audit {'clean' if audit and audit.get('clean') else 'NOT clean'}" if opt.audit else "")

@@ -63,8 +63,22 @@ void WorldApp::fromLauncher(const nlohmann::json& m, std::int64_t stamp_ns) {
     const bool failure = m.value("failure", true);
     nlohmann::json line = m;
     line["t"] = t;
-    line["kind"] = "exited";
     line.erase("type");
+    if (m.value("by", "") == "swarm kill") {
+      // `swarm kill` signals the process itself: the same line as a kill
+      // the world asked for, at the tick the world is at (by nature).
+      Fault f;
+      f.at_ns = stamp_ns;
+      f.target = target;
+      f.action = FaultAction::Kill;
+      f.origin = "swarm kill";
+      line = describeFault(f);
+      line["result"] = "done";
+      line["pid_before"] = m.value("pid", nlohmann::json());
+      line["pid_after"] = nullptr;
+    } else {
+      line["kind"] = "exited";
+    }
     fault_link_.record(line);
     if (const auto next = faults_.ended(target, failure, stamp_ns))
       fault_link_.record({{"t", t}, {"kind", "restart_scheduled"}, {"target", target},
