@@ -43,6 +43,7 @@ class FaultAgent:
         self.world.pass_fds = (self._l_read, self._w_write)
         self.control = control_path(swarm.opt.state_path)
         self.stopping = False
+        self._closed = threading.Event()  # close() was called
 
     # --- life -------------------------------------------------------------------
     def started(self):
@@ -63,6 +64,7 @@ class FaultAgent:
 
     def close(self):
         self.stopping = True
+        self._closed.set()
         for t in list(self.paused.values()):
             t.cancel()
         for name in list(self.paused):  # nothing stays stopped: SIGTERM must reach it
@@ -105,6 +107,15 @@ class FaultAgent:
                     pass
 
     def _world_loop(self):
+        try:
+            self._serve_world()
+        finally:
+            # The processes this thread started again carry a parent-death signal
+            # (procs.py), which Linux ties to the thread that forked them: it must
+            # outlive the world (a killed world's services end by themselves).
+            self._closed.wait()
+
+    def _serve_world(self):
         for req in self._lines(self.from_world):
             if req.get("type") != "fault":
                 continue

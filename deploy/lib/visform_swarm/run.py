@@ -165,7 +165,7 @@ class Swarm:
         for c in self.children:
             c.poll()
             j = c.to_json()
-            if c.name in kills:
+            if c.name in kills and self.killed_by_cli(c):  # this run of it, not an earlier one
                 j["stopped_by"] = "swarm kill"
                 j["kill_utc"] = kills[c.name]
             procs.append(j)
@@ -411,11 +411,13 @@ def up(info, opt):
             swarm.stop()
             raise
         swarm.say(reason)
-        swarm.agent.close()
         world = next(c for c in children if c.role == "world")
         noticed = None
         if (world.stopped_by or "").startswith("fault") and swarm.stop_signal is None:
+            # Before the agent closes: its thread started the restarted services, whose
+            # parent-death signal fires when that thread ends (faults.py).
             noticed = swarm.await_services(DDS_LEASE_S + 5.0)
+        swarm.agent.close()
         killed = swarm.stop()
         if killed or any((c.returncode or 0) == -signal.SIGKILL for c in children):
             clean_shm(swarm.say)
