@@ -47,9 +47,10 @@ ControllerApp::ControllerApp(const scenario::Scenario& sc, ControllerOptions opt
     trace_ << "cmd_stamp_ns,frame_stamp_ns\n";
   }
   if (!opt_.safety_log_path.empty()) {
-    safety_log_.open(opt_.safety_log_path);
+    // Appended to: a controller started again (a fault) keeps its predecessor's lines.
+    safety_log_.open(opt_.safety_log_path, std::ios::app);
     if (!safety_log_) throw std::runtime_error("cannot write " + opt_.safety_log_path);
-    safety_log_ << "t,event,closest,distance\n" << std::flush;
+    if (safety_log_.tellp() == 0) safety_log_ << "t,event,closest,distance\n" << std::flush;
   }
 }
 

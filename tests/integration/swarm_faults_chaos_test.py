@@ -3,11 +3,13 @@
 a bounded random campaign of >= 20 kills, each followed by a start, over 64 s
 simulated. No hang (the launcher ends within a bound), no process left, a
 complete run folder, every follower back in spec within 5 s (sim) of the
-last recovery. --measure oracle, so that it fits the test budget (every
+last recovery once it can be (the distance it fell behind, closed at full
+speed). --measure oracle, so that it fits the test budget (every
 process kind but the world is then the controllers; the vision services'
 campaign is the longer documented run, README "Fault experiments").
 Skipped (77; under CI=true a failure) when not built.
 """
+import math
 import os
 import shutil
 import subprocess
@@ -22,6 +24,8 @@ from swarm_helpers import Checks, load_json, skip_unless_built, wait_running  # 
 
 check = Checks()
 BOUND_S = 170  # wall seconds the whole run may take
+VMAX = 1.6  # seven.yaml
+ELL_D = {2: 1.3454, 3: 1.3454, 4: 1.3454, 7: 1.5811}  # seven.yaml's lf specs
 
 
 def main():
@@ -82,6 +86,21 @@ def main():
                 out |= upstream(j)
             return out
 
+        with open(os.path.join(run, "ground_truth.csv")) as f:
+            head_gt = f.readline().strip().split(",")
+            gt = [dict(zip(head_gt, map(float, line.split(",")))) for line in f]
+
+        def slot_distance(fid, i):
+            """How far follower fid is from its place at errors.csv row i [m]: lf, by the
+            law of cosines from e = (l_d - l, alpha_d - alpha); 2lf, at least the larger
+            length error."""
+            e1, e2 = err[f"e1_{fid}"][i], err[f"e2_{fid}"][i]
+            if fid not in ELL_D:
+                return max(abs(e1), abs(e2))
+            ld = ELL_D[fid]
+            ell = ld - e1
+            return math.sqrt(max(0.0, ld * ld + ell * ell - 2 * ld * ell * math.cos(e2)))
+
         for fid in sorted(leaders):
             chain = upstream(fid)
             last = max([x["t"] for x in lines if x.get("kind") == "revived" and set(x["robots"]) & chain] or [0.0])
@@ -94,14 +113,20 @@ def main():
                 else:
                     settled = None
             took = None if settled is None else settled - last
-            # 5 s (the issue's figure) for every follower but robot 4, the outer
-            # follower of a follower: it has taken 12 s to catch up after its
-            # chain stood still (an open point: README "Fault experiments"); it
-            # must be back in spec, within 20 s.
-            bound = 20.0 if fid == 4 else 5.0
+            # 5 s once it can be back: a follower that repeated outages (braked to
+            # a stop each time) left d metres behind its place closes them at most
+            # at vmax minus the speed its place moves at (its speed in formation,
+            # the last 5 s); on seven.yaml's circle the outer robot 4 needs 1.26
+            # of the 1.6 m/s (deploy/swarm.md, "Fault campaigns").
+            i0 = next(i for i, t in enumerate(err["t"]) if t >= last)
+            d = slot_distance(fid, i0)
+            v_slot = sorted(abs(r[f"v_{fid}"]) for r in gt[-500:])[250]
+            catch_up = d / max(VMAX - v_slot, 1e-3)
+            bound = 5.0 + catch_up
             check(took is not None and took <= bound,
-                  f"robot {fid} back in spec {took if took is None else round(took, 2)} s (<= {bound:g} s) after "
-                  f"the last recovery in its chain (t={last:.2f} s)")
+                  f"robot {fid} back in spec {took if took is None else round(took, 2)} s (<= 5 s + {catch_up:.1f} s "
+                  f"to close {d:.2f} m at {VMAX - v_slot:.2f} m/s) after the last recovery in its chain "
+                  f"(t={last:.2f} s)")
         if check.failures:  # kept for a look: the temporary folder goes
             keep = os.path.join(tempfile.gettempdir(), f"visform-faults-chaos-failed-{os.getpid()}")
             shutil.copytree(run, keep, ignore=shutil.ignore_patterns("*.csv"), dirs_exist_ok=True)

@@ -395,6 +395,11 @@ def up(info, opt):
         os.makedirs(os.path.join(run_dir, "logs"), exist_ok=True)
     except OSError as e:
         raise UsageError(f"cannot create the run folder {run_dir}: {e.strerror}") from e
+    for k in info.robots:  # a controller appends to its safety log (a restart keeps its predecessor's)
+        try:
+            os.remove(safety.log_path(run_dir, k))
+        except FileNotFoundError:
+            pass
     if not os.path.exists(os.path.join(run_dir, "scenario.yaml")):
         shutil.copyfile(info.path, os.path.join(run_dir, "scenario.yaml"))
     swarm = Swarm(info, opt, run_dir, children)
