@@ -158,11 +158,16 @@ void ControllerApp::watchWorld() {
   // participant's lease ran out after a kill): nothing will read a command
   // again, and a robot whose world is gone must not keep its last one. The
   // last command is a zero, then the service ends by itself (exit 0).
+  // After dds::kWorldGoneGrace: at a run's normal end the launcher's SIGTERM
+  // comes first (a service ending by itself then would meet it in its teardown).
   if (odom_.matchedWriters() > 0) {
     world_seen_ = true;
+    world_gone_since_.reset();
     return;
   }
   if (!world_seen_ || shutdown_.requested()) return;
+  if (!world_gone_since_) world_gone_since_ = Clock::now();
+  if (Clock::now() < *world_gone_since_ + dds::kWorldGoneGrace) return;
   if (cmd_) {
     geometry_msgs::msg::dds_::TwistStamped_ zero;
     zero.header().stamp(dds::toTime(last_stamp_.value_or(0)));

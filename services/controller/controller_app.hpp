@@ -94,6 +94,7 @@ class ControllerApp {
   double observation_wait_s_ = 0.0;  // ControllerOptions::observation_timeout, resolved
   std::uint64_t overdue_ = 0;        // ticks answered after observation_wait_s_ without their frame
   bool world_seen_ = false;          // the world's odometry writer was matched once
+  std::optional<Clock::time_point> world_gone_since_;  // unmatched since
   std::string last_status_ = "ok";          // ControllerCore::statusText()
   Mode last_mode_ = Mode::Leader;
 };

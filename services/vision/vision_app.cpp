@@ -129,7 +129,11 @@ bool VisionApp::readyInLockstep(std::int64_t stamp_ns, bool have_pan) {
   // (an answer written before the match is lost to that reader).
   if (!have_info_)
     if (auto info = info_.takeLatest()) takeInfo(*info);
-  const bool ready = have_pan && have_info_ && pan_cmd_.matchedReaders() > 0 &&
+  // A camera that sends no camera_info at all (no writer after the old 2 s)
+  // is read with the default intrinsics, as before.
+  const bool info_ready = have_info_ || (info_.matchedWriters() == 0 &&
+                                         Clock::now() >= waiting_since_ + std::chrono::seconds(2));
+  const bool ready = have_pan && info_ready && pan_cmd_.matchedReaders() > 0 &&
                      observations_.matchedReaders() > 0;
   if (ready) return true;
   // The world went on without this frame's answer (it declared the robot
@@ -139,7 +143,7 @@ bool VisionApp::readyInLockstep(std::int64_t stamp_ns, bool have_pan) {
   if (overdue_++ % 100 == 0)
     std::cerr << "vision robot" << opt_.robot << ": frame of t=" << static_cast<double>(stamp_ns) * 1e-9
               << " s answered after " << lockstep_wait_s_ << " s without "
-              << (!have_pan ? "its pan state" : !have_info_ ? "camera_info" : "its readers matched")
+              << (!have_pan ? "its pan state" : !info_ready ? "camera_info" : "its readers matched")
               << "; " << overdue_ << " so far\n";
   return true;
 }
@@ -229,9 +233,14 @@ int VisionApp::run() {
         if (log_.is_open()) log_.flush();  // a killed service loses at most a status period
         // The world gone (its camera writer unmatched: it stopped, or its
         // lease ran out after a kill): no frame will come; end by itself.
+        // (After dds::kWorldGoneGrace, as the controller's watchWorld says why.)
         if (image_.matchedWriters() > 0) {
           world_seen_ = true;
-        } else if (world_seen_ && !shutdown_.requested()) {
+          world_gone_since_.reset();
+        } else if (world_seen_ && !world_gone_since_) {
+          world_gone_since_ = Clock::now();
+        } else if (world_seen_ && !shutdown_.requested() &&
+                   Clock::now() >= *world_gone_since_ + dds::kWorldGoneGrace) {
           std::cout << "vision robot" << opt_.robot
                     << ": world gone (no camera writer; its lease ran out or it stopped): exiting"
                     << std::endl;

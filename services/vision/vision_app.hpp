@@ -91,6 +91,7 @@ class VisionApp {
   std::size_t last_seen_ = 0;
   bool have_info_ = false;
   bool world_seen_ = false;  // the world's camera writer was matched once
+  std::optional<std::chrono::steady_clock::time_point> world_gone_since_;  // unmatched since
   double lockstep_wait_s_ = 0.0;  // VisionOptions::lockstep_wait, resolved
   std::uint64_t overdue_ = 0;     // lockstep frames answered after lockstep_wait_s_
   std::ofstream log_;

@@ -108,7 +108,7 @@ std::vector<ProgramCase> allPrograms() {
         {"robot_not_in_scenario", "--robot 99 " + S, "robot 99"},
         {"observation_timeout_out_of_range", "--robot 2 --observation-timeout 0 " + S,
          "--observation-timeout"}},
-       "(default: 1)"},
+       "(default: the scenario's world.command_timeout + 11"},
       {"visform-markers",
        {{"unknown_flag", "--robot 1 --no-such-flag", "--no-such-flag"},
         {"missing_robot", "--dpi 300", "--robot"},

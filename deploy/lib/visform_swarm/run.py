@@ -421,7 +421,7 @@ def up(info, opt):
         if (world.stopped_by or "").startswith("fault") and swarm.stop_signal is None:
             # Before the agent closes: its thread started the restarted services, whose
             # parent-death signal fires when that thread ends (faults.py).
-            noticed = swarm.await_services(DDS_LEASE_S + 5.0)
+            noticed = swarm.await_services(DDS_LEASE_S + 8.0)  # + the services' 3 s (kWorldGoneGrace)
         swarm.agent.close()
         killed = swarm.stop()
         if killed or any((c.returncode or 0) == -signal.SIGKILL for c in children):

@@ -272,9 +272,12 @@ WorldCore::Poll WorldCore::poll(int id, WallTime now) {
   if (!r.wait || answered(id)) return Poll::Wait;
   Wait& w = *r.wait;
   if (now >= w.deadline) {
-    const std::string why = w.got_cmd ? "no pan command for the frame of t=" +
-                                            seconds(*w.pan_frame) + " s"
-                                      : "no cmd_vel for t=" + seconds(w.stamp_ns) + " s";
+    // A missing pan command first: the controller holds the tick for the
+    // frame's observations, so a silent vision leaves both missing.
+    const std::string why =
+        w.pan_frame ? "no pan command for the frame of t=" + seconds(*w.pan_frame) + " s" +
+                          (w.got_cmd ? "" : " (nor cmd_vel)")
+                    : "no cmd_vel for t=" + seconds(w.stamp_ns) + " s";
     std::string restarted;
     for (const auto& service : rejoining(id))
       restarted += (restarted.empty() ? "" : " and ") + service;

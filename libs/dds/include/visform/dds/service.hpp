@@ -19,6 +19,11 @@ namespace visform::dds {
 // lease (1 s) with room for one late write.
 inline constexpr std::chrono::milliseconds kStatusPeriod{500};
 
+// A service whose world's writers stay unmatched this long ends by itself
+// (the world was killed: noticed when its lease runs out; or it stopped and
+// nobody stopped the service).
+inline constexpr std::chrono::seconds kWorldGoneGrace{3};
+
 // What a service reports in one status sample.
 struct ServiceState {
   std::int64_t stamp_ns = 0;  // sim time of the newest tick it handled
