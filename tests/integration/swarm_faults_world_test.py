@@ -173,10 +173,10 @@ def launcher_killed(tmp, env):
     check(not alive, f"SIGKILL of the launcher: every child ended within 30 s (left: {alive})")
     check(not complete(run), f"run folder complete after the launcher's SIGKILL: {complete(run)}")
     # The world's end-of-run files (errors.csv, summary.json, events.json) are
-    # left out: once in three runs errors.csv was cut mid-line here, the world
-    # having ended without its "interrupted" line (open: deploy/swarm.md).
-    problems = [x for x in parse_all(run) if not x.startswith(("errors.csv", "summary.json", "events.json"))]
-    check(not problems, f"every file parses (ground truth, faults.jsonl, logs, processes.json): {problems}")
+    # written whole or not at all (core::writeFileAtomically): a world stopped
+    # while it writes them leaves the old file or none, never a cut one.
+    problems = parse_all(run)
+    check(not problems, f"every file parses (ground truth, faults.jsonl, logs, processes.json, the end-of-run files): {problems}")
     logs = glob.glob(os.path.join(run, "logs", "*.log"))
     check(len(logs) >= 6, f"every process's log is there ({len(logs)})")
     with open(os.path.join(run, "ground_truth.csv")) as f:

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 
+#include "visform/core/atomic_file.hpp"
 #include "visform/core/error.hpp"
 
 namespace visform::metrics {
@@ -156,17 +157,8 @@ RunFolder::RunFolder(const std::string& requested, RunInfo info)
 std::string RunFolder::file(const std::string& name) const { return (fs::path(dir_) / name).string(); }
 
 void RunFolder::write(const std::string& name, const nlohmann::json& j, int indent) const {
-  const fs::path path = fs::path(dir_) / name;
-  const fs::path tmp = fs::path(dir_) / (name + ".tmp");
-  {
-    std::ofstream f(tmp);
-    f << j.dump(indent) << '\n';
-    f.close();
-    if (!f) throw core::Error("cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw core::Error("cannot write " + path.string() + ": " + ec.message());
+  core::writeFileAtomically((fs::path(dir_) / name).string(),
+                            [&](std::ostream& f) { f << j.dump(indent) << '\n'; });
 }
 
 void RunFolder::writeStatus(const RunStatus& status) const {

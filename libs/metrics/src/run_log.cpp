@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "visform/core/angles.hpp"
+#include "visform/core/atomic_file.hpp"
 #include "visform/core/error.hpp"
 #include "visform/model/polar_state.hpp"
 
@@ -50,32 +51,23 @@ ErrorLog computeErrors(const scenario::Scenario& sc, const TrajectoryLog& log) {
   return out;
 }
 
-namespace {
-std::ofstream openOut(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw core::Error("cannot write " + path);
-  f.precision(9);
-  return f;
-}
-}  // namespace
-
 void writeTrajectoryCsv(const std::string& path, const TrajectoryLog& log, bool with_alive) {
-  auto f = openOut(path);
-  f << "t";
-  for (int id : log.ids) {
-    for (const char* c : {"x", "y", "theta", "v", "w"}) f << ',' << c << '_' << id;
-    if (with_alive) f << ",alive_" << id;
-  }
-  f << '\n';
-  for (std::size_t n = 0; n < log.t.size(); ++n) {
-    f << log.t[n];
-    for (const auto& s : log.rows[n]) {
-      f << ',' << s.x << ',' << s.y << ',' << s.theta << ',' << s.v << ',' << s.w;
-      if (with_alive) f << ',' << (s.alive ? 1 : 0);
+  core::writeFileAtomically(path, [&](std::ostream& f) {
+    f << "t";
+    for (int id : log.ids) {
+      for (const char* c : {"x", "y", "theta", "v", "w"}) f << ',' << c << '_' << id;
+      if (with_alive) f << ",alive_" << id;
     }
     f << '\n';
-  }
-  if (!f) throw core::Error("write failed: " + path);
+    for (std::size_t n = 0; n < log.t.size(); ++n) {
+      f << log.t[n];
+      for (const auto& s : log.rows[n]) {
+        f << ',' << s.x << ',' << s.y << ',' << s.theta << ',' << s.v << ',' << s.w;
+        if (with_alive) f << ',' << (s.alive ? 1 : 0);
+      }
+      f << '\n';
+    }
+  });
 }
 
 TrajectoryLog readTrajectoryCsv(const std::string& path) {
@@ -140,16 +132,16 @@ TrajectoryLog readTrajectoryCsv(const std::string& path) {
 }
 
 void writeErrorsCsv(const std::string& path, const TrajectoryLog& log, const ErrorLog& errors) {
-  auto f = openOut(path);
-  f << "t";
-  for (int id : errors.followers) f << ",e1_" << id << ",e2_" << id;
-  f << '\n';
-  for (std::size_t n = 0; n < errors.e.size(); ++n) {
-    f << log.t[n];
-    for (const auto& e : errors.e[n]) f << ',' << e[0] << ',' << e[1];
+  core::writeFileAtomically(path, [&](std::ostream& f) {
+    f << "t";
+    for (int id : errors.followers) f << ",e1_" << id << ",e2_" << id;
     f << '\n';
-  }
-  if (!f) throw core::Error("write failed: " + path);
+    for (std::size_t n = 0; n < errors.e.size(); ++n) {
+      f << log.t[n];
+      for (const auto& e : errors.e[n]) f << ',' << e[0] << ',' << e[1];
+      f << '\n';
+    }
+  });
 }
 
 }  // namespace visform::metrics
