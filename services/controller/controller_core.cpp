@@ -47,7 +47,8 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     const auto half = [](const scenario::BodyConfig& b) {
       return Eigen::Vector2d(0.5 * b.length, 0.5 * b.width);
     };
-    safety_.emplace(sc.safety, robot_.limits, half(robot_.body));
+    // Its camera looks ahead: what is behind it was never seen (Rear::Unseen).
+    safety_.emplace(sc.safety, robot_.limits, half(robot_.body), control::Rear::Unseen);
     neighbours_ = control::NeighbourMemory(sc.safety.memory);
     for (const auto& r : sc.robots) half_bodies_[r.id] = half(r.body);
   }
@@ -118,7 +119,7 @@ control::Command ControllerCore::step(double t, double v, double w,
   std::vector<control::Neighbour> around = neighbours_.at(t);
   for (auto& n : around)
     if (auto it = half_bodies_.find(n.id); it != half_bodies_.end()) n.half_body = it->second;
-  safety_outcome_ = safety_->filter(law, pose_, v, around, dt_);
+  safety_outcome_ = safety_->filter(law, pose_, v, w, around, dt_);
   status_.safety = safety_outcome_.active;
   sent_v_ = safety_outcome_.command.v;
   sent_w_ = safety_outcome_.command.w;

@@ -35,6 +35,7 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan, R
   camera_.height = sc.camera.mount_height;
   camera_.tilt = 0.0;
   half_fov_ = core::deg2rad(sc.camera.hfov_deg) / 2.0;
+  if (sc.safety.enabled) roi_config_.near_range = sc.safety.window;
   full_ = cv::Size(sc.camera.width, sc.camera.height);
 }
 
@@ -99,7 +100,10 @@ const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan,
   if (seesEveryLeader(*det) && !leaders_.empty()) {
     cv::Rect box;
     for (const vision::Detection& m : det->markers) {
-      if (std::find(leaders_.begin(), leaders_.end(), m.robot) == leaders_.end()) continue;
+      const auto in = [&](const std::vector<int>& ids) {
+        return std::find(ids.begin(), ids.end(), m.robot) != ids.end();
+      };
+      if (!in(leaders_) && !in(near_)) continue;
       const cv::Rect r =
           cv::boundingRect(std::vector<cv::Point2f>(m.corners.begin(), m.corners.end()));
       box = box.empty() ? r : (box | r);
@@ -124,6 +128,11 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
   seen.erase(
       std::remove_if(seen.begin(), seen.end(), [&](const auto& o) { return o.robot == robot_; }),
       seen.end());
+  // The windows hold the robots close by as well (the safety filter's
+  // neighbours): detect() adds to the box those near in the frame before.
+  near_.clear();
+  for (const auto& o : seen)
+    if (o.vars.ell < roi_config_.near_range) near_.push_back(o.robot);
   // Pan target: the leaders' bearings in the camera (eq 4.2), their middle for two.
   std::vector<double> bearings;
   for (int id : leaders_)

@@ -44,6 +44,9 @@ struct RoiConfig {
   double margin_x = 0.35;  // of the box's width, each side
   double margin_y = 0.25;  // of the box's height, each side
   int min_margin_px = 32;
+  // Robots seen within this distance [m] are in the window too (the
+  // scenario's safety.window; the safety filter's neighbours close by).
+  double near_range = 0.0;
 };
 
 class VisionCore {
@@ -94,7 +97,8 @@ class VisionCore {
   vision::RobotObserver observer_;
   PanConfig pan_;
   RoiConfig roi_config_;
-  std::optional<cv::Rect> leader_box_;  // every leader's markers in the last frame
+  std::optional<cv::Rect> leader_box_;  // every leader's markers in the last frame, and near_'s
+  std::vector<int> near_;               // robots seen within near_range in the last frame
   std::optional<double> last_pan_;      // the last frame's pan
   double last_turn_ = 0.0;              // |pan| change from the frame before to the last [rad]
   int since_whole_ = 0;                 // frames since the last whole one

@@ -153,7 +153,7 @@ IdealRun runIdeal(const scenario::Scenario& sc, const IdealOptions& options) {
         r.cmd = r.follower->step(smp, h_ctrl);
       }
       if (r.safety) {
-        const auto out = r.safety->filter(r.cmd, r.state.pose(), r.state.v,
+        const auto out = r.safety->filter(r.cmd, r.state.pose(), r.state.v, r.state.w,
                                           neighboursOf(id, robots), h_ctrl);
         r.cmd = out.command;
         if (out.active != r.safety_active) {

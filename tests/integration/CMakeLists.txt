@@ -64,6 +64,10 @@ visform_integration_test(swarm_netfaults swarm_netfaults_test.py DOMAIN 79 TIMEO
 set_tests_properties(swarm_netfaults PROPERTIES LABELS "integration;multihost;faults")
 visform_integration_test(swarm_safety swarm_safety_test.py DOMAIN 75 TIMEOUT 900)
 set_tests_properties(swarm_safety PROPERTIES LABELS "integration;safety")
+# The filter against a fast chain's killed leader, a robot paused beside a
+# path (each also with the filter off: it collides) and crossing formations.
+visform_integration_test(safety_faults safety_faults_test.py DOMAIN 80 TIMEOUT 900)
+set_tests_properties(safety_faults PROPERTIES LABELS "integration;safety")
 # No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).
 visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 

@@ -1,6 +1,7 @@
 #include "visform/control/safety_filter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -135,64 +136,176 @@ double bodyGap(const Eigen::Vector2d& c1, double heading1, const Eigen::Vector2d
   return best;
 }
 
+double pointBoxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double heading,
+                        const Eigen::Vector2d& half, Eigen::Vector2d* normal) {
+  const double cs = std::cos(heading), sn = std::sin(heading);
+  const Eigen::Vector2d r = p - c;
+  const Eigen::Vector2d l(cs * r.x() + sn * r.y(), -sn * r.x() + cs * r.y());  // box frame
+  const Eigen::Vector2d out(std::max(0.0, std::abs(l.x()) - half.x()),
+                            std::max(0.0, std::abs(l.y()) - half.y()));
+  Eigen::Vector2d n_local;
+  double dist;
+  if (out.x() > 0.0 || out.y() > 0.0) {
+    dist = out.norm();
+    n_local = Eigen::Vector2d(std::copysign(out.x(), l.x()), std::copysign(out.y(), l.y())) / dist;
+  } else {  // inside: the side it is nearest to
+    const double px = half.x() - std::abs(l.x()), py = half.y() - std::abs(l.y());
+    dist = -std::min(px, py);
+    n_local = px <= py ? Eigen::Vector2d(std::copysign(1.0, l.x()), 0.0)
+                      : Eigen::Vector2d(0.0, std::copysign(1.0, l.y()));
+  }
+  if (normal) *normal = Eigen::Vector2d(cs * n_local.x() - sn * n_local.y(),
+                                        sn * n_local.x() + cs * n_local.y());
+  return dist;
+}
+
+Eigen::Vector2d solveSafetyQp(const Eigen::Vector2d& nominal, double rho,
+                              const std::vector<SafetyConstraint>& constraints) {
+  // In x = (v, rho omega) the cost is |x − x0|² and each constraint a half
+  // plane gᵀx >= b, g = (av, aw / rho). The QP's optimum lies in the interior
+  // (x0), on one constraint's line (x0 projected onto it) or on two (their
+  // intersection): checking every such point is exact for two unknowns, and
+  // cheap for the few constraints near a robot (tens).
+  struct Row {
+    Eigen::Vector2d g;
+    double b;
+    bool hard;
+  };
+  std::vector<Row> rows;
+  for (const SafetyConstraint& c : constraints) {
+    const Eigen::Vector2d g(c.av, c.aw / rho);
+    const double n = g.norm();
+    if (n < kBesideCosine) continue;  // no command changes it (beside): left out
+    rows.push_back({g / n, c.b / n, c.hard});
+  }
+  const Eigen::Vector2d x0(nominal.x(), rho * nominal.y());
+  std::vector<Eigen::Vector2d> candidates{x0, Eigen::Vector2d::Zero(),
+                                          Eigen::Vector2d(0.0, x0.y())};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    candidates.push_back(x0 + (rows[i].b - rows[i].g.dot(x0)) * rows[i].g);
+    for (std::size_t j = i + 1; j < rows.size(); ++j) {
+      const Eigen::Vector2d &gi = rows[i].g, &gj = rows[j].g;
+      // Where the two miss by as much (the least larger miss of two that
+      // exclude each other, e.g. robots ahead and behind): x0 projected onto
+      // (gi − gj)ᵀx = bi − bj.
+      const Eigen::Vector2d dg = gi - gj;
+      if (dg.squaredNorm() > 1e-12)
+        candidates.push_back(x0 + (rows[i].b - rows[j].b - dg.dot(x0)) / dg.squaredNorm() * dg);
+      const double det = gi.x() * gj.y() - gi.y() * gj.x();
+      if (std::abs(det) < 1e-9) continue;
+      candidates.emplace_back((rows[i].b * gj.y() - rows[j].b * gi.y()) / det,
+                              (gi.x() * rows[j].b - gj.x() * rows[i].b) / det);
+    }
+  }
+  constexpr double kTol = 1e-9;
+  std::optional<Eigen::Vector2d> best;
+  double best_violation = 0.0, best_cost = 0.0;
+  for (const Eigen::Vector2d& x : candidates) {
+    double violation = 0.0;
+    bool ok = true;
+    for (const Row& r : rows) {
+      const double miss = r.b - r.g.dot(x);
+      if (r.hard && miss > kTol) ok = false;
+      if (!r.hard) violation = std::max(violation, miss);
+    }
+    if (!ok) continue;
+    violation = std::max(0.0, violation - kTol);
+    const double cost = (x - x0).squaredNorm();
+    if (!best || violation < best_violation - kTol ||
+        (violation <= best_violation + kTol && cost < best_cost)) {
+      best = x;
+      best_violation = violation;
+      best_cost = cost;
+    }
+  }
+  if (!best) return nominal;  // hard constraints that exclude each other: not built by the filter
+  return {best->x(), best->y() / rho};
+}
+
 SafetyFilter::SafetyFilter(const SafetyConfig& cfg, const RobotLimits& limits,
-                           const Eigen::Vector2d& half_body)
-    : cfg_(cfg), limits_(limits), half_body_(half_body) {
+                           const Eigen::Vector2d& half_body, Rear rear)
+    : cfg_(cfg), limits_(limits), half_body_(half_body), rear_(rear) {
   if (!(cfg.distance > 0.0) || !(cfg.gamma > 0.0) || !(cfg.memory >= 0.0))
     throw core::InputError("safety: distance and gamma must be > 0, memory >= 0");
 }
 
-SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& own, double v,
-                                   const std::vector<Neighbour>& neighbours, double dt) const {
-  SafetyOutcome out;
-  out.command = nominal;
-  if (!cfg_.enabled) return out;
+std::vector<SafetyConstraint> SafetyFilter::constraints(
+    const core::Pose2& own, const std::vector<Neighbour>& neighbours) const {
+  std::vector<SafetyConstraint> out;
   const Eigen::Vector2d a = own.position();
   const Eigen::Vector2d e(std::cos(own.theta), std::sin(own.theta));
-  double lo = -limits_.vmax, hi = limits_.vmax;
-  double nearest = std::numeric_limits<double>::infinity();
-  bool any = false;
+  const auto perp = [](const Eigen::Vector2d& x) { return Eigen::Vector2d(-x.y(), x.x()); };
+  const auto corners = [](const Eigen::Vector2d& c, double heading, const Eigen::Vector2d& h) {
+    const Eigen::Vector2d u(std::cos(heading), std::sin(heading)), s(-u.y(), u.x());
+    return std::array<Eigen::Vector2d, 4>{c + h.x() * u + h.y() * s, c + h.x() * u - h.y() * s,
+                                          c - h.x() * u + h.y() * s, c - h.x() * u - h.y() * s};
+  };
+  const double gc = kBodyGapGammaScale * cfg_.gamma;
   for (const Neighbour& n : neighbours) {
     const Eigen::Vector2d r = a - n.position;
     const double dist = r.norm();
+    if (dist > kNeighbourRange || dist < 1e-9) continue;
+    // The axles: h = |r| − D, h_dot = r̂ᵀ(v e − nu).
+    const Eigen::Vector2d u = r / dist;
+    out.push_back({u.dot(e), 0.0, u.dot(n.velocity) - cfg_.gamma * (dist - cfg_.distance)});
+    // The bodies: every own corner c against its box, h = dist(c, box) −
+    // kBodyGap, c_dot = v e + omega J (c − a); and every corner p of its
+    // box against the own box, whose nearest point b moves at v e + omega
+    // J (b − a). The distance between two boxes is that of a corner of one of
+    // them to the other, so these keep the bodies apart (its own turning is
+    // unknown, and left out).
+    for (const Eigen::Vector2d& c : corners(a, own.theta, half_body_)) {
+      Eigen::Vector2d m;
+      const double h = pointBoxDistance(c, n.position, n.heading, n.half_body, &m);
+      if (h > kCornerRange) continue;
+      out.push_back({m.dot(e), m.dot(perp(c - a)), m.dot(n.velocity) - gc * (h - kBodyGap)});
+    }
+    for (const Eigen::Vector2d& p : corners(n.position, n.heading, n.half_body)) {
+      Eigen::Vector2d m;
+      const double h = pointBoxDistance(p, a, own.theta, half_body_, &m);
+      if (h > kCornerRange) continue;
+      const Eigen::Vector2d b = p - h * m;
+      out.push_back({-m.dot(e), -m.dot(perp(b - a)), -m.dot(n.velocity) - gc * (h - kBodyGap)});
+    }
+  }
+  return out;
+}
+
+SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& own, double v,
+                                   double w, const std::vector<Neighbour>& neighbours,
+                                   double dt) const {
+  SafetyOutcome out;
+  out.command = nominal;
+  if (!cfg_.enabled) return out;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Neighbour& n : neighbours) {
+    const double dist = (own.position() - n.position).norm();
     if (dist < nearest) {
       nearest = dist;
       out.closest = n.id;
     }
-    if (dist > kNeighbourRange || dist < 1e-9) continue;
-    // Two barriers per neighbour, each of the form h_dot = u.(v e − nu) >= −gamma h
-    // along a unit u from it to us: the axles' distance (u = r̂), and the
-    // bodies' gap along their best separating axis (u that axis).
-    Eigen::Vector2d axis;
-    const double gap = bodyGap(a, own.theta, half_body_, n.position, n.heading, n.half_body, &axis);
-    struct Barrier {
-      Eigen::Vector2d u;
-      double h, gamma;
-    };
-    const Barrier barriers[] = {{r / dist, dist - cfg_.distance, cfg_.gamma},
-                                {axis, gap - kBodyGap, kBodyGapGammaScale * cfg_.gamma}};
-    for (const auto& [u, h, gamma] : barriers) {
-      const double k = u.dot(e);
-      if (std::abs(k) < kBesideCosine) continue;
-      const double bound = (u.dot(n.velocity) - gamma * h) / k;
-      if (k < 0)
-        hi = std::min(hi, bound);
-      else
-        lo = std::max(lo, bound);
-      any = true;
-    }
   }
   out.min_distance = out.closest ? nearest : 0.0;
-  if (!any) return out;
-  // Bounds that leave nothing (closer than D to robots on both sides, or
-  // coming from both): the middle, the least violation of the two.
-  const double vf = lo <= hi ? std::clamp(nominal.v, lo, hi) : 0.5 * (lo + hi);
-  if (std::abs(vf - nominal.v) <= kSafetyActiveTolerance) return out;
+  std::vector<SafetyConstraint> rows = constraints(own, neighbours);
+  if (rows.empty() && (rear_ == Rear::Seen || nominal.v >= 0.0)) return out;
+  const double wmax = limits_.wmax;
+  rows.push_back({1.0, 0.0, rear_ == Rear::Unseen ? 0.0 : -limits_.vmax, true});
+  rows.push_back({-1.0, 0.0, -limits_.vmax, true});
+  rows.push_back({0.0, 1.0, -wmax, true});
+  rows.push_back({0.0, -1.0, -wmax, true});
+  const double rho = half_body_.norm();
+  const Eigen::Vector2d u = solveSafetyQp({nominal.v, nominal.w}, rho, rows);
+  if (std::abs(u.x() - nominal.v) <= kSafetyActiveTolerance &&
+      rho * std::abs(u.y() - nominal.w) <= kSafetyActiveTolerance)
+    return out;
   out.active = true;
-  out.command.v = std::clamp(vf, -limits_.vmax, limits_.vmax);
-  // The dynamic plant's force that reaches the filtered velocity in one
-  // period (eq 2.1, m = 1), within its limit; omega and its torque are the law's.
+  out.command.v = std::clamp(u.x(), -limits_.vmax, limits_.vmax);
+  out.command.w = std::clamp(u.y(), -wmax, wmax);
+  // The dynamic plant's force and torque that reach the filtered velocities
+  // in one period (eq 2.1, m = J = 1), within their limits.
   out.command.F = std::clamp((out.command.v - v) / dt, -limits_.Fmax, limits_.Fmax);
+  if (std::abs(out.command.w - nominal.w) > 1e-12)
+    out.command.T = std::clamp((out.command.w - w) / dt, -limits_.Tmax, limits_.Tmax);
   return out;
 }
 

@@ -56,6 +56,7 @@ control::SafetyConfig readSafety(MapReader m, control::SafetyConfig s) {
   s.memory = m.nonNegative("memory", s.memory);
   if (s.memory > 60.0) m.fail("memory", "must be at most 60 s");
   s.leaders = m.boolean("leaders", s.leaders);
+  s.window = m.nonNegative("window", s.window);
   m.finish();
   return s;
 }

@@ -43,7 +43,7 @@ struct Drive {
         memory.see(t, pose, limits.d, 7, rel.ell, rel.alpha, rel.theta);
       Command nominal;
       nominal.v = v_nom;
-      const SafetyOutcome out = filter.filter(nominal, pose, v, memory.at(t), kDt);
+      const SafetyOutcome out = filter.filter(nominal, pose, v, w, memory.at(t), kDt);
       active_ticks += out.active ? 1 : 0;
       v = out.command.v;
       w = out.command.w;
@@ -102,7 +102,7 @@ TEST(SafetyFilter, ARobotMovingAwayAheadIsFollowedClosely) {
   }
   Command nominal;
   nominal.v = 1.0;
-  const auto out = filter.filter(nominal, own, 1.0, memory.at(0.9), kDt);
+  const auto out = filter.filter(nominal, own, 1.0, 0.0, memory.at(0.9), kDt);
   EXPECT_FALSE(out.active);
   EXPECT_EQ(out.closest, 1);
   EXPECT_NEAR(out.min_distance, 1.0, 1e-6);
@@ -162,7 +162,7 @@ TEST(SafetyFilter, DisabledPassesTheLawThrough) {
   Command nominal;
   nominal.v = 1.2;
   nominal.w = 0.4;
-  const auto out = filter.filter(nominal, {0, 0, 0}, 1.0, {neighbourAt(0.3, 0.0)},
+  const auto out = filter.filter(nominal, {0, 0, 0}, 1.0, 0.0, {neighbourAt(0.3, 0.0)},
                                  kDt);
   EXPECT_FALSE(out.active);
   EXPECT_DOUBLE_EQ(out.command.v, 1.2);
@@ -173,7 +173,7 @@ TEST(SafetyFilter, TooCloseAlreadyBacksAway) {
   SafetyFilter filter(SafetyConfig{}, RobotLimits{});
   Command nominal;
   nominal.v = 1.0;
-  const auto out = filter.filter(nominal, {0, 0, 0}, 0.0, {neighbourAt(0.5, 0.0)},
+  const auto out = filter.filter(nominal, {0, 0, 0}, 0.0, 0.0, {neighbourAt(0.5, 0.0)},
                                  kDt);
   EXPECT_TRUE(out.active);
   EXPECT_LT(out.command.v, 0.0);
@@ -183,4 +183,119 @@ TEST(SafetyFilter, BadConfigurationIsAnInputError) {
   SafetyConfig cfg;
   cfg.gamma = 0.0;
   EXPECT_THROW(SafetyFilter(cfg, RobotLimits{}), core::InputError);
+}
+
+namespace {
+// The least distance between two box bodies: that of a corner of one to the other.
+double boxDistance(const core::Pose2& a, const core::Pose2& b, const Eigen::Vector2d& half) {
+  double out = 1e9;
+  for (int k = 0; k < 2; ++k) {
+    const core::Pose2& p = k ? b : a;
+    const core::Pose2& q = k ? a : b;
+    const Eigen::Vector2d u(std::cos(p.theta), std::sin(p.theta)), s(-u.y(), u.x());
+    for (double sx : {-1.0, 1.0})
+      for (double sy : {-1.0, 1.0})
+        out = std::min(out, pointBoxDistance(p.position() + sx * half.x() * u + sy * half.y() * s,
+                                             q.position(), q.theta, half));
+  }
+  return out;
+}
+
+// Turns in place at the law's 2 rad/s for 3 s next to a robot standing 0.55 m
+// beside it (its bodies 0.09 m apart): the corners swing out to 0.34 m.
+double turnBeside(bool enabled, int* active_ticks) {
+  SafetyConfig cfg;
+  cfg.enabled = enabled;
+  const Eigen::Vector2d half(0.25, 0.23);
+  SafetyFilter filter(cfg, RobotLimits{}, half);
+  const core::Pose2 other{0.0, 0.55, 0.0};
+  Neighbour n;
+  n.id = 2;
+  n.position = other.position();
+  n.half_body = half;
+  core::Pose2 pose{0.0, 0.0, 0.0};
+  double w = 0.0, closest = 1e9;
+  for (int k = 0; k < 300; ++k) {
+    Command nominal;
+    nominal.w = 2.0;
+    const SafetyOutcome out = filter.filter(nominal, pose, 0.0, w, {n}, kDt);
+    *active_ticks += out.active ? 1 : 0;
+    w = out.command.w;
+    pose.x += out.command.v * kDt * std::cos(pose.theta);
+    pose.y += out.command.v * kDt * std::sin(pose.theta);
+    pose.theta = core::wrapAngle(pose.theta + w * kDt);
+    closest = std::min(closest, boxDistance(pose, other, half));
+  }
+  return closest;
+}
+}  // namespace
+
+TEST(SafetyFilter, TurningBesideARobotDoesNotSwingACornerIntoIt) {
+  // omega is filtered too: each corner c of the own box moves at
+  // v e + omega J (c − a), so its distance to the other box is a barrier in (v, omega).
+  int active = 0;
+  EXPECT_GE(turnBeside(true, &active), kBodyGap - 1e-3);
+  EXPECT_GT(active, 0);
+  int off = 0;
+  EXPECT_LT(turnBeside(false, &off), 0.0);  // without the filter the corner goes in
+  EXPECT_EQ(off, 0);
+}
+
+TEST(SafetyFilter, TurningAwayFromARobotBesideIsNotChanged) {
+  // The same robot beside, but far enough that the swing clears it (0.75 m).
+  SafetyFilter filter(SafetyConfig{}, RobotLimits{});
+  Neighbour n;
+  n.position = {0.0, 0.75};
+  Command nominal;
+  nominal.v = 0.5;
+  nominal.w = 2.0;
+  const auto out = filter.filter(nominal, {0, 0, 0}, 0.5, 0.0, {n}, kDt);
+  EXPECT_FALSE(out.active);
+  EXPECT_DOUBLE_EQ(out.command.w, 2.0);
+}
+
+TEST(SafetyFilter, ACameraThatLooksAheadDoesNotReverseBlind) {
+  Command nominal;
+  nominal.v = -0.5;
+  nominal.w = 0.3;
+  // Rear::Unseen (the controller service): v >= 0 with nothing in view.
+  SafetyFilter blind(SafetyConfig{}, RobotLimits{}, {0.25, 0.23}, Rear::Unseen);
+  const auto out = blind.filter(nominal, {0, 0, 0}, -0.2, 0.0, {}, kDt);
+  EXPECT_TRUE(out.active);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+  EXPECT_DOUBLE_EQ(out.command.w, 0.3);
+  // Ideal sensing sees the rear: the law's reversing passes.
+  SafetyFilter seen(SafetyConfig{}, RobotLimits{});
+  EXPECT_FALSE(seen.filter(nominal, {0, 0, 0}, -0.2, 0.0, {}, kDt).active);
+  // A robot coming at a blind one from ahead: it stops (it cannot back away).
+  Neighbour n = neighbourAt(0.5, 0.0);
+  n.velocity = {-0.5, 0.0};
+  Command forward;
+  forward.v = 0.5;
+  const auto stop = blind.filter(forward, {0, 0, 0}, 0.5, 0.0, {n}, kDt);
+  EXPECT_TRUE(stop.active);
+  EXPECT_NEAR(stop.command.v, 0.0, 1e-9);
+}
+
+TEST(SafetyFilter, TheQpIsTheLeastChangeWithinTheConstraints) {
+  // v <= 0.5: only v changes.
+  Eigen::Vector2d u = solveSafetyQp({1.0, 0.3}, 0.5, {{-1.0, 0.0, -0.5}});
+  EXPECT_NEAR(u.x(), 0.5, 1e-12);
+  EXPECT_NEAR(u.y(), 0.3, 1e-12);
+  // One constraint in both, v + omega >= 1 from (0, 0) with rho = 1: the
+  // projection in (v, rho omega), (0.5, 0.5).
+  u = solveSafetyQp({0.0, 0.0}, 1.0, {{1.0, 1.0, 1.0}});
+  EXPECT_NEAR(u.x(), 0.5, 1e-12);
+  EXPECT_NEAR(u.y(), 0.5, 1e-12);
+  // Two that bind at once: their vertex.
+  u = solveSafetyQp({0.0, 0.0}, 1.0, {{1.0, 0.0, 0.2}, {0.0, 1.0, 0.4}});
+  EXPECT_NEAR(u.x(), 0.2, 1e-12);
+  EXPECT_NEAR(u.y(), 0.4, 1e-12);
+  // Soft ones that exclude each other (v >= 1 and v <= 0): both missed by
+  // 0.5; under a hard v <= 0.4 that one holds, and the larger miss is least.
+  u = solveSafetyQp({0.3, 0.0}, 1.0, {{1.0, 0.0, 1.0}, {-1.0, 0.0, 0.0}});
+  EXPECT_NEAR(u.x(), 0.5, 1e-12);
+  u = solveSafetyQp({0.3, 0.0}, 1.0,
+                    {{1.0, 0.0, 1.0}, {-1.0, 0.0, 0.0}, {-1.0, 0.0, -0.4, true}});
+  EXPECT_NEAR(u.x(), 0.4, 1e-12);
 }

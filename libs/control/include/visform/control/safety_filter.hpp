@@ -1,6 +1,6 @@
 #pragma once
 // A follower's safety layer between its formation law and its wheels: it
-// changes the law's v as little as possible so that the robot keeps
+// changes the law's (v, omega) as little as possible so that the robot keeps
 // at least `distance` from every robot it has seen (a control barrier
 // function filter, Ames et al. 2019; derivation in safety_filter.cpp), and
 // remembers robots that left its view (NeighbourMemory). It knows nothing of
@@ -30,6 +30,11 @@ struct SafetyConfig {
   // the launcher starts its vision service) and filters its trajectory law's
   // command. Off: a leader drives blind, kept off only by the others' filters.
   bool leaders = false;
+  // The camera's readout window (services/vision RoiConfig) holds, besides
+  // the leaders, every robot seen within this distance of the camera [m]: a
+  // robot close by stays in every frame, not only in the whole ones. 0: the
+  // leaders only.
+  double window = 2.0;
 };
 
 // A robot as the filter sees it, in the own dead-reckoned (odometry) frame.
@@ -79,22 +84,53 @@ struct SafetyOutcome {
   double min_distance = 0.0;   // its axle distance [m] (0 when none)
 };
 
+// What the robot knows of the space behind it. A camera that looks ahead
+// (the controller service) never sees a robot behind that it did not pass:
+// such a robot does not reverse (v >= 0 is a hard constraint of the filter).
+// Ideal sensing (visform-sim) knows every robot.
+enum class Rear { Seen, Unseen };
+
+// One barrier condition, linear in the command: av v + aw omega >= b.
+struct SafetyConstraint {
+  double av = 0.0, aw = 0.0, b = 0.0;
+  bool hard = false;  // never traded against the others (limits, no blind reversing)
+};
+
+// The min-norm QP of the filter in (v, omega): min (v − v0)² + rho² (omega −
+// omega0)² subject to `constraints`, solved exactly by enumerating its active
+// sets of at most two constraints (two unknowns: a vertex, an edge or the
+// interior). If the soft constraints leave nothing, the hard ones hold and the
+// largest violation of the soft ones is least. Returns (v, omega).
+Eigen::Vector2d solveSafetyQp(const Eigen::Vector2d& nominal, double rho,
+                              const std::vector<SafetyConstraint>& constraints);
+
 class SafetyFilter {
  public:
   // half_body: half the own body's length and width [m].
   SafetyFilter(const SafetyConfig& cfg, const RobotLimits& limits,
-               const Eigen::Vector2d& half_body = {0.25, 0.23});
+               const Eigen::Vector2d& half_body = {0.25, 0.23}, Rear rear = Rear::Seen);
   // Filters the law's command `nominal` of a robot at pose `own` (odometry
-  // frame) moving at v, against `neighbours`. dt: the control period, for
-  // the force that goes with a filtered v.
-  SafetyOutcome filter(const Command& nominal, const core::Pose2& own, double v,
+  // frame) moving at (v, w), against `neighbours`. dt: the control period,
+  // for the force and torque that go with a filtered (v, omega).
+  SafetyOutcome filter(const Command& nominal, const core::Pose2& own, double v, double w,
                        const std::vector<Neighbour>& neighbours, double dt) const;
+  // The barrier conditions filter() enforces (the unit tests look at them).
+  std::vector<SafetyConstraint> constraints(const core::Pose2& own,
+                                            const std::vector<Neighbour>& neighbours) const;
 
  private:
   SafetyConfig cfg_;
   RobotLimits limits_;
   Eigen::Vector2d half_body_;
+  Rear rear_;
 };
+
+// The signed distance from point p to a box body (centre c, heading,
+// half length and width) [m]: > 0 outside, < 0 inside (the least
+// penetration). `normal`: unit, from the box's nearest point toward p (the
+// distance's gradient in p).
+double pointBoxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double heading,
+                        const Eigen::Vector2d& half, Eigen::Vector2d* normal = nullptr);
 
 // The gap between two box bodies (centres c1, c2, headings, half length and
 // width) along the separating axis that separates them most (the four box
@@ -106,15 +142,18 @@ double bodyGap(const Eigen::Vector2d& c1, double heading1, const Eigen::Vector2d
 
 // Kept between the bodies themselves along their best separating axis [m].
 inline constexpr double kBodyGap = 0.02;
-// The body gap's barrier acts this much later than the axles' (its gamma is
-// this times safety.gamma): it is the last resort where the bodies' corners
+// The corners' barriers act this much later than the axles' (their gamma is
+// this times safety.gamma): they are the last resort where the bodies' corners
 // reach past `distance`.
 inline constexpr double kBodyGapGammaScale = 4.0;
+// A corner farther than this from the other body plays no part [m]: at the
+// robots' speeds and rates its barrier cannot bind.
+inline constexpr double kCornerRange = 0.6;
 // A neighbour whose bearing from the own heading is within acos of this of
 // ±90° is beside: the own speed cannot change its distance (safety_filter.cpp).
 inline constexpr double kBesideCosine = 1e-3;
-// A command whose v is changed by less than this [m/s] is the law's own:
-// the filter is inactive.
+// A command whose v is changed by less than this [m/s] (omega by less than
+// this over rho [rad/s]) is the law's own: the filter is inactive.
 inline constexpr double kSafetyActiveTolerance = 1e-3;
 // Robots farther than this from the point play no part [m]: their barrier
 // condition cannot bind at the robot's speeds.
