@@ -100,10 +100,7 @@ const vision::Detections& VisionCore::detect(const cv::Mat& image, double pan,
   if (seesEveryLeader(*det) && !leaders_.empty()) {
     cv::Rect box;
     for (const vision::Detection& m : det->markers) {
-      const auto in = [&](const std::vector<int>& ids) {
-        return std::find(ids.begin(), ids.end(), m.robot) != ids.end();
-      };
-      if (!in(leaders_) && !in(near_)) continue;
+      if (std::find(leaders_.begin(), leaders_.end(), m.robot) == leaders_.end()) continue;
       const cv::Rect r =
           cv::boundingRect(std::vector<cv::Point2f>(m.corners.begin(), m.corners.end()));
       box = box.empty() ? r : (box | r);
@@ -128,11 +125,15 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
   seen.erase(
       std::remove_if(seen.begin(), seen.end(), [&](const auto& o) { return o.robot == robot_; }),
       seen.end());
-  // The windows hold the robots close by as well (the safety filter's
-  // neighbours): detect() adds to the box those near in the frame before.
+  // The next window holds the robots close by as well (the safety filter's
+  // neighbours), not only the leaders: a robot near stays in every frame.
   near_.clear();
   for (const auto& o : seen)
     if (o.vars.ell < roi_config_.near_range) near_.push_back(o.robot);
+  if (leader_box_)
+    for (const vision::Detection& m : det.markers)
+      if (std::find(near_.begin(), near_.end(), m.robot) != near_.end())
+        *leader_box_ |= cv::boundingRect(std::vector<cv::Point2f>(m.corners.begin(), m.corners.end()));
   // Pan target: the leaders' bearings in the camera (eq 4.2), their middle for two.
   std::vector<double> bearings;
   for (int id : leaders_)

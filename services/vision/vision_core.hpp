@@ -98,7 +98,6 @@ class VisionCore {
   PanConfig pan_;
   RoiConfig roi_config_;
   std::optional<cv::Rect> leader_box_;  // every leader's markers in the last frame, and near_'s
-  std::vector<int> near_;               // robots seen within near_range in the last frame
   std::optional<double> last_pan_;      // the last frame's pan
   double last_turn_ = 0.0;              // |pan| change from the frame before to the last [rad]
   int since_whole_ = 0;                 // frames since the last whole one
@@ -111,6 +110,7 @@ class VisionCore {
   int partial_frames_ = 0;                // frames with one of two leaders in view
   bool ever_seen_ = false;
   double sweep_dir_ = 1.0;
+  std::vector<int> near_;  // robots seen within near_range in the last frame
   std::optional<double> last_sweep_cmd_;  // the previous frame's command, while sweeping
   int unseen_frames_ = 0;
 };

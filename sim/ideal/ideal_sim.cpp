@@ -43,6 +43,7 @@ std::vector<control::Neighbour> neighboursOf(int self, const std::map<int, Robot
     n.id = id;
     n.position = {s.x, s.y};
     n.velocity = s.v * Eigen::Vector2d(std::cos(s.theta), std::sin(s.theta));
+    n.fast_velocity = n.velocity;
     n.heading = s.theta;
     n.half_body = 0.5 * Eigen::Vector2d(r.cfg->body.length, r.cfg->body.width);
     out.push_back(n);

@@ -17,28 +17,42 @@
 // Systems", IEEE T-RO 33(3), 2017.
 //
 // Per neighbour j, with axle q_j and velocity nu_j, and the own axle a
-// (heading e = (cos th, sin th)), r = a − q_j:
-//   h_j     = |r| − D                       (D: safety.distance)
-//   h_j_dot = r̂ᵀ (v e − nu_j)               (the unicycle: a_dot = v e)
-// and the barrier condition h_j_dot >= −gamma h_j is linear in v alone (the
-// same holds for the second barrier, the gap between the two box bodies along
-// their best separating axis u (bodyGap): h = gap − kBodyGap, h_dot =
-// uᵀ(v e − nu_j), with gamma·kBodyGapGammaScale; the axles' circle alone lets
-// boxes offset diagonally overlap up to 0.68 m apart):
-//   v k_j >= r̂ᵀ nu_j − gamma h_j,   k_j = r̂ᵀ e
-// (k_j < 0: j ahead, an upper bound on v; k_j > 0: behind, a lower bound;
-// k_j = 0: beside, v cannot change h_j and the condition is left out). The
-// QP min (v − v_law)² over these and |v| <= vmax is one-dimensional: v_law
-// clamped into the intersection of the bounds (closed form). omega is the
-// law's: turning on the spot does not move the axle.
+// (heading e = (cos th, sin th)), r = a − q_j, two kinds of barrier, each
+// h_dot >= −gamma h linear in the command (v, omega):
+//   the axles:  h = |r| − D (D: safety.distance), h_dot = r̂ᵀ(v e − nu_j):
+//               v r̂ᵀe >= r̂ᵀnu_j − gamma h          (omega cannot move the axle)
+//   the bodies: for each own corner c = a + R(th) o, h = dist(c, box_j) −
+//               kBodyGap, c_dot = v e + omega J (c − a) (J: +90°), n the
+//               distance's gradient: v nᵀe + omega nᵀJ(c − a) >= nᵀnu_j − gamma' h;
+//               and for each corner p of box_j against the own box (nearest
+//               point b, moving at v e + omega J (b − a)) the same with the
+//               sign turned. The distance of two boxes is a corner's of one to
+//               the other, so these keep the bodies apart; gamma' =
+//               kBodyGapGammaScale gamma: the last resort, where corners reach
+//               past D (boxes offset diagonally overlap up to 0.68 m apart).
+// The camera offset d makes the camera point a single integrator in (v,
+// omega) (§5.1); a corner is the same with its own offset, which is why the
+// corners let the filter steer (turn a corner away) and not only brake. The
+// QP min (v − v_law)² + rho² (omega − omega_law)² (rho: half the body's
+// diagonal, so that a change of omega costs what the corner's speed change
+// costs) over these, |v| <= vmax, |omega| <= wmax and, for a robot whose camera
+// looks ahead (Rear::Unseen), v >= 0, has two unknowns: solveSafetyQp
+// enumerates its active sets (closed form per set). A barrier whose gradient
+// in (v, omega) vanishes (beside, k = 0) cannot be helped and is left out.
 //
-// Why not the look-ahead point p = a + delta e, a single integrator
-// p_dot = R(th) (v, delta omega) (with delta = d the camera point c of §5.1),
-// which would also steer: keeping the axle at D needs |p − q_j| >= D + delta
-// from every direction, so a robot passing beside or behind at D + 0.1 already
-// binds it. On the thesis' seven-robot circles (deploy/scenarios/thesis), whose
-// robots pass each other at 0.60-0.83 m without touching, that filter
-// intervened and moved settle times by up to 9 s; this one does not.
+// Why the corners and not one look-ahead point p = a + delta e (also a single
+// integrator, p_dot = R(th)(v, delta omega)): keeping the axle at D needs |p −
+// q_j| >= D + delta from every direction, so a robot passing beside or behind
+// at D + 0.1 already binds it. On the thesis' seven-robot circles
+// (deploy/scenarios/thesis), whose robots pass each other at 0.60-0.83 m
+// without touching, that filter intervened and moved settle times by up to
+// 9 s; the corners bind only within centimetres of contact.
+//
+// The rear. A camera that looks ahead never sees what is behind; a robot that
+// reverses could meet a robot it never saw. So such a robot does not reverse
+// (v >= 0 hard): it brakes to a stop instead, and a robot behind it, which
+// sees it ahead, is kept off by its own filter. What is behind a robot is
+// therefore protected by the filters of the robots behind it.
 //
 // Each robot takes the whole of every pair's constraint on itself (Wang et
 // al. share it half and half between two robots that both run the filter):
@@ -60,6 +74,12 @@ namespace {
 // smoothed with this time constant [s] (vision jitters by centimetres per
 // frame), and at most this fast [m/s].
 constexpr double kVelocityTau = 0.3;
+// A second estimate over about two frames: a robot ahead that stops dead
+// reads as stopped within 0.1 s in it, while the smoothed one still has it
+// driving on for 0.3 s. Each barrier takes whichever of the two closes in
+// faster (the worse case for it): noise in the fast one can only make the
+// filter brake early.
+constexpr double kFastVelocityTau = 0.05;
 constexpr double kMaxNeighbourSpeed = 3.0;
 
 }  // namespace
@@ -74,7 +94,7 @@ void NeighbourMemory::see(double t, const core::Pose2& own, double d, int id, do
       own.ahead(d) + ell * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
   auto it = entries_.find(id);
   if (it == entries_.end() || t - it->second.t_seen > memory_) {
-    entries_[id] = {t, own.theta + theta, q, Eigen::Vector2d::Zero(), false};
+    entries_[id] = {t, own.theta + theta, q, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false};
     return;
   }
   Entry& e = it->second;
@@ -87,7 +107,10 @@ void NeighbourMemory::see(double t, const core::Pose2& own, double d, int id, do
   const Eigen::Vector2d raw = (q - e.position) / gap;
   const double k = e.has_velocity ? 1.0 - std::exp(-gap / kVelocityTau) : 1.0;
   e.velocity += k * (raw - e.velocity);
-  if (e.velocity.norm() > kMaxNeighbourSpeed) e.velocity *= kMaxNeighbourSpeed / e.velocity.norm();
+  const double kf = e.has_velocity ? 1.0 - std::exp(-gap / kFastVelocityTau) : 1.0;
+  e.fast_velocity += kf * (raw - e.fast_velocity);
+  for (Eigen::Vector2d* x : {&e.velocity, &e.fast_velocity})
+    if (x->norm() > kMaxNeighbourSpeed) *x *= kMaxNeighbourSpeed / x->norm();
   e.has_velocity = true;
   e.position = q;
   e.t_seen = t;
@@ -107,33 +130,13 @@ std::vector<Neighbour> NeighbourMemory::at(double t) {
     n.id = it->first;
     n.position = e.position + e.velocity * ahead;
     n.velocity = e.velocity;
+    n.fast_velocity = e.fast_velocity;
     n.in_view = age <= 1e-9;
     n.heading = e.heading;
     out.push_back(n);
     ++it;
   }
   return out;
-}
-
-double bodyGap(const Eigen::Vector2d& c1, double heading1, const Eigen::Vector2d& half1,
-               const Eigen::Vector2d& c2, double heading2, const Eigen::Vector2d& half2,
-               Eigen::Vector2d* axis) {
-  const auto reach = [](const Eigen::Vector2d& half, double heading, const Eigen::Vector2d& u) {
-    return half.x() * std::abs(std::cos(heading) * u.x() + std::sin(heading) * u.y()) +
-           half.y() * std::abs(-std::sin(heading) * u.x() + std::cos(heading) * u.y());
-  };
-  const Eigen::Vector2d r = c1 - c2;
-  double best = -std::numeric_limits<double>::infinity();
-  for (double th : {heading1, heading1 + M_PI / 2, heading2, heading2 + M_PI / 2}) {
-    Eigen::Vector2d u(std::cos(th), std::sin(th));
-    if (r.dot(u) < 0) u = -u;
-    const double gap = r.dot(u) - reach(half1, heading1, u) - reach(half2, heading2, u);
-    if (gap > best) {
-      best = gap;
-      if (axis) *axis = u;
-    }
-  }
-  return best;
 }
 
 double pointBoxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double heading,
@@ -247,7 +250,11 @@ std::vector<SafetyConstraint> SafetyFilter::constraints(
     if (dist > kNeighbourRange || dist < 1e-9) continue;
     // The axles: h = |r| − D, h_dot = r̂ᵀ(v e − nu).
     const Eigen::Vector2d u = r / dist;
-    out.push_back({u.dot(e), 0.0, u.dot(n.velocity) - cfg_.gamma * (dist - cfg_.distance)});
+    // Of its two velocity estimates the one that closes in faster along m.
+    const auto closing = [&](const Eigen::Vector2d& m) {
+      return std::max(m.dot(n.velocity), m.dot(n.fast_velocity));
+    };
+    out.push_back({u.dot(e), 0.0, closing(u) - cfg_.gamma * (dist - cfg_.distance)});
     // The bodies: every own corner c against its box, h = dist(c, box) −
     // kBodyGap, c_dot = v e + omega J (c − a); and every corner p of its
     // box against the own box, whose nearest point b moves at v e + omega
@@ -258,14 +265,14 @@ std::vector<SafetyConstraint> SafetyFilter::constraints(
       Eigen::Vector2d m;
       const double h = pointBoxDistance(c, n.position, n.heading, n.half_body, &m);
       if (h > kCornerRange) continue;
-      out.push_back({m.dot(e), m.dot(perp(c - a)), m.dot(n.velocity) - gc * (h - kBodyGap)});
+      out.push_back({m.dot(e), m.dot(perp(c - a)), closing(m) - gc * (h - kBodyGap)});
     }
     for (const Eigen::Vector2d& p : corners(n.position, n.heading, n.half_body)) {
       Eigen::Vector2d m;
       const double h = pointBoxDistance(p, a, own.theta, half_body_, &m);
       if (h > kCornerRange) continue;
       const Eigen::Vector2d b = p - h * m;
-      out.push_back({-m.dot(e), -m.dot(perp(b - a)), -m.dot(n.velocity) - gc * (h - kBodyGap)});
+      out.push_back({-m.dot(e), -m.dot(perp(b - a)), closing(-m) - gc * (h - kBodyGap)});
     }
   }
   return out;

@@ -42,6 +42,9 @@ struct Neighbour {
   int id = 0;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // its axle [m]
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // estimated [m/s]
+  // Estimated over the last frames only (safety_filter.cpp); ideal sensing:
+  // the same as velocity.
+  Eigen::Vector2d fast_velocity = Eigen::Vector2d::Zero();
   bool in_view = true;  // false: predicted from memory
   double heading = 0.0;  // [rad]
   // Half its body's length and width [m]: a box around the axle (the
@@ -70,6 +73,7 @@ class NeighbourMemory {
     double heading = 0.0;
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
     Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+    Eigen::Vector2d fast_velocity = Eigen::Vector2d::Zero();
     bool has_velocity = false;
   };
   double memory_;
@@ -132,15 +136,7 @@ class SafetyFilter {
 double pointBoxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double heading,
                         const Eigen::Vector2d& half, Eigen::Vector2d* normal = nullptr);
 
-// The gap between two box bodies (centres c1, c2, headings, half length and
-// width) along the separating axis that separates them most (the four box
-// axes; the separating axis theorem): > 0 apart, <= 0 overlapping. `axis`:
-// that axis, unit, pointing from body 2 to body 1.
-double bodyGap(const Eigen::Vector2d& c1, double heading1, const Eigen::Vector2d& half1,
-               const Eigen::Vector2d& c2, double heading2, const Eigen::Vector2d& half2,
-               Eigen::Vector2d* axis = nullptr);
-
-// Kept between the bodies themselves along their best separating axis [m].
+// Kept between the bodies themselves (a corner of one to the other) [m].
 inline constexpr double kBodyGap = 0.02;
 // The corners' barriers act this much later than the axles' (their gamma is
 // this times safety.gamma): they are the last resort where the bodies' corners
