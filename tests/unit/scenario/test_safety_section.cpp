@@ -37,6 +37,7 @@ TEST(SafetySection, OnByDefault) {
   EXPECT_DOUBLE_EQ(sc.safety.distance, 0.55);
   EXPECT_DOUBLE_EQ(sc.safety.gamma, 2.0);
   EXPECT_DOUBLE_EQ(sc.safety.memory, 1.0);
+  EXPECT_DOUBLE_EQ(sc.safety.window, 2.0);
 }
 
 TEST(SafetySection, EveryKey) {
@@ -48,6 +49,8 @@ TEST(SafetySection, EveryKey) {
   EXPECT_DOUBLE_EQ(sc.safety.memory, 0.5);
   EXPECT_FALSE(scenario::parseScenario(with("safety: {enabled: false}")).safety.enabled);
   EXPECT_DOUBLE_EQ(scenario::parseScenario(with("safety: {memory: 0}")).safety.memory, 0.0);
+  EXPECT_DOUBLE_EQ(scenario::parseScenario(with("safety: {window: 0}")).safety.window, 0.0);
+  EXPECT_EQ(errorOf(with("safety: {window: -1}")), "s.yaml:6: safety.window: must be >= 0, got -1.000000");
 }
 
 TEST(SafetySection, ErrorsNameFileLineFieldAndReason) {
