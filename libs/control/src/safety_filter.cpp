@@ -254,7 +254,8 @@ std::vector<SafetyConstraint> SafetyFilter::constraints(
     const auto closing = [&](const Eigen::Vector2d& m) {
       return std::max(m.dot(n.velocity), m.dot(n.fast_velocity));
     };
-    out.push_back({u.dot(e), 0.0, closing(u) - cfg_.gamma * (dist - cfg_.distance)});
+    out.push_back(
+        {u.dot(e), 0.0, closing(u) - cfg_.gamma * (dist - cfg_.distance - kDistanceMargin)});
     // The bodies: every own corner c against its box, h = dist(c, box) −
     // kBodyGap, c_dot = v e + omega J (c − a); and every corner p of its
     // box against the own box, whose nearest point b moves at v e + omega

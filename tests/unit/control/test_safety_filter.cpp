@@ -63,7 +63,7 @@ TEST(SafetyFilter, StraightAtAStandingRobotStopsAtTheSafetyDistance) {
   d.run({5.0, 0.0, 0.0}, 20.0, 1.0);
   const double stop = (d.pose.position() - Eigen::Vector2d(5.0, 0.0)).norm();
   EXPECT_GE(d.min_axle, d.cfg.distance);
-  EXPECT_NEAR(stop, d.cfg.distance, 0.01);
+  EXPECT_NEAR(stop, d.cfg.distance + kDistanceMargin, 1e-3);
   EXPECT_LT(std::abs(d.v), 1e-3);
   EXPECT_NEAR(d.pose.y, 0.0, 1e-9);  // braking only
   EXPECT_GT(d.active_ticks, 0);

@@ -137,7 +137,13 @@ double pointBoxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& c, doub
                         const Eigen::Vector2d& half, Eigen::Vector2d* normal = nullptr);
 
 // Kept between the bodies themselves (a corner of one to the other) [m].
-inline constexpr double kBodyGap = 0.02;
+// 0.05: what a camera's frame or two of latency and the drive's lag let two
+// robots close in beyond what the filter planned (the bench's 20 robots
+// touched at 1e-4 m with 0.02).
+inline constexpr double kBodyGap = 0.05;
+// The axle barrier keeps this much more than safety.distance [m], for the same
+// lags: the distance is what the record shows kept.
+inline constexpr double kDistanceMargin = 0.01;
 // The corners' barriers act this much later than the axles' (their gamma is
 // this times safety.gamma): they are the last resort where the bodies' corners
 // reach past `distance`.
