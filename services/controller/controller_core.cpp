@@ -116,7 +116,7 @@ control::Command ControllerCore::step(double t, double v, double w,
   if (frame)
     for (const Seen& s : *frame)
       neighbours_.see(t, pose_, robot_.limits.d, s.id, s.ell, s.alpha, s.theta);
-  std::vector<control::Neighbour> around = neighbours_.at(t);
+  std::vector<control::Neighbour> around = neighbours_.at(t, pose_.position());
   for (auto& n : around)
     if (auto it = half_bodies_.find(n.id); it != half_bodies_.end()) n.half_body = it->second;
   safety_outcome_ = safety_->filter(law, pose_, v, w, around, dt_);

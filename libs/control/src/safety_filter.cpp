@@ -116,12 +116,24 @@ void NeighbourMemory::see(double t, const core::Pose2& own, double d, int id, do
   e.t_seen = t;
 }
 
-std::vector<Neighbour> NeighbourMemory::at(double t) {
+std::vector<Neighbour> NeighbourMemory::at(double t) { return at(t, std::nullopt); }
+
+std::vector<Neighbour> NeighbourMemory::at(double t, const Eigen::Vector2d& own) {
+  return at(t, std::optional<Eigen::Vector2d>(own));
+}
+
+std::vector<Neighbour> NeighbourMemory::at(double t, const std::optional<Eigen::Vector2d>& own) {
   std::vector<Neighbour> out;
   for (auto it = entries_.begin(); it != entries_.end();) {
-    const Entry& e = it->second;
+    Entry& e = it->second;
     const double age = t - e.t_seen;
-    if (age > memory_ + 1e-9) {
+    const bool keep = own && e.velocity.norm() < kStandingSpeed &&
+                      e.fast_velocity.norm() < kStandingSpeed &&
+                      (e.position - *own).norm() < kKeepNear;
+    if (age > memory_ + 1e-9 && keep) {
+      // Standing, near, out of sight: it stays where it was seen (no drift).
+      e.velocity = e.fast_velocity = Eigen::Vector2d::Zero();
+    } else if (age > memory_ + 1e-9) {
       it = entries_.erase(it);
       continue;
     }
@@ -297,12 +309,25 @@ SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& ow
   std::vector<SafetyConstraint> rows = constraints(own, neighbours);
   if (rows.empty() && (rear_ == Rear::Seen || nominal.v >= 0.0)) return out;
   const double wmax = limits_.wmax;
-  rows.push_back({1.0, 0.0, rear_ == Rear::Unseen ? 0.0 : -limits_.vmax, true});
+  const std::size_t barriers = rows.size();
   rows.push_back({-1.0, 0.0, -limits_.vmax, true});
+  rows.push_back({1.0, 0.0, -limits_.vmax, true});
   rows.push_back({0.0, 1.0, -wmax, true});
   rows.push_back({0.0, -1.0, -wmax, true});
   const double rho = half_body_.norm();
-  const Eigen::Vector2d u = solveSafetyQp({nominal.v, nominal.w}, rho, rows);
+  Eigen::Vector2d u = solveSafetyQp({nominal.v, nominal.w}, rho, rows);
+  if (rear_ == Rear::Unseen) {
+    // No blind reversing (v >= 0), unless the barriers cannot hold without:
+    // a robot that comes at this one from ahead (a blind leader, say) is
+    // backed away from, the law's own reversing is not.
+    std::vector<SafetyConstraint> forward = rows;
+    forward.push_back({1.0, 0.0, 0.0, true});
+    const Eigen::Vector2d uf = solveSafetyQp({nominal.v, nominal.w}, rho, forward);
+    bool holds = true;
+    for (std::size_t i = 0; i < barriers; ++i)
+      if (rows[i].av * uf.x() + rows[i].aw * uf.y() < rows[i].b - 1e-9) holds = false;
+    if (holds || u.x() >= 0.0) u = uf;
+  }
   if (std::abs(u.x() - nominal.v) <= kSafetyActiveTolerance &&
       rho * std::abs(u.y() - nominal.w) <= kSafetyActiveTolerance)
     return out;

@@ -267,14 +267,21 @@ TEST(SafetyFilter, ACameraThatLooksAheadDoesNotReverseBlind) {
   // Ideal sensing sees the rear: the law's reversing passes.
   SafetyFilter seen(SafetyConfig{}, RobotLimits{});
   EXPECT_FALSE(seen.filter(nominal, {0, 0, 0}, -0.2, 0.0, {}, kDt).active);
-  // A robot coming at a blind one from ahead: it stops (it cannot back away).
-  Neighbour n = neighbourAt(0.5, 0.0);
+  // A robot coming at a blind one from ahead (a leader without a camera):
+  // that one is backed away from, as the barrier needs.
+  Neighbour n = neighbourAt(0.6, 0.0);
   n.velocity = {-0.5, 0.0};
   Command forward;
   forward.v = 0.5;
-  const auto stop = blind.filter(forward, {0, 0, 0}, 0.5, 0.0, {n}, kDt);
-  EXPECT_TRUE(stop.active);
-  EXPECT_NEAR(stop.command.v, 0.0, 1e-9);
+  const auto away = blind.filter(forward, {0, 0, 0}, 0.5, 0.0, {n}, kDt);
+  EXPECT_TRUE(away.active);
+  EXPECT_NEAR(away.command.v, -0.5 + 2.0 * (0.6 - 0.55 - kDistanceMargin), 1e-6);
+  // Standing still there, it only stops the law (no reversing).
+  n.velocity = Eigen::Vector2d::Zero();
+  n.position = {0.7, 0.0};
+  Command back;
+  back.v = -0.3;
+  EXPECT_NEAR(blind.filter(back, {0, 0, 0}, 0.0, 0.0, {n}, kDt).command.v, 0.0, 1e-9);
 }
 
 TEST(SafetyFilter, TheQpIsTheLeastChangeWithinTheConstraints) {
@@ -298,4 +305,18 @@ TEST(SafetyFilter, TheQpIsTheLeastChangeWithinTheConstraints) {
   u = solveSafetyQp({0.3, 0.0}, 1.0,
                     {{1.0, 0.0, 1.0}, {-1.0, 0.0, 0.0}, {-1.0, 0.0, -0.4, true}});
   EXPECT_NEAR(u.x(), 0.4, 1e-12);
+}
+
+TEST(SafetyFilter, AStandingRobotCloseByIsNotForgottenOutOfSight) {
+  // Seen standing 0.6 m ahead (too close, later, for its markers to fit the
+  // image): kept past `memory` while the own robot is still near it.
+  NeighbourMemory memory(1.0);
+  for (int n = 0; n <= 3; ++n) memory.see(n * 0.1, {0, 0, 0}, 0.0, 3, 0.6, core::kPi, core::kPi);
+  ASSERT_EQ(memory.at(5.0, Eigen::Vector2d(0.0, 0.0)).size(), 1u);
+  EXPECT_NEAR(memory.at(5.0, Eigen::Vector2d(0.0, 0.0)).front().position.x(), 0.6, 1e-6);
+  EXPECT_TRUE(memory.at(5.0, Eigen::Vector2d(-3.0, 0.0)).empty());  // driven away: forgotten
+  // A robot that was moving when lost is forgotten after `memory` s as before.
+  NeighbourMemory moving(1.0);
+  for (int n = 0; n <= 10; ++n) moving.see(n * 0.1, {0, 0, 0}, 0.0, 5, 0.9 - 0.05 * n, core::kPi, core::kPi);
+  EXPECT_TRUE(moving.at(2.5, Eigen::Vector2d(0.0, 0.0)).empty());
 }

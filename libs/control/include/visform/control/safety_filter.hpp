@@ -66,6 +66,12 @@ class NeighbourMemory {
   // Every robot seen within `memory` s of t, at its predicted position;
   // older ones are dropped.
   std::vector<Neighbour> at(double t);
+  // The same, but a robot that stood (slower than kStandingSpeed) within
+  // kKeepNear of `own` when last seen is kept however long ago that was,
+  // while it is still that near: a robot too close to be identified (its
+  // markers leave the image) or turned away from is not forgotten while the
+  // own robot stands next to it.
+  std::vector<Neighbour> at(double t, const Eigen::Vector2d& own);
 
  private:
   struct Entry {
@@ -76,6 +82,7 @@ class NeighbourMemory {
     Eigen::Vector2d fast_velocity = Eigen::Vector2d::Zero();
     bool has_velocity = false;
   };
+  std::vector<Neighbour> at(double t, const std::optional<Eigen::Vector2d>& own);
   double memory_;
   std::map<int, Entry> entries_;
 };
@@ -157,6 +164,9 @@ inline constexpr double kBesideCosine = 1e-3;
 // A command whose v is changed by less than this [m/s] (omega by less than
 // this over rho [rad/s]) is the law's own: the filter is inactive.
 inline constexpr double kSafetyActiveTolerance = 1e-3;
+// NeighbourMemory::at(t, own): a standing robot this near is not forgotten.
+inline constexpr double kKeepNear = 1.0;     // [m]
+inline constexpr double kStandingSpeed = 0.1;  // [m/s]
 // Robots farther than this from the point play no part [m]: their barrier
 // condition cannot bind at the robot's speeds.
 inline constexpr double kNeighbourRange = 8.0;
