@@ -47,8 +47,10 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     const auto half = [](const scenario::BodyConfig& b) {
       return Eigen::Vector2d(0.5 * b.length, 0.5 * b.width);
     };
-    // Its camera looks ahead: what is behind it was never seen (Rear::Unseen).
-    safety_.emplace(sc.safety, robot_.limits, half(robot_.body), control::Rear::Unseen);
+    // Rear::Seen: it may reverse as its law asks (Rear::Unseen, no blind
+    // reversing, let a revived blind leader hit followers in swarm_faults_seven;
+    // docs/safety.md).
+    safety_.emplace(sc.safety, robot_.limits, half(robot_.body), control::Rear::Seen);
     neighbours_ = control::NeighbourMemory(sc.safety.memory);
     for (const auto& r : sc.robots) half_bodies_[r.id] = half(r.body);
   }

@@ -36,7 +36,6 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan, R
   camera_.tilt = 0.0;
   half_fov_ = core::deg2rad(sc.camera.hfov_deg) / 2.0;
   if (sc.safety.enabled) roi_config_.near_range = sc.safety.window;
-  if (!sc.safety.enabled) pan_.travel_margin = -1.0;
   full_ = cv::Size(sc.camera.width, sc.camera.height);
 }
 
@@ -171,17 +170,6 @@ double VisionCore::panCommand(double pan) {
   const bool sweeping = !target_bearing_ && (!ever_seen_ || unseen_frames_ > pan_.hold_frames);
   if (target_bearing_) {
     cmd = pan + pan_.gain * *target_bearing_;
-    if (pan_.travel_margin >= 0.0 && leaders_.size() == 1) {
-      // A pan in [L − r, L + r] keeps the leader (at bearing L from the
-      // heading) in view, one in [−q, q] the heading: the command closest to
-      // the pan controller's within the first, and within both where they
-      // meet. With a leader far to one side the leader wins.
-      const double lead = pan + *target_bearing_;
-      const double r = std::max(0.0, half_fov_ - pan_.edge_margin);
-      const double q = std::max(0.0, half_fov_ - pan_.travel_margin);
-      const double lo = std::max(lead - r, -q), hi = std::min(lead + r, q);
-      cmd = lo <= hi ? std::clamp(cmd, lo, hi) : (lead > 0 ? lead - r : lead + r);
-    }
   } else if (sweeping) {
     // Search: a triangle sweep; frame-driven, so lockstep runs stay deterministic.
     // It steps on from the last sweep command, at most a step ahead of the

@@ -24,10 +24,6 @@ struct PanConfig {
   // by holding the seen one near either edge of the image in turn.
   int look_frames = 20;       // frames per side
   double edge_margin = 0.12;  // [rad] kept between the seen leader and the image edge
-  // The direction of travel is kept this far inside the image [rad] as far as
-  // the leader stays in view (edge_margin): what the robot drives into is
-  // what its safety filter sees. Off (a negative value) without the filter.
-  double travel_margin = 0.15;
 };
 
 // Where the next frame is searched, and read out. A follower's leaders fill
