@@ -48,23 +48,13 @@
 // without touching, that filter intervened and moved settle times by up to
 // 9 s; the corners bind only within centimetres of contact.
 //
-// The rear. A camera that looks ahead never sees what is behind; a robot that
-// reverses could meet a robot it never saw. So such a robot does not reverse
-// (v >= 0 hard): it brakes to a stop instead, and a robot behind it, which
-// sees it ahead, is kept off by its own filter. What is behind a robot is
-// therefore protected by the filters of the robots behind it.
-//
-// Each robot takes the whole of every pair's constraint on itself (Wang et
-// al. share it half and half between two robots that both run the filter):
-// the other may be a blind formation leader, dead or paused. Against a
-// standing robot (nu_j = 0) ahead, h_j decays at most exponentially (rate
-// gamma): the robot stops at D and never crosses it; beside it (k_j = 0) it
-// is not slowed. What it guarantees is limited to what the camera showed
-// within `memory` s, and to what braking can do: a robot that comes from
-// behind or from outside the field of view, or from the side, is kept off
-// only by its own filter (a follower sees what lies ahead of it), and a
-// formation leader has no camera: its followers keep clear of it, not it of
-// them.
+// The rear. A camera that looks ahead never sees what is behind. What
+// protects a robot's rear is the filter of the robot behind it, which sees it
+// ahead and brakes or backs away when it reverses. Rear::Unseen is stricter:
+// the QP is solved with v >= 0 first, and reversing allowed only where a
+// barrier needs it (a robot coming at this one from ahead); the controller
+// service does not use it (docs/safety.md: it made a revived leader's
+// followers collide).
 
 namespace visform::control {
 

@@ -95,10 +95,10 @@ struct SafetyOutcome {
   double min_distance = 0.0;   // its axle distance [m] (0 when none)
 };
 
-// What the robot knows of the space behind it. A camera that looks ahead
-// (the controller service) never sees a robot behind that it did not pass:
-// such a robot does not reverse (v >= 0 is a hard constraint of the filter).
-// Ideal sensing (visform-sim) knows every robot.
+// What the robot knows of the space behind it. Seen: the law may reverse
+// (ideal sensing, and the controller service, whose rear is kept by the
+// filters of the robots behind). Unseen: no reversing on the law's account,
+// only where a barrier needs it (safety_filter.cpp; docs/safety.md).
 enum class Rear { Seen, Unseen };
 
 // One barrier condition, linear in the command: av v + aw omega >= b.
