@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <ctime>
 
 #include "visform/core/error.hpp"
@@ -39,6 +40,11 @@ FaultLink::FaultLink(std::optional<std::pair<int, int>> fds, const std::string& 
     fcntl(read_fd_, F_SETFL, fcntl(read_fd_, F_GETFL) | O_NONBLOCK);
     fcntl(read_fd_, F_SETFD, FD_CLOEXEC);
     fcntl(write_fd_, F_SETFD, FD_CLOEXEC);
+    // A launcher that died (even by SIGKILL) leaves this pipe without a
+    // reader: a write would raise SIGPIPE, whose default action ends the
+    // world at once, its ground truth unflushed and no end-of-run files.
+    // writeLine takes the EPIPE instead.
+    std::signal(SIGPIPE, SIG_IGN);
   }
   log_.open(log_path, std::ios::trunc);  // --out may be a folder used before
   if (!log_) throw core::Error("cannot write " + log_path);

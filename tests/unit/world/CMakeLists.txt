@@ -18,3 +18,7 @@ add_dependencies(test_world_service visform-world visform-sim)
 visform_test(test_world_cli SOURCES test_world_cli.cpp DEPS nlohmann_json::nlohmann_json
              LABELS system)
 add_dependencies(test_world_cli visform-world)
+# The world app's fault link (a source of the program, not of a library).
+visform_test(test_fault_link SOURCES test_fault_link.cpp ${PROJECT_SOURCE_DIR}/sim/world/app/fault_link.cpp
+             DEPS visform::core nlohmann_json::nlohmann_json)
+target_include_directories(test_fault_link PRIVATE ${PROJECT_SOURCE_DIR}/sim/world/app)
