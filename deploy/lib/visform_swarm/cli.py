@@ -243,19 +243,11 @@ def cmd_up(args):
                       delay=args.delay)
     if args.discovery == "server" and not (args.hosts or args.netns):
         raise UsageError("--discovery server is for multi-host runs (--hosts or --netns)")
-    if args.secure and (args.hosts or args.netns):
-        # both choose each process's DDS profile: not combined yet
-        raise UsageError("--secure with --hosts or --netns is not supported yet")
-    if not args.secure or args.dry_run:
-        return run.up(info, opt)
-    opt.out = opt.out or run.default_run_dir(info.name)
-    rc = run.up(info, opt)
-    if rc == EXIT_FAILED and security.startup_race(opt.out):
-        kept = security.set_aside(opt.out)
-        print(f"swarm: the secure start-up failed (a Fast DDS 2.9 key-exchange race, docs/security.md; "
-              f"that run is kept in {kept}): starting once more", file=sys.stderr, flush=True)
-        rc = run.up(info, opt)
-    return rc
+    if args.secure and args.discovery == "server":
+        # Fast DDS 2.9 cannot combine a discovery server with DDS Security
+        raise UsageError("--secure with --discovery server: Fast DDS 2.9 cannot combine them; "
+                         "use --discovery simple (initial peers)")
+    return run.up(info, opt)
 
 
 def cmd_keys(args):

@@ -24,7 +24,9 @@ from . import netlab, profiles
 from .errors import UsageError
 from .procs import Child
 
-ENV_KEYS = ("VISFORM_DOMAIN", "VISFORM_SCHED", "VISFORM_DDS_LOG", "VISFORM_NET_DELAY", "VISFORM_DDS_LOSSY")
+# VISFORM_DDS_SECURITY: a secure run's key folder must be at the same path on an ssh host.
+ENV_KEYS = ("VISFORM_DOMAIN", "VISFORM_SCHED", "VISFORM_DDS_LOG", "VISFORM_NET_DELAY", "VISFORM_DDS_LOSSY",
+            "VISFORM_DDS_SECURITY", "VISFORM_INITIAL_PEERS_RANGE")
 
 
 class MultiHost:

@@ -28,11 +28,18 @@ PROTECTIONS = ("sign", "encrypt")
 PROCESS_FILES = ("identity_ca.pem", "permissions_ca.pem", "governance.p7s", "cert.pem", "key.pem", "permissions.p7s")
 ORG = "visform"
 # Between two processes' starts in a secure run (audit, world, then the
-# services: start_order). Fast DDS 2.9 lets a pair that authenticates while
-# both are busy authenticating others end up authenticated but without each
-# other's crypto tokens: no endpoint ever matches (docs/security.md). A
-# newcomer meeting peers that are all up and idle did not show it.
+# services: start_order): each newcomer's handshakes with every peer (each
+# handshake message goes to every participant in Fast DDS 2.9) are one wave,
+# not all of them at once (docs/security.md).
 START_GAP_S = 1.0
+# A service still unmatched after this many wall seconds in which no service
+# matched is started again (visform-world --startup-stall): Fast DDS 2.9 at
+# times leaves a pair's handshake stalled for good; a fresh participant gets
+# through (docs/security.md).
+STARTUP_STALL_S = 15.0
+# Initial peers on one address: participant ids 0..range-1 are probed
+# (libs/dds secureDiscovery); restarted processes take fresh ids.
+PEER_ID_MARGIN = 16
 
 OPENSSL_CONFIG = """
 [req]
@@ -314,27 +321,6 @@ def label_run(run_dir, keys_dir, manifest):
     os.replace(tmp, path)
 
 
-def startup_race(run_dir):
-    """The world gave up waiting for services that were running: in a secure run,
-    the start-up race of START_GAP_S's comment (worth one more start)."""
-    try:
-        with open(os.path.join(run_dir, "logs", "world.log"), errors="replace") as f:
-            return "services not up within" in f.read()
-    except OSError:
-        return False
-
-
-def set_aside(run_dir):
-    """Renames a failed run folder out of the way: <run_dir>-startup-failed[-N]."""
-    base = run_dir.rstrip("/") + "-startup-failed"
-    path, n = base, 1
-    while os.path.exists(path):
-        n += 1
-        path = f"{base}-{n}"
-    os.rename(run_dir, path)
-    return path
-
-
 def start_order(children):
     """Audit, world, then the services: each service, started START_GAP_S after
     the one before, authenticates with peers that are all up already."""
@@ -343,9 +329,13 @@ def start_order(children):
 
 
 def apply(children, keys_dir):
-    """Each child's environment names its own folder; the world, started
-    before the services, waits for them that much longer."""
+    """Each child's environment names its own folder and the initial-peer range;
+    the world, started before the services, waits for them that much longer and
+    has unmatched ones started again."""
+    peers = str(len(children) + PEER_ID_MARGIN)
     for c in children:
         c.env = dict(c.env, VISFORM_DDS_SECURITY=os.path.abspath(os.path.join(keys_dir, c.name)))
+        c.env.setdefault("VISFORM_INITIAL_PEERS_RANGE", peers)
         if c.role == "world":
-            c.command += ["--startup-timeout", f"{30 + START_GAP_S * len(children):g}"]
+            c.command += ["--startup-timeout", f"{30 + START_GAP_S * len(children):g}",
+                          "--startup-stall", f"{STARTUP_STALL_S:g}"]

@@ -135,6 +135,38 @@ void applyLogLevel() {
     throw DdsError("VISFORM_DDS_LOG='" + level + "': use error, warning or info");
 }
 
+// Secure participants take all discovery and handshake traffic on one UDP
+// unicast port: one receive thread. Fast DDS 2.9.1's SecurityManager matches
+// a newly discovered participant's handshake endpoints through shared
+// temporary proxy objects without a lock (fixed in 2.9.2, eProsima/Fast-DDS
+// #3373, not in Debian 12), and the default locators (multicast and unicast,
+// shared memory and UDP: four receive threads) let two discoveries race
+// there: a pair then never authenticates. With 15 robots started at once, 16
+// pairs never authenticated in 90 s with the default locators, none with one
+// port (docs/security.md). Without multicast, peers are found by initial
+// peers on the same address: participant ids 0..range-1
+// (VISFORM_INITIAL_PEERS_RANGE, which the launcher sets to the run's process
+// count plus a margin; default 64).
+void secureDiscovery(fdds::DomainParticipantQos& qos, const ParticipantOptions& o) {
+  auto& b = qos.wire_protocol().builtin;
+  if (!b.metatrafficUnicastLocatorList.empty() || !b.metatrafficMulticastLocatorList.empty()) return;
+  std::string ip;
+  eprosima::fastdds::rtps::UDPv4TransportDescriptor* udp = nullptr;
+  for (auto& d : qos.transport().user_transports)
+    if ((udp = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(d.get())) != nullptr) break;
+  if (udp == nullptr) return;  // shared memory only: one transport already
+  ip = !udp->interfaceWhiteList.empty() ? udp->interfaceWhiteList.front() : std::string("127.0.0.1");
+  eprosima::fastrtps::rtps::Locator_t loc;
+  loc.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, ip);
+  loc.port = 0;  // the participant id's metatraffic port
+  b.metatrafficUnicastLocatorList.push_back(loc);
+  if (b.initialPeersList.empty()) b.initialPeersList.push_back(loc);  // a profile keeps its own
+  const char* range = std::getenv("VISFORM_INITIAL_PEERS_RANGE");
+  const int n = range != nullptr ? std::atoi(range) : 0;
+  if (o.profile_file.empty() || n > 0) udp->maxInitialPeersRange = static_cast<std::uint32_t>(n > 0 ? n : 64);
+}
+
 fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
   applyLogLevel();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -159,6 +191,7 @@ fdds::DomainParticipantQos participantQos(const ParticipantOptions& o) {
     for (const auto& [key, value] : securityProperties(o.security_dir))
       qos.properties().properties().emplace_back(key, value, false);
   }
+  if (!o.security_dir.empty()) secureDiscovery(qos, o);
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = toDuration(o.lease);
   discovery.leaseDuration_announcementperiod = toDuration(o.announcement_period);

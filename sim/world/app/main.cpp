@@ -50,6 +50,12 @@ int main(int argc, char** argv) {
                  "wall seconds to wait for every robot's services, together")
       ->check(cli::positive())
       ->check(cli::inRange(0, 86400));
+  double stall = 0.0;
+  app.add_option("--startup-stall", stall,
+                 "with --fault-fds: services still unmatched after this many wall seconds without "
+                 "start-up progress are started again by the launcher, at most 3 times each (deploy/swarm "
+                 "up --secure sets it; default 0: never)")
+      ->check(CLI::Range(0.0, 86400.0));
 
   app.add_option("--command-delay", delay_ms,
                  "realtime: apply every robot's commands this many ms after they arrive (a link delay "
@@ -76,6 +82,7 @@ int main(int argc, char** argv) {
     opt.oracle = measure == "oracle";
     opt.command_timeout = timeout.value_or(sc.world.command_timeout);
     opt.startup_timeout = startup;
+    opt.startup_stall = stall;
     opt.command_delay = delay_ms * 1e-3;
     opt.command_jitter = jitter_ms * 1e-3;
     if (!fault_fds.empty()) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -163,19 +165,37 @@ std::vector<std::string> WorldApp::waitForServices() {
   const auto waiting_since = Clock::now();
   const auto deadline =
       waiting_since + std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3));
+  auto deadline_now = deadline;
   auto next_note = Clock::now() + std::chrono::seconds(5);
   std::vector<std::string> missing;
+  std::vector<std::string> unmatched;  // "robot7/controller"
+  std::map<std::string, int> restarts;
+  auto last_progress = waiting_since;
+  std::size_t last_count = std::numeric_limits<std::size_t>::max();
+  const auto stall = std::chrono::milliseconds(std::llround(opt_.startup_stall * 1e3));
   for (;;) {
     missing.clear();
+    unmatched.clear();
     for (const auto& io : robots_) {
       const auto m = io->missing();
       if (m.empty()) continue;
       std::string what = "robot" + std::to_string(io->id) + " (";
-      for (std::size_t k = 0; k < m.size(); ++k) what += (k ? ", " : "") + m[k];
+      for (std::size_t k = 0; k < m.size(); ++k) {
+        what += (k ? ", " : "") + m[k];
+        unmatched.push_back("robot" + std::to_string(io->id) + "/" + m[k]);
+      }
       missing.push_back(what + ")");
     }
     const auto now = Clock::now();
-    if (missing.empty() || now >= deadline || shutdown_.requested()) break;
+    if (unmatched.size() < last_count) last_progress = now;
+    last_count = unmatched.size();
+    if (missing.empty() || now >= deadline_now || shutdown_.requested()) break;
+    if (stall.count() > 0 && fault_link_.connected() && now - last_progress >= stall &&
+        restartUnmatched(unmatched, restarts) > 0) {
+      last_progress = Clock::now();
+      deadline_now = std::max(deadline_now, last_progress + 2 * stall);
+      continue;
+    }
     if (now >= next_note) {
       log("world: still waiting for " + std::to_string(missing.size()) + " robots' services");
       next_note = now + std::chrono::seconds(5);

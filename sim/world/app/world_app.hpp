@@ -38,6 +38,11 @@ struct WorldOptions {
   bool oracle = false;            // --measure oracle: exact observations, no vision service
   double command_timeout = 2.0;   // wall seconds before a silent robot is dead
   double startup_timeout = 30.0;  // wall seconds to wait for every robot's services, together
+  // > 0 (--startup-stall): while waiting for the services, those still
+  // unmatched after this many wall seconds in which no service matched are
+  // started again by the launcher (a fresh DDS identity), at most
+  // kRejoinTries times each; the deadline grows by twice this each time.
+  double startup_stall = 0.0;
   // Realtime: every robot's commands are applied this long after they
   // arrived (plus seeded N(0, jitter) jitter): a link delay for hosts
   // without netem (visform/world/delay_line.hpp).
@@ -80,6 +85,9 @@ class WorldApp {
   void execute(const scenario::Fault& f, std::int64_t stamp_ns);
   void processDone(const scenario::Fault& f, const nlohmann::json& ack, std::int64_t stamp_ns);
   void awaitRejoin(const scenario::Fault& f, const std::vector<int>& before, std::int64_t stamp_ns);
+  // Start-up: asks the launcher to start `targets` ("robot7/controller") again,
+  // those with fewer than kRejoinTries restarts in `tries`; returns how many.
+  int restartUnmatched(const std::vector<std::string>& targets, std::map<std::string, int>& tries);
   RobotIo* io(int id);
 
   const scenario::Scenario& sc_;

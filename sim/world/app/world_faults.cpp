@@ -4,7 +4,11 @@
 // the tick is held until the launcher answered (and, for a start, until the
 // new process matched), so every run of a scenario puts them on the same tick.
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "world_app.hpp"
 
@@ -234,6 +238,37 @@ void WorldApp::awaitRejoin(const Fault& f, const std::vector<int>& before, std::
   // (WorldCore::rejoin): gatherLockstep records a rejoin_timeout when it never comes.
   core_.rejoin(r.id, service, f.target + " started again and matched");
   drainEvents();
+}
+
+int WorldApp::restartUnmatched(const std::vector<std::string>& targets, std::map<std::string, int>& tries) {
+  // Seen with DDS Security at 15 robots (Fast DDS 2.9): a service whose
+  // handshake with some peer stalled never matches; with a fresh participant
+  // it goes through the handshakes anew (docs/security.md). Before the first
+  // tick: nothing of the run's outcome depends on it.
+  int n = 0;
+  for (const auto& target : targets) {
+    int& k = tries[target];
+    if (k >= kRejoinTries) continue;
+    ++k;
+    log("world: " + target + " has not matched within " + std::to_string(std::lround(opt_.startup_stall)) +
+        " s of the last start-up progress: restarting it (" + std::to_string(k) + " of " +
+        std::to_string(kRejoinTries) + ")");
+    fault_link_.record({{"t", 0.0}, {"kind", "not_matched"}, {"target", target}, {"phase", "start-up"}});
+    Fault f;
+    f.action = FaultAction::Restart;
+    f.target = target;
+    f.origin = "start-up retry " + std::to_string(k);
+    // The launcher answers once it has started every process (its fault loop starts then).
+    const auto wait = std::max(kAnswerWait, std::chrono::milliseconds(std::llround(opt_.startup_timeout * 1e3)));
+    const auto ack = fault_link_.request({{"type", "fault"}, {"t", 0.0}, {"action", "restart"},
+                                          {"target", target}, {"duration", 0.0}},
+                                         wait);
+    processDone(f, ack.value_or(nlohmann::json{{"ok", false}, {"detail", "no answer from the launcher"}}), 0);
+    if (ack && ack->value("ok", false)) ++n;
+    // One newcomer's handshakes at a time, as the launcher starts them (security.START_GAP_S).
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  return n;
 }
 
 }  // namespace visform::world
