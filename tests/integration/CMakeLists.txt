@@ -53,6 +53,9 @@ foreach(t keys no_credentials identity bad_credentials capture lockstep)
   visform_integration_test(security_${t} security/${t}_test.py DOMAIN 73 TIMEOUT 180)
   set_tests_properties(security_${t} PROPERTIES LABELS "integration;security" RESOURCE_LOCK visform_security)
 endforeach()
+# Secure mode on the namespace testbed (--secure --netns): its own domain and lab.
+visform_integration_test(security_netns security/netns_test.py DOMAIN 77 TIMEOUT 300)
+set_tests_properties(security_netns PROPERTIES LABELS "integration;security;multihost")
 # Namespace hosts on a bridge (deploy/netlab): `ctest -L multihost`, < 3 minutes.
 visform_integration_test(swarm_multihost swarm_multihost_test.py DOMAIN 76 TIMEOUT 180)
 set_tests_properties(swarm_multihost PROPERTIES LABELS "integration;multihost")
