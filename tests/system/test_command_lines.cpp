@@ -92,6 +92,7 @@ std::vector<ProgramCase> allPrograms() {
         {"command_timeout_out_of_range", S + " --command-timeout=-1", "--command-timeout"},
         {"startup_timeout_out_of_range", S + " --startup-timeout 0", "--startup-timeout"},
         {"startup_timeout_not_a_number", S + " --startup-timeout soon", "--startup-timeout"},
+        {"startup_stall_negative", S + " --startup-stall=-1", "--startup-stall"},
         {"measure_not_a_choice", S + " --measure guess", "--measure"}},
        "(default: 30)"},
       {"visform-vision",

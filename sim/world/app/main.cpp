@@ -53,8 +53,9 @@ int main(int argc, char** argv) {
   double stall = 0.0;
   app.add_option("--startup-stall", stall,
                  "with --fault-fds: services still unmatched after this many wall seconds without "
-                 "start-up progress are started again by the launcher, at most 3 times each (deploy/swarm "
-                 "up --secure sets it; default 0: never)")
+                 "start-up progress are started again by the launcher, at most 3 times each, and the wait "
+                 "lasts at least twice this after the last progress (deploy/swarm up --secure sets it; "
+                 "default 0: never)")
       ->check(CLI::Range(0.0, 86400.0));
 
   app.add_option("--command-delay", delay_ms,

@@ -189,6 +189,8 @@ std::vector<std::string> WorldApp::waitForServices() {
     const auto now = Clock::now();
     if (unmatched.size() < last_count) last_progress = now;
     last_count = unmatched.size();
+    // With --startup-stall, a start-up that still progresses is not cut off.
+    if (stall.count() > 0) deadline_now = std::max(deadline_now, last_progress + 2 * stall);
     if (missing.empty() || now >= deadline_now || shutdown_.requested()) break;
     if (stall.count() > 0 && fault_link_.connected() && now - last_progress >= stall &&
         restartUnmatched(unmatched, restarts) > 0) {

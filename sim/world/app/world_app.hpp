@@ -41,7 +41,8 @@ struct WorldOptions {
   // > 0 (--startup-stall): while waiting for the services, those still
   // unmatched after this many wall seconds in which no service matched are
   // started again by the launcher (a fresh DDS identity), at most
-  // kRejoinTries times each; the deadline grows by twice this each time.
+  // kRejoinTries times each; the deadline is never less than twice this
+  // after the last progress (a service matched, or a restart).
   double startup_stall = 0.0;
   // Realtime: every robot's commands are applied this long after they
   // arrived (plus seeded N(0, jitter) jitter): a link delay for hosts
