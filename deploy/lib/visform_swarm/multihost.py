@@ -105,7 +105,7 @@ def setup(info, opt, run_dir, children, say):
     try:
         where = hostsmod.placement(layout, names)
         hosts_dir = os.path.join(run_dir, "hosts")
-        paths = profiles.write_profiles(hosts_dir, layout, where, discovery)
+        paths = profiles.write_profiles(hosts_dir, layout, where, discovery, secure=bool(getattr(opt, "secure", None)))
         base_env = dict(children[0].env) if children else dict(os.environ)
         if discovery == "server":
             srv = where["discovery"]

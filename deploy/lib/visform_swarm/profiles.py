@@ -48,6 +48,12 @@ def peer_range(counts):
 DEFAULT_MAX_MESSAGE = 1400
 
 
+# Secure runs: DDS Security's handshake messages (certificate, permissions
+# document: ~5 KB) go unfragmented through a best-effort builtin writer; at
+# 1400 no pair authenticates (security_netns).
+SECURE_MAX_MESSAGE = 65500
+
+
 def max_message_size():
     """Largest RTPS datagram. VISFORM_UDP_MAX_MESSAGE env overrides DEFAULT_MAX_MESSAGE."""
     env = os.environ.get("VISFORM_UDP_MAX_MESSAGE", "")
@@ -59,7 +65,7 @@ def _locator(address, port=None):
     return f"<locator><udpv4><address>{escape(address)}</address>{p}</udpv4></locator>"
 
 
-def profile_xml(host, hosts, counts, discovery="simple", server_address=None, role="client"):
+def profile_xml(host, hosts, counts, discovery="simple", server_address=None, role="client", secure=False):
     """The XML text for participants on `host` (hosts: every Host; counts: participants per host name).
     discovery: simple | server; role (server only): client | super_client."""
     tid = f"visform_udp_{host.name}"
@@ -83,7 +89,7 @@ def profile_xml(host, hosts, counts, discovery="simple", server_address=None, ro
         <transport_id>{tid}</transport_id>
         <type>UDPv4</type>
         <interfaceWhiteList><address>{escape(host.address)}</address></interfaceWhiteList>
-        <maxMessageSize>{max_message_size()}</maxMessageSize>
+        <maxMessageSize>{SECURE_MAX_MESSAGE if secure else max_message_size()}</maxMessageSize>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>{peer_range(counts)}</maxInitialPeersRange>
@@ -136,7 +142,7 @@ def server_xml(host):
 """
 
 
-def write_profiles(folder, layout, where, discovery="simple"):
+def write_profiles(folder, layout, where, discovery="simple", secure=False):
     """Writes <folder>/<host>.xml for every host that runs something (and <host>-super.xml
     for the audit's host with a discovery server). where: {process: Host}.
     Returns {process: profile path}."""
@@ -159,6 +165,6 @@ def write_profiles(folder, layout, where, discovery="simple"):
         if not os.path.exists(path):
             with open(path, "w") as f:
                 f.write(profile_xml(h, layout.hosts, counts, discovery,
-                                    server.address if server else None, role))
+                                    server.address if server else None, role, secure))
         paths[name] = path
     return paths
