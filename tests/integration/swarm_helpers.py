@@ -113,3 +113,16 @@ def up_shortened(swarm, bin_dir, scenario, duration, tmp, timeout, *extra):
                        capture_output=True, text=True, env=env, timeout=timeout + 60)
     print(p.stdout, p.stderr)
     return p, out
+
+
+def skip_unless_testbed(bin_dir, *names):
+    """None when the programs are built and a namespace testbed can be made here
+    (root, ip netns, nft: scripts/setup); else skip()'s exit code, saying why."""
+    import shutil
+    rc = skip_unless_built(bin_dir, *names)
+    if rc is not None:
+        return rc
+    if os.geteuid() != 0 or not shutil.which("nft") or subprocess.run(["ip", "netns", "list"],
+                                                                    capture_output=True).returncode != 0:
+        return skip("needs root, ip netns and nft (scripts/setup)")
+    return None

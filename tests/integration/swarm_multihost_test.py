@@ -17,7 +17,6 @@ Needs root, ip netns and nft; skipped without (exit 77; under CI=true a failure)
 """
 import json
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -26,7 +25,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json, skip, skip_unless_built, wait_for  # noqa: E402
+from swarm_helpers import Checks, load_json, wait_for, skip_unless_testbed  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -169,13 +168,10 @@ def part_sigkill(tmp):
 
 
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
-                           "visform-audit", "visform-scenario-info")
+    rc = skip_unless_testbed(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
+                             "visform-audit", "visform-scenario-info")
     if rc is not None:
         return rc
-    if os.geteuid() != 0 or not shutil.which("nft") or subprocess.run(["ip", "netns", "list"],
-                                                                    capture_output=True).returncode != 0:
-        return skip("needs root, ip netns and nft (scripts/setup)")
     domain = domain_spread.apply()
     print(f"DDS domain {domain}")
     name = f"vft{os.getpid() % 100000}"

@@ -20,7 +20,6 @@ The lab is removed however the test ends (a reaper as well). Needs root,
 ip netns and nft; skipped without (exit 77; under CI=true a failure).
 """
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -28,7 +27,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, skip, skip_unless_built  # noqa: E402
+from swarm_helpers import Checks, skip_unless_testbed  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -131,13 +130,10 @@ def part_long(tmp, lab, attempt=1):
 
 
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
-                           "visform-audit", "visform-scenario-info")
+    rc = skip_unless_testbed(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
+                             "visform-audit", "visform-scenario-info")
     if rc is not None:
         return rc
-    if os.geteuid() != 0 or not shutil.which("nft") or subprocess.run(["ip", "netns", "list"],
-                                                                    capture_output=True).returncode != 0:
-        return skip("needs root, ip netns and nft (scripts/setup)")
     domain = domain_spread.apply()
     print(f"DDS domain {domain}")
     name = f"vfn{os.getpid() % 100000}"
