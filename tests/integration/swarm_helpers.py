@@ -4,6 +4,7 @@ sleeps a fixed time and hopes)."""
 import json
 import os
 import re
+import shutil
 import subprocess
 import time
 
@@ -118,7 +119,6 @@ def up_shortened(swarm, bin_dir, scenario, duration, tmp, timeout, *extra):
 def skip_unless_testbed(bin_dir, *names):
     """None when the programs are built and a namespace testbed can be made here
     (root, ip netns, nft: scripts/setup); else skip()'s exit code, saying why."""
-    import shutil
     rc = skip_unless_built(bin_dir, *names)
     if rc is not None:
         return rc
