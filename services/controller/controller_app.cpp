@@ -283,6 +283,9 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
   // (best effort, dds::qos::odom): answer with the same command.
   if (stamp_ns == last_stamp_ && last_cmd_) cmd_->write(*last_cmd_);
   if (last_stamp_ && stamp_ns <= *last_stamp_) return;  // repeated or out of order
+  // A first tick after t = 0: started mid-run (a restart, or a late start in
+  // realtime). The odometry's pose is the robot's, the start pose is not.
+  if (!last_stamp_ && stamp_ns > 0) core_.resume(dds::readOdometryPose(odom));
   last_stamp_ = stamp_ns;
   const auto frame = frameFor(stamp_ns);
   const int corrections_before = core_.corrections();

@@ -88,6 +88,11 @@ bool ControllerCore::visible(int id, double t) const {
   return tr.last_seen && t - *tr.last_seen <= kLeaderLostAfter + 1e-9;
 }
 
+void ControllerCore::resume(const core::Pose2& odom_pose) {
+  pose_ = robot_.pose.compose(odom_pose);
+  if (leader_) leader_->resumeAt(robot_.pose, pose_);
+}
+
 control::Command ControllerCore::step(double t, double v, double w,
                                       const std::optional<std::vector<Seen>>& frame) {
   // Dead reckoning of the own pose from odometry (exact for constant v, w over dt).

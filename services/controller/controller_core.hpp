@@ -71,6 +71,11 @@ class ControllerCore {
   control::Command step(double t, double v, double w,
                         const std::optional<std::vector<Seen>>& frame);
 
+  // A controller started mid-run (a restart) takes its pose from the world's
+  // odometry (`odom_pose` in robot<k>/odom, whose origin is the start pose)
+  // instead of the start pose; a waypoint leader goes on with its current leg.
+  void resume(const core::Pose2& odom_pose);
+
   bool isLeader() const { return leader_ != nullptr; }
   // It takes camera frames: a follower, or a formation leader with safety.leaders.
   bool hasCamera() const { return !leader_ || safety_.has_value(); }

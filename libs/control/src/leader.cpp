@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <Eigen/Core>
 
 #include "visform/core/angles.hpp"
 
@@ -57,6 +60,26 @@ Reference LeaderController::reference(double t, const core::Pose2& pose) const {
     }
   }
   return r;
+}
+
+void LeaderController::resumeAt(const core::Pose2& start, const core::Pose2& pose) {
+  if (cfg_.kind != TrajectoryKind::Waypoints || cfg_.waypoints.empty()) return;
+  const Eigen::Vector2d p = pose.position();
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d a = start.position();
+  for (std::size_t i = 0; i < cfg_.waypoints.size(); ++i) {
+    const Eigen::Vector2d b(cfg_.waypoints[i][0], cfg_.waypoints[i][1]);
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (a + s * ab - p).norm();
+    if (dist < best) {
+      best = dist;
+      next_waypoint_ = i;
+    }
+    a = b;
+  }
+  finished_ = false;
 }
 
 Command LeaderController::step(double t, const core::Pose2& pose, double v, double w, double dt) {

@@ -29,4 +29,10 @@ OdometryReading readOdometry(const OdometryMsg& msg) {
           msg.twist().twist().angular().z()};
 }
 
+core::Pose2 readOdometryPose(const OdometryMsg& msg) {
+  const auto& p = msg.pose().pose();
+  return {p.position().x(), p.position().y(),
+          2.0 * std::atan2(p.orientation().z(), p.orientation().w())};
+}
+
 }  // namespace visform::dds

@@ -1,12 +1,14 @@
 // Singularities and safe modes: leader lost, ell < ell_min, sin(delta) ~ 0,
 // v below vmin (d = 0), non-finite input, bad configuration.
 
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
 #include "closed_loop.hpp"
+#include "visform/control/leader.hpp"
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
 
@@ -188,4 +190,26 @@ TEST(CommandStatus, PrintsAsItsWords) {
   EXPECT_EQ(toString(CommandStatus::NonFiniteBraking), "non-finite input: braking");
   EXPECT_EQ(toString(CommandStatus::InternalNonFinite), "internal non-finite value: stopped");
   EXPECT_EQ(toString(CommandStatus::WaypointsDone), "waypoints done: stopping");
+}
+
+// resumeAt picks the leg nearest the pose, the first leg from the start pose too.
+TEST(LeaderController, ResumesOnTheNearestLeg) {
+  TrajectoryConfig cfg;
+  cfg.kind = TrajectoryKind::Waypoints;
+  cfg.v = 1.0;
+  cfg.waypoints = {{4, 0}, {4, 4}, {0, 4}};
+  const core::Pose2 start{0, 0, 0};
+  struct Case {
+    core::Pose2 pose;
+    std::array<double, 2> next;  // the waypoint it must head for
+  };
+  for (const Case& k : {Case{{1, 0.1, 0}, {4, 0}}, Case{{4.1, 3, 0}, {4, 4}},
+                        Case{{1, 4.1, 0}, {0, 4}}}) {
+    LeaderController leader(cfg, {});
+    leader.resumeAt(start, k.pose);
+    const Reference r = leader.reference(0.0, k.pose);
+    const double bearing = std::atan2(k.next[1] - k.pose.y, k.next[0] - k.pose.x);
+    EXPECT_NEAR(r.w, cfg.heading_gain * core::angleDiff(bearing, k.pose.theta), 1e-12)
+        << k.pose.x << ',' << k.pose.y;
+  }
 }

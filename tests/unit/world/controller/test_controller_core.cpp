@@ -381,3 +381,28 @@ TEST(ControllerCore, DelayedActuationConvergesWithCommandsAppliedTwoTicksLate) {
   const auto o32 = world::oracleObservation(2, w.truth(2).pose, w.truth(3).pose, 0.0, 0.0);
   EXPECT_LT(std::hypot(o31.ell - 1.2, o32.ell - 1.4), 0.05);
 }
+
+// A waypoint leader restarted mid-run: the odometry's pose (robot1/odom,
+// origin the start pose) is where it is, and it goes on with the leg it is on.
+TEST(ControllerCore, RestartedWaypointLeaderGoesOnFromItsOdometryPose) {
+  const auto sc = scenario::parseScenario(R"(name: resume
+time: {dt: 0.01, duration: 20}
+robots:
+  - {id: 1, pose: [1, 2, 0.5], trajectory: {type: waypoints, v: 1.0, points: [[5, 2], [5, 8], [0, 8]]}}
+)");
+  const core::Pose2 start{1.0, 2.0, 0.5};
+  const core::Pose2 here{5.0, 5.0, M_PI / 2};  // half way up the second leg, heading along it
+  controller_service::ControllerCore fresh(sc, 1);
+  controller_service::ControllerCore restarted(sc, 1);
+  restarted.resume(core::relative(start, here));
+  EXPECT_NEAR(restarted.deadReckoned().x, 5.0, 1e-12);
+  EXPECT_NEAR(restarted.deadReckoned().y, 5.0, 1e-12);
+  EXPECT_NEAR(restarted.deadReckoned().theta, M_PI / 2, 1e-12);
+  // Heading for (5, 8): straight on at cruise speed. Without the odometry pose
+  // it would believe itself at the start and steer for (5, 2).
+  const control::Command c = restarted.step(10.0, 1.0, 0.0, std::nullopt);
+  EXPECT_NEAR(c.w, 0.0, 1e-6);
+  EXPECT_NEAR(c.v, 1.0, 1e-6);
+  const control::Command f = fresh.step(10.0, 1.0, 0.0, std::nullopt);
+  EXPECT_LT(f.w, -0.05);  // turning right, toward (5, 2)
+}

@@ -36,6 +36,10 @@ class LeaderController {
   // pose: the leader's own pose estimate (waypoints only); v, w: odometry.
   Command step(double t, const core::Pose2& pose, double v, double w, double dt);
   Reference reference(double t, const core::Pose2& pose) const;
+  // A leader restarted mid-run at `pose` (it started at `start`): waypoints go
+  // on with the leg nearest to it (start→w0, w0→w1, ...), not from w0 again.
+  // A path that passes close to an earlier leg may resume on that one.
+  void resumeAt(const core::Pose2& start, const core::Pose2& pose);
 
  private:
   TrajectoryConfig cfg_;

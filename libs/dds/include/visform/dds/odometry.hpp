@@ -26,5 +26,8 @@ struct OdometryReading {
 OdometryMsg makeOdometry(int robot, const OdometryReading& reading,
                          const core::Pose2& dead_reckoned);
 OdometryReading readOdometry(const OdometryMsg& msg);
+// The pose in the message: the world's dead reckoning in robot<k>/odom (its
+// origin is the robot's start pose).
+core::Pose2 readOdometryPose(const OdometryMsg& msg);
 
 }  // namespace visform::dds

@@ -1,8 +1,9 @@
 #pragma once
 // Wheel-odometry dead reckoning: the pose a robot would believe from its own
 // measured (v, omega) alone, integrated from its start. The world publishes it
-// in nav_msgs/Odometry's pose (frame robot<k>/odom) for ROS 2 tools; no
-// controller uses it (the thesis' laws need only v and omega).
+// in nav_msgs/Odometry's pose (frame robot<k>/odom) for ROS 2 tools and for a
+// controller restarted mid-run (the thesis' laws need only v and omega; the
+// controller dead-reckons itself from its first tick on).
 
 #include "visform/core/se2.hpp"
 
