@@ -295,10 +295,19 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
   if (core_.corrections() != corrections_before)
     std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: " << status
               << '\n';
-  if (core_.mode() != last_mode_ || (opt_.verbose && status != last_status_)) {
+  // A fallback names its leader and place: the launcher puts them on the
+  // mode line of faults.jsonl, and fault_report measures the re-settling on them.
+  const auto fallback = core_.mode() == Mode::LfFallback ? core_.fallbackLeader() : std::nullopt;
+  if (core_.mode() != last_mode_ || fallback != last_fallback_ ||
+      (opt_.verbose && status != last_status_)) {
     std::cout << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: mode "
-              << toString(core_.mode()) << ", " << status << std::endl;
+              << toString(core_.mode()) << ", " << status;
+    if (fallback)
+      std::cout << " (place: ell " << core_.fallbackPlace().ell_d << " m, alpha "
+                << core_.fallbackPlace().second_d << " rad, d " << core_.cameraOffset() << " m)";
+    std::cout << std::endl;
     last_mode_ = core_.mode();
+    last_fallback_ = fallback;
   }
   last_status_ = status;
   logSafety(static_cast<double>(stamp_ns) * 1e-9);

@@ -97,6 +97,7 @@ class ControllerApp {
   std::optional<Clock::time_point> world_gone_since_;  // unmatched since
   std::string last_status_ = "ok";          // ControllerCore::statusText()
   Mode last_mode_ = Mode::Leader;
+  std::optional<int> last_fallback_;  // the fallback leader of the last mode line
 };
 
 }  // namespace visform::controller_service

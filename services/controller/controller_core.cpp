@@ -150,6 +150,13 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
         tr.last_beta = core::wrapAngle(it->alpha + it->theta);
         tr.heading_seen = pose_.theta;
         turned_ = 0.0;
+        // The leader's axle in the dead-reckoned frame: the camera point d
+        // ahead plus ell along the bearing beta (eq 5.1, 5.4).
+        const double bearing = pose_.theta + tr.last_beta;
+        tr.path.emplace_back(t, Eigen::Vector2d(pose_.x + robot_.limits.d * std::cos(pose_.theta) +
+                                                    it->ell * std::cos(bearing),
+                                                pose_.y + robot_.limits.d * std::sin(pose_.theta) +
+                                                    it->ell * std::sin(bearing)));
         if (tr.dukf) {
           const auto est = tr.dukf->update(t, it->ell, it->alpha, it->theta, v, w);
           if (est.valid && std::isfinite(est.v_leader) && std::isfinite(est.w_leader))
@@ -158,6 +165,9 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
       }
     }
   }
+  for (auto& [id, tr] : tracks_)  // keep one sample older than the window: the speed's base
+    while (tr.path.size() > 1 && tr.path[1].first <= t - kMotionWindow) tr.path.pop_front();
+  updateDeparted();
   control::FollowerSample sample;
   sample.t = t;
   sample.fresh = frame.has_value();
@@ -169,7 +179,7 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   const control::Command primary = law_->step(sample, dt_);
 
   const bool all_visible =
-      std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return visible(id, t); });
+      std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return usable(id, t); });
   const bool never_seen_one = std::any_of(
       leaders_.begin(), leaders_.end(), [&](int id) { return !tracks_.at(id).last_seen; });
   if (leaders_.size() == 2 && !all_visible && never_seen_one && t < kAcquireTimeout) {
@@ -182,11 +192,11 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
   }
   std::optional<int> alternative;
   if (!all_visible) {
-    if (declared_fallback_ && visible(*declared_fallback_, t)) {
+    if (declared_fallback_ && usable(*declared_fallback_, t)) {
       alternative = *declared_fallback_;
     } else if (leaders_.size() == 2) {
       for (int id : leaders_)
-        if (visible(id, t)) alternative = id;  // Remark 5.1.5: keep the leader still in view
+        if (usable(id, t)) alternative = id;  // Remark 5.1.5: keep the leader still in view
     }
   }
   if (!alternative) {
@@ -216,11 +226,33 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
     spec.ell_d = std::max(spec.ell_d, robot_.law.ell_min + 0.1);
     fallback_ = control::makeFollowerController(robot_.law, robot_.limits, spec);
     fallback_leader_ = alternative;
+    fallback_place_ = spec;
   }
   control::FollowerSample fs = sample;
   fs.leaders = {tracks_[*alternative].view, control::LeaderView{}};
   mode_ = Mode::LfFallback;
   return fallback_->step(fs, dt_);
+}
+
+std::optional<double> ControllerCore::speedOf(const Track& tr) const {
+  if (tr.path.size() < 2) return std::nullopt;
+  const auto& [t0, p0] = tr.path.front();
+  const auto& [t1, p1] = tr.path.back();
+  if (t1 - t0 < 0.9 * kMotionWindow) return std::nullopt;
+  return (p1 - p0).norm() / (t1 - t0);
+}
+
+void ControllerCore::updateDeparted() {
+  if (leaders_.size() != 2) return;
+  for (int k = 0; k < 2; ++k) {
+    Track& a = tracks_.at(leaders_[k]);
+    const auto va = speedOf(a);
+    const auto vb = speedOf(tracks_.at(leaders_[1 - k]));
+    if (!a.departed && va && vb && *va < kStoppedBelow && *vb > kMovingAbove)
+      a.departed = true;
+    else if (a.departed && va && *va > kMovingAbove)
+      a.departed = false;
+  }
 }
 
 std::optional<control::Command> ControllerCore::turnToLook(double t, double v,

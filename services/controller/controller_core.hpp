@@ -9,6 +9,7 @@
 // UKF per leader (estimation::LeaderVelocityDukf, §4.4.3) estimates them from
 // the measurements and the own odometry. No DDS here.
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -86,6 +87,11 @@ class ControllerCore {
   // Commands that had to be clamped or replaced (NaN) so far.
   int corrections() const { return corrections_; }
   const core::Pose2& deadReckoned() const { return pose_; }
+  // Mode::LfFallback: the leader followed and the place taken relative to it
+  // (ell [m] from the own camera point d ahead, alpha [rad]; eq 5.1, 5.2).
+  std::optional<int> fallbackLeader() const { return fallback_leader_; }
+  const control::FollowerSpec& fallbackPlace() const { return fallback_place_; }
+  double cameraOffset() const { return robot_.limits.d; }  // d [m]
   // The safety filter's part in the last step() (a follower's; a formation
   // leader has no camera and no filter).
   const control::SafetyOutcome& safety() const { return safety_outcome_; }
@@ -115,12 +121,23 @@ class ControllerCore {
     double last_beta = 0.0;     // eq 5.4 bearing beta = alpha + theta when last seen [rad]
     double heading_seen = 0.0;  // own dead-reckoned heading then [rad]
     std::unique_ptr<estimation::LeaderVelocityDukf> dukf;  // PSFB only
+    // Where the leader was, in the follower's dead-reckoned frame, over the
+    // last kMotionWindow (from its own pose and the observations), and
+    // whether it has left the formation's motion (kStoppedBelow).
+    std::deque<std::pair<double, Eigen::Vector2d>> path;
+    bool departed = false;
   };
   bool visible(int id, double t) const;
+  // In view and not departed: a leader the follower may follow.
+  bool usable(int id, double t) const { return visible(id, t) && !tracks_.at(id).departed; }
+  // Its speed over the last kMotionWindow [m/s]; unset without such a history.
+  std::optional<double> speedOf(const Track& tr) const;
+  void updateDeparted();
 
   std::vector<int> leaders_;                    // i (and j) of the spec
   std::optional<int> declared_fallback_;        // formation::Spec::fallback
   std::optional<int> fallback_leader_;          // the robot fallback_ follows
+  control::FollowerSpec fallback_place_;        // fallback_'s spec
   std::map<int, Track> tracks_;                 // leaders and the declared fallback
   std::map<int, formation::ShapePoint> shape_;  // the designed formation (fallback places)
   bool needs_leader_velocity_ = false;
@@ -143,6 +160,18 @@ class ControllerCore {
 // After this long without seeing a leader a two-leader follower falls back
 // to its other leader [s] (≈ 10 frames at 30 ms).
 inline constexpr double kLeaderLostAfter = 0.3;
+// A dead robot stays in view (it brakes and stands where it stopped), so
+// with vision nothing is lost from view when a leader dies. Without
+// communication what the follower can tell is motion: from its own odometry
+// and its observations it estimates where each leader is, and a leader that
+// stood still (slower than kStoppedBelow over kMotionWindow) while its other
+// leader moved on (faster than kMovingAbove) has departed from the
+// formation's motion: the two-leader follower treats it as lost (Remark
+// 5.1.5) until it moves faster than kMovingAbove again. A formation that
+// stops as a whole departs from nothing.
+inline constexpr double kMotionWindow = 1.0;  // [s]
+inline constexpr double kStoppedBelow = 0.1;  // [m/s]
+inline constexpr double kMovingAbove = 0.3;   // [m/s]
 // A two-leader follower that has never seen one of its leaders slows down and
 // keeps looking (its vision service looks around the leader it sees) for up
 // to this long after the start [s], before it falls back to lf on the one it

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "visform/core/angles.hpp"
 #include "visform/core/error.hpp"
+#include "visform/formation/shape.hpp"
 #include "visform/scenario/markers.hpp"
 
 namespace visform::vision_service {
@@ -37,6 +39,14 @@ VisionCore::VisionCore(const scenario::Scenario& sc, int robot, PanConfig pan, R
   half_fov_ = core::deg2rad(sc.camera.hfov_deg) / 2.0;
   if (sc.safety.enabled) roi_config_.near_range = sc.safety.window;
   full_ = cv::Size(sc.camera.width, sc.camera.height);
+  if (leaders_.size() == 2) {  // how far apart the formation places the two leaders
+    std::map<int, double> offsets;
+    for (const auto& x : sc.robots) offsets[x.id] = x.limits.d;
+    const auto shape = formation::designedShape(sc.graph, offsets);
+    const auto a = shape.find(leaders_[0]), b = shape.find(leaders_[1]);
+    if (a != shape.end() && b != shape.end() && a->second.root == b->second.root)
+      designed_gap_ = (a->second.axle - b->second.axle).norm();
+  }
 }
 
 cv::Rect VisionCore::regionAround(const cv::Rect& b, double turn) const {
@@ -136,9 +146,45 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
         *leader_box_ |= cv::boundingRect(std::vector<cv::Point2f>(m.corners.begin(), m.corners.end()));
   // Pan target: the leaders' bearings in the camera (eq 4.2), their middle for two.
   std::vector<double> bearings;
+  std::vector<const vision::RobotObservation*> views;
   for (int id : leaders_)
     for (const auto& o : seen)
-      if (o.robot == id) bearings.push_back(o.vars.theta_t);
+      if (o.robot == id) {
+        bearings.push_back(o.vars.theta_t);
+        views.push_back(&o);
+      }
+  if (views.size() == 2 && designed_gap_) {
+    // Both leaders seen, but much further apart than the formation places
+    // them: one stands (a dead robot brakes and stays in view) while the
+    // other moved on, and one view cannot hold both for long. Keep the one
+    // ahead of the other along its own heading: the one moving on, which the
+    // controller follows alone (controller_core.hpp, kStoppedBelow).
+    const auto at = [](const vision::RobotObservation& o) {
+      const double beta = o.vars.alpha + o.vars.theta;  // eq 5.4, in our frame
+      return Eigen::Vector2d(o.vars.ell * std::cos(beta), o.vars.ell * std::sin(beta));
+    };
+    const Eigen::Vector2d p0 = at(*views[0]), p1 = at(*views[1]);
+    const double gap = (p0 - p1).norm();
+    if (gap <= *designed_gap_ + kGapFormed) {
+      gap_formed_ = true;
+      kept_.reset();  // together again: both are leaders
+    } else if (gap_formed_ && gap > *designed_gap_ + kGapApart) {
+      const auto ahead = [](const Eigen::Vector2d& p, const Eigen::Vector2d& other, double heading) {
+        return (p - other).dot(Eigen::Vector2d(std::cos(heading), std::sin(heading)));
+      };
+      kept_ = ahead(p0, p1, views[0]->vars.theta) >= ahead(p1, p0, views[1]->vars.theta)
+                  ? views[0]->robot
+                  : views[1]->robot;
+    }
+  }
+  if (kept_) {
+    // Only the kept leader steers the pan, and the other is not looked for
+    // around it (that would hold the kept one at an image edge): the one
+    // left behind comes back into view by itself once it moves on again.
+    bearings.clear();
+    for (const auto* o : views)
+      if (o->robot == *kept_) bearings.push_back(o->vars.theta_t);
+  }
   if (bearings.empty()) {
     target_bearing_.reset();
     ++unseen_frames_;
@@ -153,7 +199,7 @@ std::vector<vision::RobotObservation> VisionCore::process(const cv::Mat& image, 
   // stand side by side, outside each other's field of view) looks for the
   // other around the one it sees, which stays in view all the while: its
   // controller keeps following it (lf fallback, Remark 5.1.5) meanwhile.
-  partial_frames_ = leaders_.size() == 2 && bearings.size() == 1 ? partial_frames_ + 1 : 0;
+  partial_frames_ = leaders_.size() == 2 && bearings.size() == 1 && !kept_ ? partial_frames_ + 1 : 0;
   if (partial_frames_ > pan_.hold_frames) {
     const int phase = (partial_frames_ - pan_.hold_frames) / pan_.look_frames;
     const double side =

@@ -113,6 +113,18 @@ class VisionCore {
   std::vector<int> near_;  // robots seen within near_range in the last frame
   std::optional<double> last_sweep_cmd_;  // the previous frame's command, while sweeping
   int unseen_frames_ = 0;
+  // Two leaders: their distance in the designed formation [m] (unset: no
+  // place), whether they were once seen about that far apart, and the one
+  // the pan keeps since they were seen kGapApart further apart (unset: both).
+  std::optional<double> designed_gap_;
+  bool gap_formed_ = false;
+  std::optional<int> kept_;
 };
+
+// A two-leader follower's pan keeps only the leader ahead once its two
+// leaders are seen kGapApart further apart than designed, after having been
+// within kGapFormed of it (at the start robots stand anywhere) [m].
+inline constexpr double kGapFormed = 0.3;
+inline constexpr double kGapApart = 0.5;
 
 }  // namespace visform::vision_service

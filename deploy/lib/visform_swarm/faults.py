@@ -20,7 +20,10 @@ import time
 
 
 
-MODE_LINE = re.compile(rb"controller robot(\d+): t=([0-9.eE+-]+) s: mode ([A-Za-z-]+)")
+MODE_LINE = re.compile(rb"controller robot(\d+): t=([0-9.eE+-]+) s: mode ([A-Za-z0-9-]+)")  # 2lf too
+# lf-fallback: "..., fallback to robotN... (place: ell X m, alpha Y rad, d Z m)" on the same line.
+FALLBACK = re.compile(rb"fallback to robot(\d+)[^\n]*?\(place: ell ([0-9.eE+-]+) m, alpha ([0-9.eE+-]+) rad, "
+                      rb"d ([0-9.eE+-]+) m\)")
 
 
 def control_path(state_path):
@@ -159,8 +162,14 @@ class FaultAgent:
                 end = data.rfind(b"\n") + 1
                 offsets[c.name] = offsets.get(c.name, 0) + end
                 for m in MODE_LINE.finditer(data[:end]):
-                    self.send({"type": "mode", "target": c.name, "t": round(float(m.group(2)), 6),
-                               "mode": m.group(3).decode()})
+                    msg = {"type": "mode", "target": c.name, "t": round(float(m.group(2)), 6),
+                           "mode": m.group(3).decode()}
+                    line_end = data.find(b"\n", m.end())
+                    fb = FALLBACK.search(data, m.end(), line_end if line_end >= 0 else end)
+                    if fb:
+                        msg.update(leader=int(fb.group(1)), ell=float(fb.group(2)),
+                                   alpha=float(fb.group(3)), d=float(fb.group(4)))
+                    self.send(msg)
             time.sleep(0.2)
 
     # --- actions ----------------------------------------------------------------

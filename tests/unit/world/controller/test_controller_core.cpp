@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -54,7 +55,8 @@ world::WorldSetup setupOf(const scenario::Scenario& sc) {
 // seen)` can blind a camera. Returns the final spec errors |e| per follower.
 template <class Hide>
 std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hide hide,
-                                std::map<int, controller_service::Mode>* modes = nullptr) {
+                                std::map<int, controller_service::Mode>* modes = nullptr,
+                                std::function<bool(double, int)> dead = {}) {
   world::World w(setupOf(sc));
   std::map<int, controller_service::ControllerCore> cores;
   for (const auto& r : sc.robots) cores.emplace(r.id, controller_service::ControllerCore(sc, r.id));
@@ -77,7 +79,10 @@ std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hi
       EXPECT_TRUE(std::isfinite(c.v) && std::isfinite(c.w)) << "robot" << id << " t=" << t;
       EXPECT_LE(std::abs(c.v), sc.robot(id).limits.vmax + 1e-12);
       EXPECT_LE(std::abs(c.w), sc.robot(id).limits.wmax + 1e-12);
-      w.setCommand(id, c.v, c.w);
+      if (dead && dead(t, id))
+        w.setCommand(id, 0.0, 0.0);  // its controller is gone: the robot brakes, still in view
+      else
+        w.setCommand(id, c.v, c.w);
       if (modes) (*modes)[id] = core.mode();
     }
     w.advance();
@@ -131,6 +136,26 @@ TEST(ControllerCore, TwoLeaderFollowerFallsBackWhenOneLeaderIsLost) {
       &modes);
   EXPECT_EQ(modes.at(3), controller_service::Mode::LfFallback);
   EXPECT_EQ(modes.at(2), controller_service::Mode::Lf);
+}
+
+TEST(ControllerCore, TwoLeaderFollowerFallsBackWhenALeaderInViewStopsWhileTheOtherMovesOn) {
+  // Robot 2 dies at 4 s (brakes and stands, still seen): robot 3 follows robot 1
+  // alone; robot 2 moving again (alive from 7 s) makes it a leader again.
+  const auto sc = scenario::parseScenario(kThree);
+  std::map<int, controller_service::Mode> modes;
+  const auto never = [](double, int, int) { return false; };
+  closeLoop(sc, 6.0, never, &modes, [](double t, int id) { return id == 2 && t > 4.0; });
+  EXPECT_EQ(modes.at(3), controller_service::Mode::LfFallback);
+  closeLoop(sc, 9.5, never, &modes, [](double t, int id) { return id == 2 && t > 4.0 && t < 7.0; });
+  EXPECT_EQ(modes.at(3), controller_service::Mode::TwoLf);
+  // The whole formation standing still: nobody departed from anything.
+  controller_service::ControllerCore core(sc, 3);
+  for (int n = 0; n < 300; ++n)
+    core.step(n * 0.01, 0.0, 0.0,
+              n % 3 ? std::nullopt
+                    : std::optional<std::vector<controller_service::Seen>>(
+                          {{1, 1.2, 0.5, 0.0}, {2, 1.4, -0.5, 0.0}}));
+  EXPECT_EQ(core.mode(), controller_service::Mode::TwoLf);
 }
 
 TEST(ControllerCore, TwoLeaderFollowerWaitsUntilItHasSeenBothLeaders) {
