@@ -30,7 +30,8 @@ enum class Mode {
   Leader,      // a formation leader: its reference trajectory
   Lf,          // a follower of one leader, in view
   TwoLf,       // a follower of two leaders, both in view
-  LfFallback,  // a two-leader follower that lost one leader (Remark 5.1.5), or a
+  LfFallback,  // a two-leader follower that lost one leader (Remark 5.1.5: from
+               // view, or it departed: kStoppedBelow), or a
                // follower whose leader is lost but its declared fallback is in
                // view: lf on that one, at its designed place
   Acquiring,   // a two-leader follower that has not yet seen one of its leaders:
