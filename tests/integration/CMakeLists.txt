@@ -2,8 +2,9 @@
 # One add_test per test file; each test gets its own DDS domain
 # (VISFORM_DOMAIN) so `ctest -j2` can run them side by side. To add one:
 #   visform_integration_test(<name> <script-or-binary> DOMAIN <unique id> [ARGS ...])
-# DOMAIN: 60-75, different for every test; the run adds 16 * (pid % 6)
-# (domain_spread.py). Unit tests use 170-229.
+# DOMAIN: 60-89, different for every test (or shared under a RESOURCE_LOCK);
+# the run adds 30 * (pid % 3) (domain_spread.py), so a spread domain never
+# meets another test's: keep both in step. Unit tests use 170-229.
 find_package(CLI11 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
@@ -15,6 +16,9 @@ function(visform_integration_test name script)
   cmake_parse_arguments(ARG "" "DOMAIN;TIMEOUT" "ARGS;DEPENDS_ON" ${ARGN})
   if(NOT ARG_DOMAIN)
     message(FATAL_ERROR "visform_integration_test(${name}): DOMAIN is required")
+  endif()
+  if(ARG_DOMAIN LESS 60 OR ARG_DOMAIN GREATER 89)
+    message(FATAL_ERROR "visform_integration_test(${name}): DOMAIN ${ARG_DOMAIN} outside 60-89 (domain_spread.py)")
   endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
