@@ -65,6 +65,10 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
   const formation::Spec& spec = *robot_.follow;
   leaders_ = spec.leaders;
   declared_fallback_ = spec.fallback;
+  for (const auto& r : sc.robots)
+    if (r.follow && (std::count(r.follow->leaders.begin(), r.follow->leaders.end(), robot) ||
+                     r.follow->fallback == robot))
+      followed_ = true;
   law_ = control::makeFollowerController(robot_.law, robot_.limits, scenario::followerSpec(spec));
   needs_leader_velocity_ = robot_.law.kind == control::LawKind::Psfb;
   for (int id : leaders_) tracks_[id] = {};
@@ -136,6 +140,7 @@ control::Command ControllerCore::step(double t, double v, double w,
 control::Command ControllerCore::followerStep(double t, double v, double w,
                                               const std::optional<std::vector<Seen>>& frame) {
   if (frame) {
+    last_frame_ = t;
     for (auto& [id, tr] : tracks_) {
       auto it =
           std::find_if(frame->begin(), frame->end(), [&](const Seen& s) { return s.id == id; });
@@ -269,9 +274,21 @@ std::optional<control::Command> ControllerCore::turnToLook(double t, double v,
   // Its bearing now, had it stood still: the own turn since moves it the other way.
   const double beta =
       core::wrapAngle(last->last_beta - core::wrapAngle(pose_.theta - last->heading_seen));
-  if (turned_ == 0.0 && std::abs(beta) <= kTurnToLookBeyond) return std::nullopt;
+  // Lost in front: the pan looks for it first. Lost for long while frames
+  // keep coming (the camera works): it may have driven off anywhere (a
+  // restarted leader catching up passes its stopped followers), so look round.
+  // Only a robot nobody follows: turning in place swings its followers'
+  // places round it, and they race round it after them.
+  const bool long_lost = !followed_ && t - *last->last_seen >= kLookAroundAfter && last_frame_ &&
+                         t - *last_frame_ <= kLookAroundFrames;
+  if (turned_ == 0.0) {
+    if (std::abs(beta) <= kTurnToLookBeyond && !long_lost) return std::nullopt;
+    // Lost behind: toward where it stood. Lost in front for long: a sweep
+    // (one way round), since it is not where it was.
+    sweep_ = std::abs(beta) <= kTurnToLookBeyond ? std::copysign(1.0, beta) : 0.0;
+  }
   control::Command c = law;  // its v: the safe stop
-  c.w = std::copysign(std::min(kTurnToLookRate, robot_.limits.wmax), beta);
+  c.w = std::copysign(std::min(kTurnToLookRate, robot_.limits.wmax), sweep_ != 0.0 ? sweep_ : beta);
   turned_ += std::abs(c.w) * dt_;
   mode_ = Mode::Turning;
   return c;

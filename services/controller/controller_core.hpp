@@ -146,6 +146,9 @@ class ControllerCore {
   // a full turn per loss (kTurnToLook*).
   std::optional<control::Command> turnToLook(double t, double v, const control::Command& law);
   double turned_ = 0.0;  // [rad] turned in place since every leader was last seen
+  bool followed_ = false;  // some robot's spec names this one (leader or fallback)
+  double sweep_ = 0.0;  // turning round one way (+1/−1) for a leader lost in front, or 0
+  std::optional<double> last_frame_;  // [s] sim time of the last frame (seen anything or not)
   core::Pose2 pose_;     // dead-reckoned from odometry (leader waypoints, neighbours)
   // Between the law and the wheels: every robot the camera showed, kept for
   // safety.memory s, and the filter that keeps clear of them.
@@ -187,10 +190,14 @@ inline constexpr double kAcquireTimeout = 5.0;
 // it has stood for kTurnToLookAfter and is slower than kTurnToLookBelow, it
 // turns in place toward the leader's last bearing (less its own turn since,
 // from odometry) at kTurnToLookRate (or wmax), for at most one full turn per
-// loss.
+// loss. A leader lost in front is looked for by the pan; after
+// kLookAroundAfter with frames still coming (one within kLookAroundFrames) a
+// robot that no other follows turns one way round for it.
 inline constexpr double kTurnToLookAfter = 1.0;   // [s] since the last leader was seen
 inline constexpr double kTurnToLookBeyond = 1.5;  // [rad]
 inline constexpr double kTurnToLookBelow = 0.05;  // [m/s]
 inline constexpr double kTurnToLookRate = 2.0;    // [rad/s]
+inline constexpr double kLookAroundAfter = 5.0;   // [s] since the last leader was seen
+inline constexpr double kLookAroundFrames = 1.0;  // [s]
 
 }  // namespace visform::controller_service

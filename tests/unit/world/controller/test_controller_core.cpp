@@ -231,14 +231,15 @@ TEST(ControllerCore, ModesAndStatusesPrintAsTheirWords) {
 
 // Robot 2 sees its leader once at beta = alpha + theta (eq 5.4), then never
 // again; the odometry reports what it commands (an ideal robot). Returns the
-// commands of 6 s.
+// commands of `seconds`; frames (empty ones) keep coming for `frames_for` s.
 std::vector<control::Command> loseLeaderAt(controller_service::ControllerCore& f, double alpha,
-                                           double theta) {
+                                           double theta, double seconds = 4.9,
+                                           double frames_for = 1e9) {
   std::vector<control::Command> out;
   double v = 0.0, w = 0.0;
-  for (int n = 0; n < 600; ++n) {
+  for (int n = 0; n < std::lround(seconds / 0.01); ++n) {
     std::optional<std::vector<controller_service::Seen>> frame;
-    if (n % 3 == 0) frame.emplace();
+    if (n % 3 == 0 && n * 0.01 < frames_for) frame.emplace();
     if (n == 0) frame->push_back({1, 1.2, alpha, theta});
     const control::Command c = f.step(n * 0.01, v, w, frame);
     v = c.v;
@@ -280,9 +281,40 @@ TEST(ControllerCore, TurnsInPlaceTowardALeaderLostBehindItForOneFullTurn) {
 TEST(ControllerCore, DoesNotTurnForALeaderLostInFront) {
   const auto sc = scenario::parseScenario(kThree);
   controller_service::ControllerCore f(sc, 2);
-  const auto c = loseLeaderAt(f, 0.2, 0.1);
+  const auto c = loseLeaderAt(f, 0.2, 0.1);  // until just before kLookAroundAfter
   for (std::size_t n = 50; n < c.size(); ++n) EXPECT_LT(std::abs(c[n].w), 0.05) << n;
   EXPECT_EQ(f.mode(), controller_service::Mode::Stopped);
+}
+
+// Lost in front for kLookAroundAfter while frames keep coming: a robot nobody
+// follows turns one full turn, toward the side it was last seen on; with the
+// camera dead, or with a follower of its own (robot 2 of kThree), it stays still.
+TEST(ControllerCore, LooksRoundForALeaderLostInFrontForLong) {
+  const auto pair = scenario::parseScenario(R"(name: pair
+time: {dt: 0.01, duration: 10, measurement_period: 0.03}
+robots:
+  - {id: 1, pose: [0, 0, 0], trajectory: {type: line, v: 0.3}}
+  - {id: 2, pose: [-1.2, -0.9, 0], follow: {leader: 1, ell: 1.2, alpha_deg: 45}}
+)");
+  controller_service::ControllerCore f(pair, 2);
+  const auto c = loseLeaderAt(f, 0.2, 0.1, 10.0);
+  const int start = static_cast<int>(std::lround(controller_service::kLookAroundAfter / 0.01));
+  double turned = 0.0;
+  for (int n = 50; n < static_cast<int>(c.size()); ++n) {
+    if (n < start) {
+      EXPECT_LT(std::abs(c[n].w), 0.05) << n;
+    }
+    turned += c[n].w * 0.01;
+  }
+  EXPECT_NEAR(turned, 2.0 * M_PI, 0.15);  // counter-clockwise (beta = 0.3 > 0), one way round
+  EXPECT_LT(std::abs(c.back().w), 0.05);
+  controller_service::ControllerCore blind(pair, 2);
+  const auto b = loseLeaderAt(blind, 0.2, 0.1, 10.0, 2.0);  // no frame after 2 s
+  for (std::size_t n = 50; n < b.size(); ++n) EXPECT_LT(std::abs(b[n].w), 0.05) << n;
+  const auto three = scenario::parseScenario(kThree);  // outlives the core, which keeps a reference
+  controller_service::ControllerCore followed(three, 2);
+  const auto k = loseLeaderAt(followed, 0.2, 0.1, 10.0);
+  for (std::size_t n = 50; n < k.size(); ++n) EXPECT_LT(std::abs(k[n].w), 0.05) << n;
 }
 
 TEST(ControllerCore, PsfbWithDualUkfLeaderVelocitiesConverges) {
