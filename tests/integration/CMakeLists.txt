@@ -53,6 +53,10 @@ add_executable(visform-rogue security/rogue.cpp)
 target_link_libraries(visform-rogue PRIVATE visform::dds visform::msgs CLI11::CLI11 nlohmann_json::nlohmann_json
                       visform_warnings)
 set_target_properties(visform-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_executable(visform-room-probe security/room_probe.cpp)
+target_link_libraries(visform-room-probe PRIVATE visform::dds visform::msgs visform::cli nlohmann_json::nlohmann_json
+                      visform_warnings)
+set_target_properties(visform-room-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 foreach(t keys no_credentials identity bad_credentials capture lockstep)
   visform_integration_test(security_${t} security/${t}_test.py DOMAIN 73 TIMEOUT 180)
   set_tests_properties(security_${t} PROPERTIES LABELS "integration;security" RESOURCE_LOCK visform_security)

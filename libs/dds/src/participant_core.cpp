@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -25,6 +26,7 @@
 #include <string_view>
 
 #include "visform/dds/error.hpp"
+#include "visform/dds/rtps_room.hpp"
 #include "visform/dds/tid_cache.hpp"
 
 namespace visform::dds::detail {
@@ -221,6 +223,11 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options, fdds::Domain
   impl_->name = options.name;
   impl_->domain = options.domain;
   impl_->partitions = options.partitions;
+  // Before the participant sends anything: its messages keep room for the
+  // RTPS protection (rtps_room.cpp; without it a 2.9.1 process can abort).
+  if (!options.security_dir.empty() && !enableRtpsRoom())
+    std::fprintf(stderr, "visform: warning: %s: Fast DDS RTPS protection room not bound (rtps_room.cpp)\n",
+                 options.name.c_str());
   const auto mask = listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none();
   const fdds::DomainParticipantQos qos = participantQos(options);
   impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
