@@ -61,6 +61,10 @@ foreach(t keys no_credentials identity bad_credentials capture lockstep)
   visform_integration_test(security_${t} security/${t}_test.py DOMAIN 73 TIMEOUT 180)
   set_tests_properties(security_${t} PROPERTIES LABELS "integration;security" RESOURCE_LOCK visform_security)
 endforeach()
+# Frames of every size around one fragment from a secure writer (the RTPS
+# protection room of libs/dds/src/rtps_room.cpp): its own domain.
+visform_integration_test(security_room security/room_test.py DOMAIN 83 TIMEOUT 180)
+set_tests_properties(security_room PROPERTIES LABELS "integration;security")
 # Secure mode on the namespace testbed (--secure --netns): its own domain and lab.
 visform_integration_test(security_netns security/netns_test.py DOMAIN 77 TIMEOUT 300)
 set_tests_properties(security_netns PROPERTIES LABELS "integration;security;multihost")

@@ -391,12 +391,6 @@ def up(info, opt):
     if opt.secure:  # every file checked before anything starts
         keys = security.check_keys(opt.secure, [c.name for c in children])
         security.apply(children, opt.secure)
-        if keys.get("protection") == "encrypt" and (opt.mode or info.mode) == "realtime":
-            # Debian 12's Fast DDS 2.9.1 aborts at random there (an assertion in
-            # its statistics submessage, RTPSStatisticsMessages.hpp:100; seen in
-            # 4 of 6 seven.yaml runs, never with sign or in lockstep).
-            print("swarm: WARNING: encrypt keys in realtime: Fast DDS 2.9.1 may abort the world at random "
-                  "(docs/security.md); sign keys or --mode lockstep do not", file=sys.stderr, flush=True)
     try:
         os.makedirs(os.path.join(run_dir, "logs"), exist_ok=True)
     except OSError as e:

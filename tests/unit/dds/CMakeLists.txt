@@ -1,4 +1,4 @@
-visform_test(test_dds SOURCES test_access.cpp test_topics.cpp test_time.cpp test_pubsub.cpp test_shutdown_signal.cpp test_profiles.cpp test_tid_cache.cpp test_using_namespace.cpp test_receive_over_udp.cpp test_pump.cpp test_service.cpp
+visform_test(test_dds SOURCES test_access.cpp test_topics.cpp test_time.cpp test_pubsub.cpp test_shutdown_signal.cpp test_profiles.cpp test_tid_cache.cpp test_rtps_room.cpp test_using_namespace.cpp test_receive_over_udp.cpp test_pump.cpp test_service.cpp
   DEPS visform::dds)
 
 # A participant configured as rmw_fastrtps configures one (test_ros2_profile).
