@@ -170,6 +170,7 @@ std::vector<std::string> WorldApp::waitForServices() {
   std::vector<std::string> missing;
   std::vector<std::string> unmatched;  // "robot7/controller"
   std::map<std::string, int> restarts;
+  std::map<std::string, std::vector<int>> fresh;  // restarted: totals before
   auto last_progress = waiting_since;
   std::size_t last_count = std::numeric_limits<std::size_t>::max();
   const auto stall = std::chrono::milliseconds(std::llround(opt_.startup_stall * 1e3));
@@ -186,6 +187,12 @@ std::vector<std::string> WorldApp::waitForServices() {
       }
       missing.push_back(what + ")");
     }
+    // A restarted service counts once its new process matched (staleRestarts).
+    for (const auto& target : staleRestarts(fresh))
+      if (std::find(unmatched.begin(), unmatched.end(), target) == unmatched.end()) {
+        unmatched.push_back(target);
+        missing.push_back(target + " (its new process)");
+      }
     const auto now = Clock::now();
     if (unmatched.size() < last_count) last_progress = now;
     last_count = unmatched.size();
@@ -193,7 +200,7 @@ std::vector<std::string> WorldApp::waitForServices() {
     if (stall.count() > 0) deadline_now = std::max(deadline_now, last_progress + 2 * stall);
     if (missing.empty() || now >= deadline_now || shutdown_.requested()) break;
     if (stall.count() > 0 && fault_link_.connected() && now - last_progress >= stall &&
-        restartUnmatched(unmatched, restarts) > 0) {
+        restartUnmatched(unmatched, restarts, fresh) > 0) {
       last_progress = Clock::now();
       deadline_now = std::max(deadline_now, last_progress + 2 * stall);
       continue;

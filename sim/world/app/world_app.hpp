@@ -88,7 +88,14 @@ class WorldApp {
   void awaitRejoin(const scenario::Fault& f, const std::vector<int>& before, std::int64_t stamp_ns);
   // Start-up: asks the launcher to start `targets` ("robot7/controller") again,
   // those with fewer than kRejoinTries restarts in `tries`; returns how many.
-  int restartUnmatched(const std::vector<std::string>& targets, std::map<std::string, int>& tries);
+  // `fresh` gets each restarted one's match totals before its restart: it
+  // counts as matched only once every one of them grew (its new process).
+  int restartUnmatched(const std::vector<std::string>& targets, std::map<std::string, int>& tries,
+                       std::map<std::string, std::vector<int>>& fresh);
+  // The restarted services of `fresh` whose new process has not yet matched
+  // every endpoint, though the one it replaced (killed without a goodbye)
+  // still counts until its lease runs out; the others leave `fresh`.
+  std::vector<std::string> staleRestarts(std::map<std::string, std::vector<int>>& fresh);
   RobotIo* io(int id);
 
   const scenario::Scenario& sc_;

@@ -240,7 +240,25 @@ void WorldApp::awaitRejoin(const Fault& f, const std::vector<int>& before, std::
   drainEvents();
 }
 
-int WorldApp::restartUnmatched(const std::vector<std::string>& targets, std::map<std::string, int>& tries) {
+std::vector<std::string> WorldApp::staleRestarts(std::map<std::string, std::vector<int>>& fresh) {
+  std::vector<std::string> out;
+  for (auto it = fresh.begin(); it != fresh.end();) {
+    const auto now_totals = io(*robotOf(it->first))->matchTotals(serviceOf(it->first));
+    const bool matched = now_totals.size() == it->second.size() &&
+                         std::equal(now_totals.begin(), now_totals.end(), it->second.begin(),
+                                    [](int a, int b) { return a > b; });
+    if (matched) {
+      it = fresh.erase(it);
+    } else {
+      out.push_back(it->first);
+      ++it;
+    }
+  }
+  return out;
+}
+
+int WorldApp::restartUnmatched(const std::vector<std::string>& targets, std::map<std::string, int>& tries,
+                               std::map<std::string, std::vector<int>>& fresh) {
   // Seen with DDS Security at 15 robots (Fast DDS 2.9): a service whose
   // handshake with some peer stalled never matches; with a fresh participant
   // it goes through the handshakes anew (docs/security.md). Before the first
@@ -254,6 +272,9 @@ int WorldApp::restartUnmatched(const std::vector<std::string>& targets, std::map
         " s of the last start-up progress: restarting it (" + std::to_string(k) + " of " +
         std::to_string(kRejoinTries) + ")");
     fault_link_.record({{"t", 0.0}, {"kind", "not_matched"}, {"target", target}, {"phase", "start-up"}});
+    // The process it replaces was killed without a goodbye: its endpoints stay
+    // matched here until its lease runs out, so "matched" must mean the new one.
+    if (const auto id = robotOf(target); id && io(*id) != nullptr) fresh[target] = io(*id)->matchTotals(serviceOf(target));
     Fault f;
     f.action = FaultAction::Restart;
     f.target = target;

@@ -16,6 +16,30 @@ check = Checks()
 DEMO = os.path.join(SRC, "deploy", "scenarios", "demo.yaml")
 
 
+def explain_difference(a, b, run_dirs):
+    """What a failure needs to be traced: the first differing row and, per run,
+    the world's deaths and stalls (a lockstep run differs only through a
+    wall-clock decision: a robot declared dead, docs/architecture.md §3)."""
+    try:
+        with open(a) as fa, open(b) as fb:
+            for n, (x, y) in enumerate(zip(fa, fb), 1):
+                if x != y:
+                    print(f"first difference at row {n}:\n  plain  {x.strip()}\n  secure {y.strip()}")
+                    break
+    except OSError as e:
+        print(f"cannot compare: {e}")
+    for label, d in run_dirs.items():
+        events = load_json(os.path.join(d, "events.json")).get("events", [])
+        print(f"{label}: events.json {events[:6]}")
+        try:
+            with open(os.path.join(d, "logs", "world.log")) as f:
+                for line in f:
+                    if any(w in line for w in ("dead", "answered t=", "revived", "restarting", "matched after")):
+                        print(f"{label}: {line.rstrip()}")
+        except OSError:
+            pass
+
+
 def main():
     missing = not_built()
     if missing:
@@ -40,6 +64,8 @@ def main():
         same = os.path.isfile(a) and os.path.isfile(b) and filecmp.cmp(a, b, shallow=False)
         rows = sum(1 for _ in open(a)) if os.path.isfile(a) else 0
         check(same and rows > 1000, f"ground_truth.csv identical, plain and secure ({rows} rows)")
+        if not same:
+            explain_difference(a, b, {x: runs[x][0] for x in runs})
         run = load_json(os.path.join(runs["secure"][0], "run.json"))
         check(run.get("secure", {}).get("protection") == "sign", f"run.json says secure: {run.get('secure')}")
         check("secure (sign)" in runs["secure"][1] and "audit clean" in runs["secure"][1],
