@@ -28,6 +28,7 @@ SCRIPTS = {
     "scripts/plot_run": [],                            # RUN_DIR missing
     "scripts/vision_errors": [],                       # RUN_DIR missing
     "scripts/fault_report": [],                        # RUN_DIR missing
+    "scripts/contacts": [],                            # RUN_DIR missing
     "scripts/swarm_bench": ["--robots", "x"],
     "scripts/security_bench": ["--robots", "x"],
     "scripts/swarm_ab": ["--robots", "3", "--a-env", "NOEQUALS"],
