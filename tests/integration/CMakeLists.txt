@@ -83,6 +83,9 @@ set_tests_properties(swarm_safety PROPERTIES LABELS "integration;safety")
 # path (each also with the filter off: it collides) and crossing formations.
 visform_integration_test(safety_faults safety_faults_test.py DOMAIN 80 TIMEOUT 900)
 set_tests_properties(safety_faults PROPERTIES LABELS "integration;safety")
+# scripts/contacts on a made-up run folder (no DDS): each episode's cause.
+visform_integration_test(contacts contacts_test.py DOMAIN 81 TIMEOUT 60)
+set_tests_properties(contacts PROPERTIES LABELS "integration;safety")
 # No DDS: the scripts' command lines (--help changes nothing, bad arguments exit 2).
 visform_integration_test(scripts_cli scripts_cli_test.py DOMAIN 74 TIMEOUT 120)
 
