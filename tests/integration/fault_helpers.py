@@ -1,12 +1,15 @@
 """Shared by the fault-campaign tests: run a swarm, read faults.jsonl, check
 that no process is left."""
+import contextlib
 import json
 import os
 import subprocess
 import sys
+import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from swarm_helpers import load_json  # noqa: E402
+import domain_spread  # noqa: E402
+from swarm_helpers import load_json, skip_unless_built  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR",
                      os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -15,6 +18,48 @@ SWARM = os.path.join(SRC, "deploy", "swarm")
 PROGRAMS = ("visform-world", "visform-vision", "visform-controller", "visform-audit", "visform-scenario-info")
 # Lines whose tick depends on wall time by nature (docs/run-folder.md, faults.jsonl).
 WALL_KINDS = {"resumed", "command", "exited", "mode"}
+
+
+def ready():
+    """skip_unless_built's exit code (for main() to return) when a program is
+    missing; else None, once this run has its own DDS domain (domain_spread)."""
+    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    if rc is None:
+        domain_spread.apply()
+    return rc
+
+
+@contextlib.contextmanager
+def workspace(name):
+    """A temporary folder visform-<name>-* and the environment for deploy/swarm
+    in it: a state file of its own, so that `swarm kill/chaos/down` address
+    this test's swarm and no other."""
+    with tempfile.TemporaryDirectory(prefix=f"visform-{name}-") as tmp:
+        yield tmp, dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
+
+
+def scenario_copy(tmp, name, base, extra="", replace=()):
+    """deploy/scenarios/<base> as tmp/<name>: each (old, new) of replace applied
+    to its text, then extra (YAML) appended. Returns the new file's path."""
+    with open(os.path.join(SRC, "deploy", "scenarios", base)) as f:
+        text = f.read()
+    for old, new in replace:
+        text = text.replace(old, new)
+    path = os.path.join(tmp, name)
+    with open(path, "w") as f:
+        f.write(text + extra)
+    return path
+
+
+def table(path):
+    """A CSV file of numbers with a header line, as {column: [values]}."""
+    with open(path) as f:
+        head = f.readline().strip().split(",")
+        cols = [[] for _ in head]
+        for line in f:
+            for i, v in enumerate(line.strip().split(",")):
+                cols[i].append(float(v))
+    return dict(zip(head, cols))
 
 
 def up(scenario, out, env, *extra, timeout=300):

@@ -18,9 +18,9 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import domain_spread  # noqa: E402
-from fault_helpers import BIN, PROGRAMS, SRC, SWARM, complete, fault_lines, leftover_processes  # noqa: E402
-from swarm_helpers import Checks, load_json, skip_unless_built, wait_running  # noqa: E402
+from fault_helpers import (BIN, SWARM, complete, fault_lines, leftover_processes, ready,  # noqa: E402
+                           scenario_copy, table, workspace)
+from swarm_helpers import Checks, load_json, wait_running  # noqa: E402
 
 check = Checks()
 BOUND_S = 170  # wall seconds the whole run may take
@@ -29,17 +29,12 @@ ELL_D = {2: 1.3454, 3: 1.3454, 4: 1.3454, 7: 1.5811}  # seven.yaml's lf specs
 
 
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    rc = ready()
     if rc is not None:
         return rc
-    domain_spread.apply()
-    with tempfile.TemporaryDirectory(prefix="visform-faults-chaos-") as tmp:
-        with open(os.path.join(SRC, "deploy", "scenarios", "seven.yaml")) as f:
-            text = f.read().replace("duration: 30", "duration: 64")
-        scen = os.path.join(tmp, "seven-chaos.yaml")
-        with open(scen, "w") as f:
-            f.write(text + "\nworld: {command_timeout: 1.0}\n")
-        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
+    with workspace("faults-chaos") as (tmp, env):
+        scen = scenario_copy(tmp, "seven-chaos.yaml", "seven.yaml", "\nworld: {command_timeout: 1.0}\n",
+                             replace=[("duration: 30", "duration: 64")])
         run = os.path.join(tmp, "run")
         t0 = time.monotonic()
         p = subprocess.Popen([SWARM, "up", scen, "--build", BIN, "--out", run, "--mode", "lockstep",
@@ -71,13 +66,7 @@ def main():
         check(len(kills) >= 20 and len(starts) >= 20, f">= 20 kills and >= 20 restarts ({len(kills)}, {len(starts)})")
         status = load_json(os.path.join(run, "status.json"))
         check(status.get("state") == "done" and not status.get("dead"), f"ran to its end, nobody dead ({status})")
-        with open(os.path.join(run, "errors.csv")) as f:
-            head = f.readline().strip().split(",")
-            cols = [[] for _ in head]
-            for line in f:
-                for i, v in enumerate(line.strip().split(",")):
-                    cols[i].append(float(v))
-        err = dict(zip(head, cols))
+        err = table(os.path.join(run, "errors.csv"))
         leaders = {f["id"]: f["leaders"] for f in load_json(os.path.join(run, "summary.json"))["followers"]}
 
         def upstream(k):

@@ -10,13 +10,11 @@ complete run folders. Skipped (77; under CI=true a failure) when not built.
 import filecmp
 import os
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import domain_spread  # noqa: E402
-from fault_helpers import (BIN, PROGRAMS, SRC, complete, fault_lines, fault_report,  # noqa: E402
-                           leftover_processes, sim_fields, up)
-from swarm_helpers import Checks, load_json, skip_unless_built  # noqa: E402
+from fault_helpers import (SRC, complete, fault_lines, fault_report, leftover_processes, ready,  # noqa: E402
+                           sim_fields, up, workspace)
+from swarm_helpers import Checks, load_json  # noqa: E402
 
 SCENARIO = os.path.join(SRC, "deploy", "scenarios", "faults-demo.yaml")
 VMAX = 1.6
@@ -24,12 +22,10 @@ check = Checks()
 
 
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    rc = ready()
     if rc is not None:
         return rc
-    domain_spread.apply()
-    with tempfile.TemporaryDirectory(prefix="visform-faults-demo-") as tmp:
-        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
+    with workspace("faults-demo") as (tmp, env):
         runs = [os.path.join(tmp, "a"), os.path.join(tmp, "b")]
         for run in runs:
             code, out = up(SCENARIO, run, env)

@@ -15,36 +15,23 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import domain_spread  # noqa: E402
-from fault_helpers import BIN, PROGRAMS, SRC, SWARM, complete, fault_lines, leftover_processes  # noqa: E402
-from swarm_helpers import Checks, load_json, skip_unless_built  # noqa: E402
+from fault_helpers import (BIN, SRC, SWARM, complete, fault_lines, leftover_processes, ready,  # noqa: E402
+                           table, workspace)
+from swarm_helpers import Checks, load_json  # noqa: E402
 
 check = Checks()
 KILL_T = 12.0
 
 
-def table(path):
-    with open(path) as f:
-        head = f.readline().strip().split(",")
-        cols = [[] for _ in head]
-        for line in f:
-            for i, v in enumerate(line.strip().split(",")):
-                cols[i].append(float(v))
-    return dict(zip(head, cols))
-
-
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    rc = ready()
     if rc is not None:
         return rc
-    domain_spread.apply()
     out_dir = os.environ.get("VISFORM_KEEP_RUN")  # a folder to keep the run (and its plots) in
-    with tempfile.TemporaryDirectory(prefix="visform-faults-fallback-") as tmp:
+    with workspace("faults-fallback") as (tmp, env):
         scen = os.path.join(SRC, "deploy", "scenarios", "faults-fallback.yaml")
-        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
         run = out_dir or os.path.join(tmp, "run")
         p = subprocess.run([SWARM, "up", scen, "--build", BIN, "--out", run, "--mode", "lockstep",
                             "--timeout", "240"], capture_output=True, text=True, env=env, timeout=360)

@@ -12,12 +12,11 @@ the view. Skipped (77; under CI=true a failure) when not built.
 import os
 import re
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import domain_spread  # noqa: E402
-from fault_helpers import BIN, PROGRAMS, SRC, complete, fault_lines, leftover_processes, up  # noqa: E402
-from swarm_helpers import Checks, load_json, skip_unless_built  # noqa: E402
+from fault_helpers import (complete, fault_lines, leftover_processes, ready, scenario_copy,  # noqa: E402
+                           table, up, workspace)
+from swarm_helpers import Checks, load_json  # noqa: E402
 
 check = Checks()
 FAULTS = """
@@ -40,17 +39,11 @@ def band_since(err, fid, t0, t1):
 
 
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    rc = ready()
     if rc is not None:
         return rc
-    domain_spread.apply()
-    with tempfile.TemporaryDirectory(prefix="visform-faults-seven-") as tmp:
-        with open(os.path.join(SRC, "deploy", "scenarios", "seven.yaml")) as f:
-            text = f.read()
-        scen = os.path.join(tmp, "seven-fault.yaml")
-        with open(scen, "w") as f:
-            f.write(text + FAULTS)
-        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
+    with workspace("faults-seven") as (tmp, env):
+        scen = scenario_copy(tmp, "seven-fault.yaml", "seven.yaml", FAULTS)
         run = os.path.join(tmp, "run")
         code, out = up(scen, run, env, "--measure", "oracle", timeout=240)
         print(out[-1500:])
@@ -67,25 +60,11 @@ def main():
             stop = [t for t, who, m in modes if who == f"robot{k}/controller" and 8.0 <= t <= 16.0
                     and m not in ("lf-fallback",)]
             check(stop, f"robot {k} changes mode (stops: leader lost) while robot 1 is dead")
-        err = {}
-        with open(os.path.join(run, "errors.csv")) as f:
-            head = f.readline().strip().split(",")
-            cols = [[] for _ in head]
-            for line in f:
-                for i, v in enumerate(line.strip().split(",")):
-                    cols[i].append(float(v))
-        err = dict(zip(head, cols))
+        err = table(os.path.join(run, "errors.csv"))
         # robot 5 holds its fallback place behind robot 2: its lf errors are not the
         # 2lf spec's, so "settled" is read from its mode and the truth: it stays put
         # relative to robot 2 at the end of the fallback (12-16 s).
-        gt = {}
-        with open(os.path.join(run, "ground_truth.csv")) as f:
-            head = f.readline().strip().split(",")
-            cols = [[] for _ in head]
-            for line in f:
-                for i, v in enumerate(line.strip().split(",")):
-                    cols[i].append(float(v))
-        gt = dict(zip(head, cols))
+        gt = table(os.path.join(run, "ground_truth.csv"))
         idx = [i for i, t in enumerate(gt["t"]) if 12.0 <= t <= 16.0]
         for k, leader in ((5, 2), (6, 3)):
             d = [((gt[f"x_{k}"][i] - gt[f"x_{leader}"][i]) ** 2 + (gt[f"y_{k}"][i] - gt[f"y_{leader}"][i]) ** 2) ** 0.5

@@ -21,13 +21,12 @@ import re
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import domain_spread  # noqa: E402
-from fault_helpers import BIN, PROGRAMS, SRC, SWARM, complete, fault_lines, leftover_processes  # noqa: E402
-from swarm_helpers import Checks, load_json, skip_unless_built  # noqa: E402
+from fault_helpers import (BIN, SWARM, complete, fault_lines, leftover_processes, ready,  # noqa: E402
+                           scenario_copy, workspace)
+from swarm_helpers import Checks, load_json  # noqa: E402
 
 check = Checks()
 WALL = re.compile(r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z$")
@@ -38,15 +37,6 @@ faults:
 restart:
   "robot*/vision": {policy: on-failure, delay: 0.5, max: 2}
 """
-
-
-def scenario(tmp, extra):
-    with open(os.path.join(SRC, "deploy", "scenarios", "demo.yaml")) as f:
-        text = f.read()
-    path = os.path.join(tmp, "demo-world.yaml")
-    with open(path, "w") as f:
-        f.write(text + extra)
-    return path
 
 
 def sim_t(run):
@@ -99,7 +89,8 @@ def parse_all(run):
 
 def world_killed(tmp, env):
     run = os.path.join(tmp, "world-kill")
-    p = subprocess.Popen([SWARM, "up", scenario(tmp, FAULTS), "--build", BIN, "--out", run, "--mode", "lockstep",
+    scen = scenario_copy(tmp, "demo-world.yaml", "demo.yaml", FAULTS)
+    p = subprocess.Popen([SWARM, "up", scen, "--build", BIN, "--out", run, "--mode", "lockstep",
                           "--no-plots", "--timeout", "200"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          text=True, env=env)
     check(wait_t(run, p, 2.6), "the swarm runs past t=2.6 s")
@@ -156,7 +147,8 @@ def world_killed(tmp, env):
 
 def launcher_killed(tmp, env):
     run = os.path.join(tmp, "launcher-kill")
-    p = subprocess.Popen([SWARM, "up", scenario(tmp, FAULTS.replace("at: 9.0", "at: 19.0")), "--build", BIN,
+    scen = scenario_copy(tmp, "demo-world.yaml", "demo.yaml", FAULTS.replace("at: 9.0", "at: 19.0"))
+    p = subprocess.Popen([SWARM, "up", scen, "--build", BIN,
                           "--out", run, "--mode", "lockstep", "--no-plots", "--timeout", "200"],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     check(wait_t(run, p, 4.0), "the second swarm runs past t=4 s")
@@ -192,12 +184,10 @@ def launcher_killed(tmp, env):
 
 
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    rc = ready()
     if rc is not None:
         return rc
-    domain_spread.apply()
-    with tempfile.TemporaryDirectory(prefix="visform-faults-world-") as tmp:
-        env = dict(os.environ, VISFORM_SWARM_STATE=os.path.join(tmp, "state.json"))
+    with workspace("faults-world") as (tmp, env):
         world_killed(tmp, env)
         launcher_killed(tmp, env)
     return check.result()
