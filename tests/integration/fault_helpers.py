@@ -9,13 +9,12 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import load_json, skip_unless_built  # noqa: E402
+from swarm_helpers import SWARM_PROGRAMS, load_json, skip_unless_built  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR",
                      os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
 SWARM = os.path.join(SRC, "deploy", "swarm")
-PROGRAMS = ("visform-world", "visform-vision", "visform-controller", "visform-audit", "visform-scenario-info")
 # Lines whose tick depends on wall time by nature (docs/run-folder.md, faults.jsonl).
 WALL_KINDS = {"resumed", "command", "exited", "mode"}
 
@@ -23,7 +22,7 @@ WALL_KINDS = {"resumed", "command", "exited", "mode"}
 def ready():
     """skip_unless_built's exit code (for main() to return) when a program is
     missing; else None, once this run has its own DDS domain (domain_spread)."""
-    rc = skip_unless_built(os.path.join(BIN, "bin"), *PROGRAMS)
+    rc = skip_unless_built(os.path.join(BIN, "bin"), *SWARM_PROGRAMS)
     if rc is None:
         domain_spread.apply()
     return rc

@@ -9,6 +9,8 @@ import subprocess
 import time
 
 SKIP = 77  # ctest: skipped (SKIP_RETURN_CODE in CMakeLists.txt)
+# The programs a whole swarm (deploy/swarm up) runs or asks.
+SWARM_PROGRAMS = ("visform-world", "visform-vision", "visform-controller", "visform-audit", "visform-scenario-info")
 
 
 def in_ci():

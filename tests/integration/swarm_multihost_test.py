@@ -24,14 +24,8 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json, wait_for, skip_unless_testbed  # noqa: E402
-
-SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
-SWARM = os.path.join(SRC, "deploy", "swarm")
-sys.path.insert(0, os.path.join(SRC, "deploy", "lib"))
-from visform_swarm import netlab  # noqa: E402
+from lab_helpers import BIN, SRC, SWARM, namespace_lab, netlab, ready  # noqa: E402
+from swarm_helpers import Checks, load_json, wait_for  # noqa: E402
 sys.path.insert(0, os.path.join(SRC, "scripts"))
 
 check = Checks()
@@ -168,26 +162,18 @@ def part_sigkill(tmp):
 
 
 def main():
-    rc = skip_unless_testbed(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
-                             "visform-audit", "visform-scenario-info")
+    rc, domain = ready()
     if rc is not None:
         return rc
-    domain = domain_spread.apply()
-    print(f"DDS domain {domain}")
-    name = f"vft{os.getpid() % 100000}"
-    lab = netlab.up(3, name, owner_pid=os.getpid())
-    netlab.spawn_reaper(name)  # removes the lab if this test is killed
-    leak = LeakCounter(domain)
-    try:
-        with tempfile.TemporaryDirectory(prefix="visform-multihost-") as tmp:
-            part_same_result(tmp, lab, leak)
-            part_peer_range(tmp, lab)
-            part_sigkill(tmp)
-    finally:
-        leak.remove()
-        netlab.down(name)
-    check(not [ns for ns in netlab.existing_namespaces() if ns.startswith(name + "-")],
-          f"the test's lab {name} is removed")
+    with namespace_lab("vft", 3, check) as lab:
+        leak = LeakCounter(domain)
+        try:
+            with tempfile.TemporaryDirectory(prefix="visform-multihost-") as tmp:
+                part_same_result(tmp, lab, leak)
+                part_peer_range(tmp, lab)
+                part_sigkill(tmp)
+        finally:
+            leak.remove()
     return check.result()
 
 

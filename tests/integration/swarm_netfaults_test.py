@@ -26,14 +26,10 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import domain_spread  # noqa: E402
-from swarm_helpers import Checks, skip_unless_testbed  # noqa: E402
-
-SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
-SWARM = os.path.join(SRC, "deploy", "swarm")
-sys.path.insert(0, os.path.join(SRC, "deploy", "lib"))
-from visform_swarm import netlab, netrun  # noqa: E402
+from lab_helpers import BIN, SRC, SWARM, namespace_lab, netlab, ready  # noqa: E402
+from swarm_helpers import Checks  # noqa: E402
+# deploy/lib is on the path once lab_helpers is imported.
+from visform_swarm import netrun  # noqa: E402
 
 check = Checks()
 ROBOT_HOSTS = {2: "h3", 3: "h4"}
@@ -130,23 +126,13 @@ def part_long(tmp, lab, attempt=1):
 
 
 def main():
-    rc = skip_unless_testbed(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
-                             "visform-audit", "visform-scenario-info")
+    rc, _ = ready()
     if rc is not None:
         return rc
-    domain = domain_spread.apply()
-    print(f"DDS domain {domain}")
-    name = f"vfn{os.getpid() % 100000}"
-    lab = netlab.up(4, name, owner_pid=os.getpid())
-    netlab.spawn_reaper(name)  # removes the lab if this test is killed
-    try:
+    with namespace_lab("vfn", 4, check) as lab:
         with tempfile.TemporaryDirectory(prefix="visform-netfaults-") as tmp:
             part_short(tmp, lab)
             part_long(tmp, lab)
-    finally:
-        netlab.down(name)
-    check(not [ns for ns in netlab.existing_namespaces() if ns.startswith(name + "-")],
-          f"the test's lab {name} is removed")
     return check.result()
 
 
