@@ -4,7 +4,9 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controller_core.hpp"
@@ -50,6 +52,38 @@ world::WorldSetup setupOf(const scenario::Scenario& sc) {
   return s;
 }
 
+using Frame = std::optional<std::vector<controller_service::Seen>>;
+
+// What robot `id` sees at tick n of a loop closed through the pure world: an
+// oracle frame every 3rd tick, as the lockstep world sends them, of every other
+// robot in `truth` that `hidden(other)` leaves in view; nothing in between.
+Frame oracleFrame(int n, const std::vector<world::RobotTruth>& truth, int id, const world::World& w,
+                  const std::function<bool(int)>& hidden = {}) {
+  if (n % 3 != 0) return std::nullopt;
+  Frame frame{std::in_place};
+  for (const auto& other : truth) {
+    if (other.id == id || (hidden && hidden(other.id))) continue;
+    const auto o = world::oracleObservation(other.id, other.pose, w.truth(id).pose, 0.0, 0.0);
+    frame->push_back({other.id, o.ell, o.alpha, o.theta});
+  }
+  return frame;
+}
+
+// kThree's followers' spec errors |e| now: 2 at (1.2, 45 deg) from 1 (lf),
+// 3 at 1.2 from 1 and 1.4 from 2 (2lf).
+std::map<int, double> threeErrors(const world::World& w) {
+  std::map<int, double> err;
+  const auto& p1 = w.truth(1).pose;
+  const auto& p2 = w.truth(2).pose;
+  const auto& p3 = w.truth(3).pose;
+  const auto o21 = world::oracleObservation(1, p1, p2, 0.0, 0.0);
+  err[2] = std::hypot(o21.ell - 1.2, core::angleDiff(o21.alpha, core::deg2rad(45)));
+  const auto o31 = world::oracleObservation(1, p1, p3, 0.0, 0.0);
+  const auto o32 = world::oracleObservation(2, p2, p3, 0.0, 0.0);
+  err[3] = std::hypot(o31.ell - 1.2, o32.ell - 1.4);
+  return err;
+}
+
 // Closes each robot's controller core through the pure world with oracle
 // observations every 3rd tick, as the lockstep world does; `hide(t, observer,
 // seen)` can blind a camera. Returns the final spec errors |e| per follower.
@@ -65,15 +99,7 @@ std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hi
     const double t = n * sc.time.dt;
     const auto truth = w.truth();
     for (auto& [id, core] : cores) {
-      std::optional<std::vector<controller_service::Seen>> frame;
-      if (n % 3 == 0) {
-        frame.emplace();
-        for (const auto& other : truth) {
-          if (other.id == id || hide(t, id, other.id)) continue;
-          const auto o = world::oracleObservation(other.id, other.pose, w.truth(id).pose, 0.0, 0.0);
-          frame->push_back({other.id, o.ell, o.alpha, o.theta});
-        }
-      }
+      const Frame frame = oracleFrame(n, truth, id, w, [&](int seen) { return hide(t, id, seen); });
       const auto odo = w.odometry(id);
       const control::Command c = core.step(t, odo.v, odo.w, frame);
       EXPECT_TRUE(std::isfinite(c.v) && std::isfinite(c.w)) << "robot" << id << " t=" << t;
@@ -87,16 +113,7 @@ std::map<int, double> closeLoop(const scenario::Scenario& sc, double seconds, Hi
     }
     w.advance();
   }
-  std::map<int, double> err;
-  const auto& p1 = w.truth(1).pose;
-  const auto& p2 = w.truth(2).pose;
-  const auto& p3 = w.truth(3).pose;
-  const auto o21 = world::oracleObservation(1, p1, p2, 0.0, 0.0);
-  err[2] = std::hypot(o21.ell - 1.2, core::angleDiff(o21.alpha, core::deg2rad(45)));
-  const auto o31 = world::oracleObservation(1, p1, p3, 0.0, 0.0);
-  const auto o32 = world::oracleObservation(2, p2, p3, 0.0, 0.0);
-  err[3] = std::hypot(o31.ell - 1.2, o32.ell - 1.4);
-  return err;
+  return threeErrors(w);
 }
 
 }  // namespace
@@ -352,15 +369,7 @@ double closestTo9(const scenario::Scenario& sc, double seconds, int* safety_tick
     const double t = n * sc.time.dt;
     const auto truth = w.truth();
     for (auto& [id, core] : cores) {
-      std::optional<std::vector<controller_service::Seen>> frame;
-      if (n % 3 == 0) {
-        frame.emplace();
-        for (const auto& other : truth) {
-          if (other.id == id) continue;
-          const auto o = world::oracleObservation(other.id, other.pose, w.truth(id).pose, 0.0, 0.0);
-          frame->push_back({other.id, o.ell, o.alpha, o.theta});
-        }
-      }
+      const Frame frame = oracleFrame(n, truth, id, w);
       const auto odo = w.odometry(id);
       const control::Command c = core.step(t, odo.v, odo.w, frame);
       if (id == 2 && core.safety().active) {
@@ -413,15 +422,7 @@ TEST(ControllerCore, DelayedActuationConvergesWithCommandsAppliedTwoTicksLate) {
     const double t = n * sc.time.dt;
     const auto truth = w.truth();
     for (auto& [id, core] : cores) {
-      std::optional<std::vector<controller_service::Seen>> frame;
-      if (n % 3 == 0) {
-        frame.emplace();
-        for (const auto& other : truth) {
-          if (other.id == id) continue;
-          const auto o = world::oracleObservation(other.id, other.pose, w.truth(id).pose, 0.0, 0.0);
-          frame->push_back({other.id, o.ell, o.alpha, o.theta});
-        }
-      }
+      const Frame frame = oracleFrame(n, truth, id, w);
       const auto odo = w.odometry(id);
       auto& q = on_the_way[id];
       q.push_back(core.step(t, odo.v, odo.w, frame));
@@ -432,11 +433,9 @@ TEST(ControllerCore, DelayedActuationConvergesWithCommandsAppliedTwoTicksLate) {
     }
     w.advance();
   }
-  const auto o21 = world::oracleObservation(1, w.truth(1).pose, w.truth(2).pose, 0.0, 0.0);
-  EXPECT_LT(std::hypot(o21.ell - 1.2, core::angleDiff(o21.alpha, core::deg2rad(45))), 0.05);
-  const auto o31 = world::oracleObservation(1, w.truth(1).pose, w.truth(3).pose, 0.0, 0.0);
-  const auto o32 = world::oracleObservation(2, w.truth(2).pose, w.truth(3).pose, 0.0, 0.0);
-  EXPECT_LT(std::hypot(o31.ell - 1.2, o32.ell - 1.4), 0.05);
+  const auto err = threeErrors(w);
+  EXPECT_LT(err.at(2), 0.05);
+  EXPECT_LT(err.at(3), 0.05);
 }
 
 // A waypoint leader restarted mid-run: the odometry's pose (robot1/odom,
