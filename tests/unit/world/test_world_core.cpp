@@ -36,6 +36,13 @@ ProtocolConfig lockstep() {
   return c;
 }
 
+// lockstep() with a 5 s grace for a robot's process that starts again.
+ProtocolConfig lockstepWithRejoinGrace() {
+  ProtocolConfig c = lockstep();
+  c.rejoin_grace_s = 5.0;
+  return c;
+}
+
 ProtocolConfig realtime() {
   ProtocolConfig c = lockstep();
   c.lockstep = false;
@@ -60,6 +67,14 @@ void answerAll(WorldCore& core, std::int64_t stamp_ns) {
     core.expect(id, stamp_ns, kT0, false);
     core.onCommand(id, {stamp_ns, 0.0, 0.0}, kT0);
   }
+}
+
+// Tick stamp_ns is a camera tick: its frames go out, and camera robot id's
+// controller answers the tick at once (its vision's pan command is still due).
+void frameTickAnsweredByController(WorldCore& core, int id, std::int64_t stamp_ns) {
+  core.framesSent(stamp_ns, core.cameraTick(stamp_ns));
+  core.expect(id, stamp_ns, kT0, false);
+  core.onCommand(id, {stamp_ns, 0.0, 0.0}, kT0);
 }
 
 std::vector<Event> eventsOf(WorldCore& core, const std::string& kind) {
@@ -142,9 +157,7 @@ TEST(WorldCore, WithLatencyAFramesPanCommandIsAppliedLatencyLater) {
   c.latency_ns = 30 * kMs;
   Started started(c);
   WorldCore& core = started.core;
-  core.framesSent(0, core.cameraTick(0));
-  core.expect(2, 0, kT0, false);
-  core.onCommand(2, {0, 0.0, 0.0}, kT0);
+  frameTickAnsweredByController(core, 2, 0);
   EXPECT_TRUE(core.answered(2)) << "frame 0's command is due only at t = 30 ms";
   core.world().advance();
   // Its answer comes early; it is kept, not applied.
@@ -403,9 +416,7 @@ TEST(WorldCore, RejectsACameraOfARobotItDoesNotHave) {
 }
 
 TEST(WorldCore, ARejoiningRobotIsAliveAtOnceAndItsFirstAnswerGetsTheGrace) {
-  ProtocolConfig c = lockstep();
-  c.rejoin_grace_s = 5.0;
-  Started s(c);
+  Started s(lockstepWithRejoinGrace());
   WorldCore& core = s.core;
   core.expect(1, 0, kT0, false);
   EXPECT_EQ(core.poll(1, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);
@@ -427,13 +438,9 @@ TEST(WorldCore, ARestartedVisionKeepsTheGraceUntilItAnsweredAFrame) {
   // Its robot's controller answers the ticks between frames at once: that
   // says nothing of the new vision process, whose first frame may come
   // ticks later and take long (discovery, its first whole frame).
-  ProtocolConfig c = lockstep();
-  c.rejoin_grace_s = 5.0;
-  Started s(c);
+  Started s(lockstepWithRejoinGrace());
   WorldCore& core = s.core;
-  core.framesSent(0, core.cameraTick(0));
-  core.expect(2, 0, kT0, false);
-  core.onCommand(2, {0, 0.0, 0.0}, kT0);
+  frameTickAnsweredByController(core, 2, 0);
   ASSERT_EQ(core.poll(2, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);  // no pan command
   core.rejoin(2, "vision", "robot2/vision started again and matched");
   for (std::int64_t t : {10 * kMs, 20 * kMs}) {  // not camera ticks: the controller answers
@@ -441,9 +448,7 @@ TEST(WorldCore, ARestartedVisionKeepsTheGraceUntilItAnsweredAFrame) {
     EXPECT_TRUE(core.onCommand(2, {t, 0.0, 0.0}, kT0));
     EXPECT_TRUE(core.answered(2));
   }
-  core.framesSent(30 * kMs, core.cameraTick(30 * kMs));
-  core.expect(2, 30 * kMs, kT0, false);
-  core.onCommand(2, {30 * kMs, 0.0, 0.0}, kT0);
+  frameTickAnsweredByController(core, 2, 30 * kMs);
   EXPECT_EQ(core.rejoining(2), std::vector<std::string>{"vision"});
   EXPECT_NE(core.poll(2, kT0 + milliseconds(6900)), WorldCore::Poll::Dead);  // 2 s + 5 s
   core.onPanCommand(2, {30 * kMs, 0.1, {}});
@@ -454,19 +459,13 @@ TEST(WorldCore, ARestartedVisionKeepsTheGraceUntilItAnsweredAFrame) {
 }
 
 TEST(WorldCore, ARestartThatNeverAnswersIsDeclaredDeadAfterItsGraceAndSaysSo) {
-  ProtocolConfig c = lockstep();
-  c.rejoin_grace_s = 5.0;
-  Started s(c);
+  Started s(lockstepWithRejoinGrace());
   WorldCore& core = s.core;
-  core.framesSent(0, core.cameraTick(0));
-  core.expect(3, 0, kT0, false);
-  core.onCommand(3, {0, 0.0, 0.0}, kT0);
+  frameTickAnsweredByController(core, 3, 0);
   ASSERT_EQ(core.poll(3, kT0 + milliseconds(2001)), WorldCore::Poll::Dead);
   core.world().takeEvents();
   core.rejoin(3, "vision", "robot3/vision started again and matched");
-  core.framesSent(30 * kMs, core.cameraTick(30 * kMs));
-  core.expect(3, 30 * kMs, kT0, false);
-  core.onCommand(3, {30 * kMs, 0.0, 0.0}, kT0);
+  frameTickAnsweredByController(core, 3, 30 * kMs);
   EXPECT_EQ(core.poll(3, kT0 + milliseconds(7001)), WorldCore::Poll::Dead);
   const auto dead = eventsOf(core, "dead");
   ASSERT_EQ(dead.size(), 1u);
