@@ -17,7 +17,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import domain_spread  # noqa: E402
-from swarm_helpers import Checks, load_json as load, skip_unless_built, wait_running  # noqa: E402
+from swarm_helpers import SWARM_PROGRAMS, Checks, load_json as load, skip_unless_built, wait_running  # noqa: E402
 
 SRC = os.environ.get("VISFORM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BIN = os.environ.get("VISFORM_BINARY_DIR", os.path.join(SRC, "build"))
@@ -27,8 +27,7 @@ check = Checks()
 
 
 def main():
-    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-world", "visform-vision", "visform-controller",
-                           "visform-audit", "visform-scenario-info")
+    rc = skip_unless_built(os.path.join(BIN, "bin"), *SWARM_PROGRAMS)
     if rc is not None:
         return rc
     domain_spread.apply()
