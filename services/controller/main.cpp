@@ -8,6 +8,7 @@
 
 #include "controller_app.hpp"
 #include "visform/cli/program.hpp"
+#include "visform/cli/robot_service.hpp"
 
 int main(int argc, char** argv) {
   namespace cli = visform::cli;
@@ -16,14 +17,10 @@ int main(int argc, char** argv) {
   cli::Program program("visform-controller",
                        "visform-controller: one robot's formation controller");
   CLI::App& app = program.app();
-  int robot = 0;
-  std::string scenario_path, mode;
+  cli::RobotServiceArgs args;
+  cli::addRobotServiceOptions(app, args);
   std::optional<double> obs_timeout;
   bool verbose = false;
-  app.add_option("--robot", robot, "robot id K")->required()->check(cli::nonNegative());
-  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--mode", mode, "lockstep or realtime (default: the scenario's world.mode)")
-      ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--observation-timeout", obs_timeout,
                  "lockstep: wall seconds a tick waits for its frame's observations (default: "
                  "the scenario's world.command_timeout + 11, longer than the world waits)")
@@ -41,11 +38,11 @@ int main(int argc, char** argv) {
                  "write a CSV of the safety filter's interventions (start and end, sim time)");
   return program.run(argc, argv, [&] {
     dds::ShutdownSignal shutdown;
-    const scenario::Scenario sc = scenario::loadScenario(scenario_path);
-    sc.robot(robot);  // unknown id: InputError naming it
+    const scenario::Scenario sc = scenario::loadScenario(args.scenario_path);
+    sc.robot(args.robot);  // unknown id: InputError naming it
     visform::controller_service::ControllerOptions opt;
-    opt.robot = robot;
-    opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    opt.robot = args.robot;
+    opt.lockstep = args.lockstep(sc.world.mode);
     program.schedule(opt.lockstep);
     opt.observation_timeout = obs_timeout;
     opt.verbose = verbose;

@@ -7,6 +7,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "visform/cli/program.hpp"
+#include "visform/cli/robot_service.hpp"
 #include "vision_app.hpp"
 
 int main(int argc, char** argv) {
@@ -16,12 +17,8 @@ int main(int argc, char** argv) {
   cli::Program program("visform-vision",
                        "visform-vision: one robot's marker detection and relative pose");
   CLI::App& app = program.app();
-  int robot = 0;
-  std::string scenario_path, mode;
-  app.add_option("--robot", robot, "robot id K")->required()->check(cli::nonNegative());
-  app.add_option("scenario", scenario_path, "scenario YAML file")->required();
-  app.add_option("--mode", mode, "lockstep or realtime (default: the scenario's world.mode)")
-      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  cli::RobotServiceArgs args;
+  cli::addRobotServiceOptions(app, args);
   std::string log_path;
   app.add_option("--log", log_path,
                  "write every observation (and frames with none) to this CSV file");
@@ -35,11 +32,11 @@ int main(int argc, char** argv) {
     // OpenCV's worker pools would only hand frames between threads.
     cv::setNumThreads(1);
     dds::ShutdownSignal shutdown;
-    const scenario::Scenario sc = scenario::loadScenario(scenario_path);
-    sc.robot(robot);  // unknown id: InputError naming it
+    const scenario::Scenario sc = scenario::loadScenario(args.scenario_path);
+    sc.robot(args.robot);  // unknown id: InputError naming it
     visform::vision_service::VisionOptions opt;
-    opt.robot = robot;
-    opt.lockstep = (mode.empty() ? sc.world.mode : mode) == "lockstep";
+    opt.robot = args.robot;
+    opt.lockstep = args.lockstep(sc.world.mode);
     program.schedule(opt.lockstep);
     opt.log_path = log_path;
     opt.roi = !whole;
