@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -110,6 +111,28 @@ TEST(World, CollisionEventsStartAndEnd) {
   EXPECT_EQ(ev.front().kind, "collision");
   EXPECT_EQ(ev.front().robots, (std::vector<int>{1, 2}));
   EXPECT_EQ(ev.back().kind, "collision_end");
+}
+
+// What is on disk before a flush is whole rows only: a world killed between
+// flushes (the launcher's SIGKILL, an abort) leaves a parseable file.
+TEST(World, GroundTruthFileHoldsWholeRowsBetweenFlushes) {
+  World w(threeRobots());
+  const auto path = (std::filesystem::temp_directory_path() / "visform_world_gt_rows.csv").string();
+  GroundTruthCsv csv(path, w.ids());
+  std::size_t rows_on_disk = 0;
+  for (int i = 0; i < 2000; ++i) {
+    w.advance();
+    csv.write(w.time(), w.truth());
+    if (i % 97 != 0) continue;
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    ASSERT_FALSE(text.empty());
+    ASSERT_EQ(text.back(), '\n') << "a row cut at byte " << text.size() << " after row " << i;
+    rows_on_disk = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) - 1;
+  }
+  EXPECT_GT(rows_on_disk, 1000u);  // rows reach the disk on their own, not only at flush()
 }
 
 TEST(World, SameSetupGivesIdenticalGroundTruthFiles) {
