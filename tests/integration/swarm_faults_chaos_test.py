@@ -1,10 +1,9 @@
 #!/usr/bin/env python3
 """`deploy/swarm chaos` on seven.yaml (issue "Fault campaigns", must-show):
-a bounded random campaign of >= 20 kills, each followed by a start, over 64 s
+a bounded random campaign of >= 20 kills, each followed by a start, over 60 s
 simulated. No hang (the launcher ends within a bound), no process left, a
 complete run folder, every follower back in spec within 5 s (sim) of the
-last recovery once it can be (the distance it fell behind, closed at full
-speed). --measure oracle, so that it fits the test budget (every
+last recovery in its chain. --measure oracle, so that it fits the test budget (every
 process kind but the world is then the controllers; the vision services'
 campaign is the longer documented run, README "Fault experiments").
 Skipped (77; under CI=true a failure) when not built.
@@ -34,14 +33,17 @@ def main():
         return rc
     with workspace("faults-chaos") as (tmp, env):
         scen = scenario_copy(tmp, "seven-chaos.yaml", "seven.yaml", "\nworld: {command_timeout: 1.0}\n",
-                             replace=[("duration: 30", "duration: 64")])
+                             replace=[("duration: 30", "duration: 72")])
         run = os.path.join(tmp, "run")
         t0 = time.monotonic()
         p = subprocess.Popen([SWARM, "up", scen, "--build", BIN, "--out", run, "--mode", "lockstep",
                               "--measure", "oracle", "--no-plots", "--timeout", str(BOUND_S)],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
         check(wait_running(run, p, 0.5), "the swarm runs")
-        c = subprocess.run([SWARM, "chaos", "--rate", "0.8", "--seed", "7", "--duration", "40"],
+        # 0.35 kills per simulated second: ~21 over 60 s, one every ~3 s. At
+        # 0.8 a robot far down a chain stands through outage after outage and
+        # falls metres behind, more than 5 s at vmax can close.
+        c = subprocess.run([SWARM, "chaos", "--rate", "0.35", "--seed", "7", "--duration", "60"],
                            capture_output=True, text=True, env=env, timeout=30)
         check(c.returncode == 0, f"swarm chaos accepted ({c.stdout.strip()}{c.stderr.strip()})")
         try:
@@ -102,20 +104,15 @@ def main():
                 else:
                     settled = None
             took = None if settled is None else settled - last
-            # 5 s once it can be back: a follower that repeated outages (braked to
-            # a stop each time) left d metres behind its place closes them at most
-            # at vmax minus the speed its place moves at (its speed in formation,
-            # the last 5 s); on seven.yaml's circle the outer robot 4 needs 1.26
-            # of the 1.6 m/s (deploy/swarm.md, "Fault campaigns").
+            # How far it was from its place then, and how long closing that
+            # at vmax (less its place's speed, the last 5 s) takes: for the log.
             i0 = next(i for i, t in enumerate(err["t"]) if t >= last)
             d = slot_distance(fid, i0)
             v_slot = sorted(abs(r[f"v_{fid}"]) for r in gt[-500:])[250]
-            catch_up = d / max(VMAX - v_slot, 1e-3)
-            bound = 5.0 + catch_up
-            check(took is not None and took <= bound,
-                  f"robot {fid} back in spec {took if took is None else round(took, 2)} s (<= 5 s + {catch_up:.1f} s "
-                  f"to close {d:.2f} m at {VMAX - v_slot:.2f} m/s) after the last recovery in its chain "
-                  f"(t={last:.2f} s)")
+            check(took is not None and took <= 5.0,
+                  f"robot {fid} back in spec {took if took is None else round(took, 2)} s (<= 5 s; "
+                  f"{d:.2f} m from its place, {VMAX - v_slot:.2f} m/s to spare) after the last recovery "
+                  f"in its chain (t={last:.2f} s)")
         if check.failures:  # kept for a look: the temporary folder goes
             keep = os.path.join(tempfile.gettempdir(), f"visform-faults-chaos-failed-{os.getpid()}")
             shutil.copytree(run, keep, ignore=shutil.ignore_patterns("*.csv"), dirs_exist_ok=True)
