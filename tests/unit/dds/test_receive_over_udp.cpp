@@ -111,7 +111,10 @@ TEST(ReceiveOverUdp, ReadersAdvertiseUdpOnlyAndReceive) {
   for (auto k : reader_kinds) EXPECT_EQ(k, LOCATOR_KIND_UDPv4);
 
   auto w = robot.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
+  // Both sides of the match: a best-effort reader drops samples of a writer
+  // it has not matched yet (failed once under ctest -j2 on a fresh clone).
   ASSERT_TRUE(w.waitForReaders(1, milliseconds(5000)));
+  ASSERT_TRUE(r.waitForWriters(1, milliseconds(5000)));
   geometry_msgs::msg::dds_::TwistStamped_ m;
   m.header().stamp(toTime(42'000'000));
   m.twist().linear().x(0.25);
