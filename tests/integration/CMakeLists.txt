@@ -2,9 +2,10 @@
 # One add_test per test file; each test gets its own DDS domain
 # (VISFORM_DOMAIN) so `ctest -j2` can run them side by side. To add one:
 #   visform_integration_test(<name> <script-or-binary> DOMAIN <unique id> [ARGS ...])
-# DOMAIN: 60-89, different for every test (or shared under a RESOURCE_LOCK);
-# the run adds 30 * (pid % 3) (domain_spread.py), so a spread domain never
-# meets another test's: keep both in step. Unit tests use 170-229.
+# DOMAIN: 60-89, different for every test (SHARED_DOMAIN: tests that run one
+# after another under a RESOURCE_LOCK); a base taken twice is a configure
+# error. The run adds 30 * (pid % 3) (domain_spread.py), so a spread domain
+# never meets another test's: keep both in step. Unit tests use 170-229.
 find_package(CLI11 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
@@ -13,12 +14,21 @@ target_link_libraries(visform-dds-probe PRIVATE visform::dds CLI11::CLI11 visfor
 set_target_properties(visform-dds-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 
 function(visform_integration_test name script)
-  cmake_parse_arguments(ARG "" "DOMAIN;TIMEOUT" "ARGS;DEPENDS_ON" ${ARGN})
+  cmake_parse_arguments(ARG "SHARED_DOMAIN" "DOMAIN;TIMEOUT" "ARGS;DEPENDS_ON" ${ARGN})
   if(NOT ARG_DOMAIN)
     message(FATAL_ERROR "visform_integration_test(${name}): DOMAIN is required")
   endif()
   if(ARG_DOMAIN LESS 60 OR ARG_DOMAIN GREATER 89)
     message(FATAL_ERROR "visform_integration_test(${name}): DOMAIN ${ARG_DOMAIN} outside 60-89 (domain_spread.py)")
+  endif()
+  # Two tests in one domain under ctest -j2 see each other's swarm (the same
+  # topics and partitions): each fails in its own way.
+  get_property(taken GLOBAL PROPERTY VISFORM_INTEGRATION_DOMAIN_${ARG_DOMAIN})
+  if(taken AND NOT ARG_SHARED_DOMAIN)
+    message(FATAL_ERROR "visform_integration_test(${name}): DOMAIN ${ARG_DOMAIN} is ${taken}'s")
+  endif()
+  if(NOT taken)
+    set_property(GLOBAL PROPERTY VISFORM_INTEGRATION_DOMAIN_${ARG_DOMAIN} ${name})
   endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
@@ -58,7 +68,7 @@ target_link_libraries(visform-room-probe PRIVATE visform::dds visform::msgs visf
                       visform_warnings)
 set_target_properties(visform-room-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 foreach(t keys no_credentials identity bad_credentials capture lockstep)
-  visform_integration_test(security_${t} security/${t}_test.py DOMAIN 73 TIMEOUT 180)
+  visform_integration_test(security_${t} security/${t}_test.py DOMAIN 73 SHARED_DOMAIN TIMEOUT 180)
   set_tests_properties(security_${t} PROPERTIES LABELS "integration;security" RESOURCE_LOCK visform_security)
 endforeach()
 # Frames of every size around one fragment from a secure writer (the RTPS
@@ -72,7 +82,7 @@ set_tests_properties(security_netns PROPERTIES LABELS "integration;security;mult
 visform_integration_test(swarm_multihost swarm_multihost_test.py DOMAIN 76 TIMEOUT 180)
 set_tests_properties(swarm_multihost PROPERTIES LABELS "integration;multihost")
 # No DDS (domain unused): hosts files, placement, generated profiles.
-visform_integration_test(swarm_hosts_file swarm_hosts_file_test.py DOMAIN 76 TIMEOUT 120)
+visform_integration_test(swarm_hosts_file swarm_hosts_file_test.py DOMAIN 84 TIMEOUT 120)
 set_tests_properties(swarm_hosts_file PROPERTIES LABELS "integration;multihost")
 # Link faults on the namespace testbed (2 % loss, delay, partitions): < 2 minutes.
 visform_integration_test(swarm_netfaults swarm_netfaults_test.py DOMAIN 79 TIMEOUT 240)
