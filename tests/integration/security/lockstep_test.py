@@ -8,9 +8,7 @@ import os
 import sys
 import tempfile
 
-from security_helpers import SRC, Checks, finish, keys, load_json, not_built, startup_failed, up  # noqa: E402
-from swarm_helpers import skip, skip_unless_built  # noqa: E402
-from security_helpers import BIN  # noqa: E402
+from security_helpers import SRC, Checks, finish, keys, load_json, ready_with_vision, startup_failed, up  # noqa: E402
 
 check = Checks()
 DEMO = os.path.join(SRC, "deploy", "scenarios", "demo.yaml")
@@ -41,10 +39,7 @@ def explain_difference(a, b, run_dirs):
 
 
 def main():
-    missing = not_built()
-    if missing:
-        return skip(" / ".join(missing) + " not built")
-    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-vision")
+    rc = ready_with_vision()
     if rc is not None:
         return rc
     with tempfile.TemporaryDirectory() as tmp:

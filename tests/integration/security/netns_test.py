@@ -14,18 +14,15 @@ import shutil
 import subprocess
 import sys
 
-from security_helpers import SRC, SWARM, BIN, Checks, finish, keys, load_json, not_built, up  # noqa: E402
-from swarm_helpers import skip, skip_unless_built  # noqa: E402
+from security_helpers import SRC, SWARM, BIN, Checks, finish, keys, load_json, ready_with_vision, up  # noqa: E402
+from swarm_helpers import skip  # noqa: E402
 
 check = Checks()
 DEMO = os.path.join(SRC, "deploy", "scenarios", "demo.yaml")
 
 
 def main():
-    missing = not_built()
-    if missing:
-        return skip(" / ".join(missing) + " not built")
-    rc = skip_unless_built(os.path.join(BIN, "bin"), "visform-vision")
+    rc = ready_with_vision()
     if rc is not None:
         return rc
     if os.geteuid() != 0 or not shutil.which("ip") or subprocess.run(["ip", "netns", "list"],

@@ -32,6 +32,16 @@ def not_built():
     return missing
 
 
+def ready_with_vision():
+    """None when the secure swarm with vision services can run here, else the
+    exit code to return (77, or under CI=true a failure)."""
+    from swarm_helpers import skip
+    missing = not_built()
+    if missing:
+        return skip(" / ".join(missing) + " not built")
+    return skip_unless_built(os.path.join(BIN, "bin"), "visform-vision")
+
+
 def keys(scenario, out, protection="sign"):
     r = subprocess.run([SWARM, "keys", scenario, "--out", out, "--build", BIN, "--protection", protection],
                        capture_output=True, text=True, timeout=120)
