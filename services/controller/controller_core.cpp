@@ -65,10 +65,10 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
   const formation::Spec& spec = *robot_.follow;
   leaders_ = spec.leaders;
   declared_fallback_ = spec.fallback;
-  for (const auto& r : sc.robots)
-    if (r.follow && (std::count(r.follow->leaders.begin(), r.follow->leaders.end(), robot) ||
-                     r.follow->fallback == robot))
-      followed_ = true;
+  followed_ = !sc.graph.followersOf(robot).empty() ||
+              std::any_of(sc.robots.begin(), sc.robots.end(), [&](const auto& r) {
+                return r.follow && r.follow->fallback == robot;  // a declared fallback is followed too
+              });
   law_ = control::makeFollowerController(robot_.law, robot_.limits, scenario::followerSpec(spec));
   needs_leader_velocity_ = robot_.law.kind == control::LawKind::Psfb;
   for (int id : leaders_) tracks_[id] = {};
