@@ -112,6 +112,7 @@ std::optional<std::vector<Seen>> ControllerApp::frameFor(std::int64_t stamp_ns) 
   }
   if (!use) return std::nullopt;
   used_frame_ns_ = dds::toNanoseconds(use->stamp());
+  used_frame_pan_ = use->pan();
   std::vector<Seen> seen;
   for (const auto& r : use->robots())
     seen.push_back({static_cast<int>(r.robot_id()), r.ell(), r.alpha(), r.theta()});
@@ -290,7 +291,8 @@ void ControllerApp::answer(const dds::OdometryMsg& odom) {
   const auto frame = frameFor(stamp_ns);
   const int corrections_before = core_.corrections();
   const control::Command c =
-      core_.step(static_cast<double>(stamp_ns) * 1e-9, reading.v, reading.omega, frame);
+      core_.step(static_cast<double>(stamp_ns) * 1e-9, reading.v, reading.omega, frame,
+                 used_frame_pan_);
   const std::string status = core_.statusText();
   if (core_.corrections() != corrections_before)
     std::cerr << "controller robot" << opt_.robot << ": t=" << stamp_ns * 1e-9 << " s: " << status

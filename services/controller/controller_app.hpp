@@ -77,6 +77,7 @@ class ControllerApp {
   dds::StatusWriter status_;
   std::vector<visform::msg::Observations> pending_;  // observations not yet used (realtime / early)
   std::optional<std::int64_t> used_frame_ns_;   // stamp of the frame frameFor() returned
+  double used_frame_pan_ = 0.0;                 // and its camera's pan [rad] (NaN: exact observations)
   std::optional<std::int64_t> newest_seen_ns_;  // stamp of the newest observations received
   std::optional<geometry_msgs::msg::dds_::TwistStamped_> last_cmd_;  // answer to a repeated tick
   std::ofstream trace_;

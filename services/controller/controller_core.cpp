@@ -53,6 +53,7 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     safety_.emplace(sc.safety, robot_.limits, half(robot_.body), control::Rear::Seen);
     neighbours_ = control::NeighbourMemory(sc.safety.memory);
     for (const auto& r : sc.robots) half_bodies_[r.id] = half(r.body);
+    blind_pan_ = 0.5 * sc.camera.hfov_deg * M_PI / 180.0 + kBlindBeyond;
   }
   if (robot_.isLeader()) {
     leader_ = std::make_unique<control::LeaderController>(*robot_.trajectory, robot_.limits);
@@ -85,6 +86,13 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
   std::map<int, double> offsets;
   for (const auto& r : sc.robots) offsets[r.id] = r.limits.d;
   shape_ = formation::designedShape(sc.graph, offsets);
+  for (int id : leaders_) {  // the bearings its formation has it look at
+    std::optional<double> bearing;
+    if (leaders_.size() == 1) bearing = spec.second;
+    else if (const auto p = formation::designedLfSpec(shape_, id, robot, robot_.limits.d))
+      bearing = p->alpha;
+    if (bearing) blind_pan_ = std::max(blind_pan_, std::abs(*bearing) + kBlindMargin);
+  }
 }
 
 bool ControllerCore::visible(int id, double t) const {
@@ -98,7 +106,7 @@ void ControllerCore::resume(const core::Pose2& odom_pose) {
 }
 
 control::Command ControllerCore::step(double t, double v, double w,
-                                      const std::optional<std::vector<Seen>>& frame) {
+                                      const std::optional<std::vector<Seen>>& frame, double pan) {
   // Dead reckoning of the own pose from odometry (exact for constant v, w over dt).
   const double th = pose_.theta;
   if (std::abs(w) > 1e-9) {
@@ -124,13 +132,18 @@ control::Command ControllerCore::step(double t, double v, double w,
     return law;
   }
   // Every robot in the frame, not only the leaders: the filter keeps clear of all.
-  if (frame)
+  if (frame) {
     for (const Seen& s : *frame)
       neighbours_.see(t, pose_, robot_.limits.d, s.id, s.ell, s.alpha, s.theta);
+    blind_.reset();
+    if (std::isfinite(pan)) {
+      blind_ = control::BlindSpots{placed_ && std::abs(core::wrapAngle(pan)) > blind_pan_};
+    }
+  }
   std::vector<control::Neighbour> around = neighbours_.at(t, pose_.position());
   for (auto& n : around)
     if (auto it = half_bodies_.find(n.id); it != half_bodies_.end()) n.half_body = it->second;
-  safety_outcome_ = safety_->filter(law, pose_, v, w, around, dt_);
+  safety_outcome_ = safety_->filter(law, pose_, v, w, around, dt_, blind_);
   status_.safety = safety_outcome_.active;
   sent_v_ = safety_outcome_.command.v;
   sent_w_ = safety_outcome_.command.w;
@@ -185,6 +198,14 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
 
   const bool all_visible =
       std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return usable(id, t); });
+  if (all_visible && frame && !placed_) {
+    // Near its place: lf (ell, alpha), 2lf (ell_ik, ell_jk) of the spec.
+    const formation::Spec& spec = *robot_.follow;
+    const auto& a = tracks_.at(leaders_[0]).view;
+    const double second = leaders_.size() == 1 ? a.alpha : tracks_.at(leaders_[1]).view.ell;
+    placed_ = a.valid && std::abs(a.ell - spec.ell) < kPlacedWithin &&
+              std::abs(second - spec.second) < kPlacedWithin;
+  }
   const bool never_seen_one = std::any_of(
       leaders_.begin(), leaders_.end(), [&](int id) { return !tracks_.at(id).last_seen; });
   if (leaders_.size() == 2 && !all_visible && never_seen_one && t < kAcquireTimeout) {

@@ -10,6 +10,7 @@
 // the measurements and the own odometry. No DDS here.
 
 #include <deque>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -69,9 +70,11 @@ class ControllerCore {
   ControllerCore(const scenario::Scenario& sc, int robot);
 
   // One control tick at sim time t [s] with own odometry (v, w). `frame` is
-  // the frame taken at this tick (nullopt: no new frame, predict only).
+  // the frame taken at this tick (nullopt: no new frame, predict only), `pan`
+  // the camera's pan in it (NaN: not known, the world's exact observations).
   control::Command step(double t, double v, double w,
-                        const std::optional<std::vector<Seen>>& frame);
+                        const std::optional<std::vector<Seen>>& frame,
+                        double pan = std::numeric_limits<double>::quiet_NaN());
 
   // A controller started mid-run (a restart) takes its pose from the world's
   // odometry (`odom_pose` in robot<k>/odom, whose origin is the start pose)
@@ -154,6 +157,9 @@ class ControllerCore {
   // safety.memory s, and the filter that keeps clear of them.
   std::optional<control::SafetyFilter> safety_;
   control::NeighbourMemory neighbours_{0.0};
+  std::optional<control::BlindSpots> blind_;  // the last frame's, when its pan is known
+  double blind_pan_ = 0.0;     // |pan| beyond which ahead is blind [rad] (kBlindBeyond)
+  bool placed_ = false;        // it has been near its place (kPlacedWithin)
   control::SafetyOutcome safety_outcome_;
   std::map<int, Eigen::Vector2d> half_bodies_;  // every robot's, from the scenario
   Mode mode_ = Mode::Leader;
@@ -199,5 +205,19 @@ inline constexpr double kTurnToLookBelow = 0.05;  // [m/s]
 inline constexpr double kTurnToLookRate = 2.0;    // [rad/s]
 inline constexpr double kLookAroundAfter = 5.0;   // [s] since the last leader was seen
 inline constexpr double kLookAroundFrames = 1.0;  // [s]
+// Forward motion is blind to the safety filter (control::BlindSpots) while
+// the camera looks further off the heading than the formation has it look:
+// the heading kBlindBeyond outside the image (the bench's wedge, leaders 30°
+// off), or the follower's designed leader bearings plus kBlindMargin
+// (seven.yaml's robot 2 has its leader 48° off by design and looks 54-61° off
+// on the circle). It applies once the follower has been near its place
+// (within kPlacedWithin of its spec): a follower that held its place and now
+// looks at a leader beside or behind it is in a formation that broke up, and
+// where one does robots are everywhere. Before, it is on its way from the
+// scenario's start pose, which the scenario's author laid out (§5.5: beside
+// its leader, 90° off, with an empty path ahead).
+inline constexpr double kBlindBeyond = 0.5236;  // [rad]
+inline constexpr double kPlacedWithin = 0.25;   // [m] on ell, [rad] on alpha
+inline constexpr double kBlindMargin = 0.35;    // [rad]
 
 }  // namespace visform::controller_service

@@ -214,6 +214,7 @@ void VisionApp::handleFrame(const sensor_msgs::msg::dds_::Image_& frame, double 
   out.stamp(frame.header().stamp());
   out.observer(static_cast<std::uint32_t>(opt_.robot));
   out.frame_seq(frames_ - 1);
+  out.pan(pan);  // where it looked: the controller's safety filter knows what it did not see
   for (const auto& o : seen) out.robots().push_back(messages::toMessage(o));
   observations_.write(out);
   logFrame(static_cast<double>(stamp_ns) * 1e-9, pan, cmd.command(), seen);

@@ -281,9 +281,18 @@ std::vector<SafetyConstraint> SafetyFilter::constraints(
   return out;
 }
 
+Eigen::Vector2d SafetyFilter::blindBand(const std::optional<BlindSpots>& blind) const {
+  double lo = rear_ == Rear::Unseen ? 0.0 : -limits_.vmax, hi = limits_.vmax;
+  if (!blind) return {lo, hi};
+  const double slow = std::min(cfg_.blind_speed, limits_.vmax);
+  lo = std::max(lo, -slow);  // behind is never in the image
+  if (blind->ahead) hi = slow;
+  return {lo, hi};
+}
+
 SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& own, double v,
-                                   double w, const std::vector<Neighbour>& neighbours,
-                                   double dt) const {
+                                   double w, const std::vector<Neighbour>& neighbours, double dt,
+                                   const std::optional<BlindSpots>& blind) const {
   SafetyOutcome out;
   out.command = nominal;
   if (!cfg_.enabled) return out;
@@ -297,7 +306,8 @@ SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& ow
   }
   out.min_distance = out.closest ? nearest : 0.0;
   std::vector<SafetyConstraint> rows = constraints(own, neighbours);
-  if (rows.empty() && (rear_ == Rear::Seen || nominal.v >= 0.0)) return out;
+  const Eigen::Vector2d band = blindBand(blind);
+  if (rows.empty() && nominal.v >= band.x() && nominal.v <= band.y()) return out;
   const double wmax = limits_.wmax;
   const std::size_t barriers = rows.size();
   rows.push_back({-1.0, 0.0, -limits_.vmax, true});
@@ -306,17 +316,21 @@ SafetyOutcome SafetyFilter::filter(const Command& nominal, const core::Pose2& ow
   rows.push_back({0.0, -1.0, -wmax, true});
   const double rho = half_body_.norm();
   Eigen::Vector2d u = solveSafetyQp({nominal.v, nominal.w}, rho, rows);
-  if (rear_ == Rear::Unseen) {
-    // No blind reversing (v >= 0), unless the barriers cannot hold without:
-    // a robot that comes at this one from ahead (a blind leader, say) is
-    // backed away from, the law's own reversing is not.
-    std::vector<SafetyConstraint> forward = rows;
-    forward.push_back({1.0, 0.0, 0.0, true});
-    const Eigen::Vector2d uf = solveSafetyQp({nominal.v, nominal.w}, rho, forward);
+  if (band.x() > -limits_.vmax || band.y() < limits_.vmax) {
+    // Blind motion (Rear::Unseen: no reversing; BlindSpots: slow reversing,
+    // slow ahead while the camera looks far off the heading)
+    // within the band, unless the barriers cannot hold in it: a robot that
+    // comes at this one is backed (or driven) away from as fast as that
+    // needs, from the law's command brought into the band.
+    std::vector<SafetyConstraint> in_band = rows;
+    in_band.push_back({1.0, 0.0, band.x(), true});
+    in_band.push_back({-1.0, 0.0, -band.y(), true});
+    const Eigen::Vector2d ub = solveSafetyQp({nominal.v, nominal.w}, rho, in_band);
     bool holds = true;
     for (std::size_t i = 0; i < barriers; ++i)
-      if (rows[i].av * uf.x() + rows[i].aw * uf.y() < rows[i].b - 1e-9) holds = false;
-    if (holds || u.x() >= 0.0) u = uf;
+      if (rows[i].av * ub.x() + rows[i].aw * ub.y() < rows[i].b - 1e-9) holds = false;
+    u = holds ? ub
+              : solveSafetyQp({std::clamp(nominal.v, band.x(), band.y()), nominal.w}, rho, rows);
   }
   if (std::abs(u.x() - nominal.v) <= kSafetyActiveTolerance &&
       rho * std::abs(u.y() - nominal.w) <= kSafetyActiveTolerance)

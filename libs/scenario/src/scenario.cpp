@@ -57,6 +57,7 @@ control::SafetyConfig readSafety(MapReader m, control::SafetyConfig s) {
   if (s.memory > 60.0) m.fail("memory", "must be at most 60 s");
   s.leaders = m.boolean("leaders", s.leaders);
   s.window = m.nonNegative("window", s.window);
+  s.blind_speed = m.nonNegative("blind_speed", s.blind_speed);
   m.finish();
   return s;
 }

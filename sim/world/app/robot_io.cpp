@@ -1,6 +1,7 @@
 #include "robot_io.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "visform/messages/observation.hpp"
 #include "visform/world/oracle.hpp"
@@ -91,6 +92,9 @@ visform::msg::Observations oracleObservations(int observer, const std::vector<in
   msg.stamp(dds::toTime(stamp_ns));
   msg.observer(static_cast<std::uint32_t>(observer));
   msg.frame_seq(static_cast<std::uint64_t>(frame_seq));
+  // No camera view: the followers' leaders only, whatever the pan (the
+  // safety filter's view limits stay off, docs/safety.md).
+  msg.pan(std::numeric_limits<double>::quiet_NaN());
   for (int leader : leaders) {
     const RobotTruth& l = find(leader);
     if (!l.alive) continue;  // a dead leader's process is gone: treat as not seen

@@ -284,6 +284,43 @@ TEST(SafetyFilter, ACameraThatLooksAheadDoesNotReverseBlind) {
   EXPECT_NEAR(blind.filter(back, {0, 0, 0}, 0.0, 0.0, {n}, kDt).command.v, 0.0, 1e-9);
 }
 
+TEST(SafetyFilter, WhatTheCameraDidNotShowIsDrivenIntoAtBlindSpeedOnly) {
+  SafetyConfig cfg;  // blind_speed 0.3
+  SafetyFilter filter(cfg, RobotLimits{});
+  Command ahead;
+  ahead.v = 1.2;
+  ahead.w = 0.4;
+  Command back;
+  back.v = -1.0;
+  const BlindSpots behind{false}, around{true};
+  // A camera looking ahead: the law's forward command passes, its reversing
+  // is blind (behind is never in the image).
+  EXPECT_FALSE(filter.filter(ahead, {0, 0, 0}, 1.0, 0.0, {}, kDt, behind).active);
+  auto out = filter.filter(back, {0, 0, 0}, -0.5, 0.0, {}, kDt, behind);
+  EXPECT_TRUE(out.active);
+  EXPECT_NEAR(out.command.v, -0.3, 1e-9);
+  // Looking far off the heading: ahead is blind too; the turn stays the law's.
+  out = filter.filter(ahead, {0, 0, 0}, 1.0, 0.0, {}, kDt, around);
+  EXPECT_TRUE(out.active);
+  EXPECT_NEAR(out.command.v, 0.3, 1e-9);
+  EXPECT_NEAR(out.command.w, 0.4, 1e-9);
+  // Without a camera (ideal sensing, exact observations): no such limit.
+  EXPECT_FALSE(filter.filter(back, {0, 0, 0}, -0.5, 0.0, {}, kDt).active);
+  EXPECT_FALSE(filter.filter(ahead, {0, 0, 0}, 1.0, 0.0, {}, kDt).active);
+  // A robot coming at it from ahead at 1 m/s: backed away from faster than
+  // blind speed, as fast as the barrier needs.
+  Neighbour n = neighbourAt(0.6, 0.0);
+  n.velocity = {-1.0, 0.0};
+  out = filter.filter(ahead, {0, 0, 0}, 0.5, 0.0, {n}, kDt, behind);
+  EXPECT_NEAR(out.command.v, -1.0 + 2.0 * (0.6 - 0.55 - kDistanceMargin), 1e-6);
+  EXPECT_LT(out.command.v, -0.3);
+  // blind_speed 0: no blind motion at all.
+  cfg.blind_speed = 0.0;
+  EXPECT_NEAR(
+      SafetyFilter(cfg, RobotLimits{}).filter(ahead, {0, 0, 0}, 1.0, 0.0, {}, kDt, around).command.v,
+      0.0, 1e-9);
+}
+
 TEST(SafetyFilter, TheQpIsTheLeastChangeWithinTheConstraints) {
   // v <= 0.5: only v changes.
   Eigen::Vector2d u = solveSafetyQp({1.0, 0.3}, 0.5, {{-1.0, 0.0, -0.5}});

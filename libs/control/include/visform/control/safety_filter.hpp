@@ -35,6 +35,10 @@ struct SafetyConfig {
   // robot close by stays in every frame, not only in the whole ones. 0: the
   // leaders only.
   double window = 2.0;
+  // The law's own motion where the camera does not look (BlindSpots:
+  // backward, and forward while the camera looks far off the heading) at most
+  // this fast [m/s]; faster only where a barrier needs it (SafetyFilter::filter).
+  double blind_speed = 0.3;
 };
 
 // A robot as the filter sees it, in the own dead-reckoned (odometry) frame.
@@ -101,6 +105,15 @@ struct SafetyOutcome {
 // only where a barrier needs it (safety_filter.cpp; docs/safety.md).
 enum class Rear { Seen, Unseen };
 
+// What the camera leaves unseen of the robot's own path (the controller
+// service, from each frame's pan): behind always, ahead when it looks far off
+// its heading. The law's own motion into it is limited to
+// SafetyConfig::blind_speed. None (ideal sensing, the world's exact
+// observations): nothing is unseen.
+struct BlindSpots {
+  bool ahead = false;
+};
+
 // One barrier condition, linear in the command: av v + aw omega >= b.
 struct SafetyConstraint {
   double av = 0.0, aw = 0.0, b = 0.0;
@@ -123,8 +136,14 @@ class SafetyFilter {
   // Filters the law's command `nominal` of a robot at pose `own` (odometry
   // frame) moving at (v, w), against `neighbours`. dt: the control period,
   // for the force and torque that go with a filtered (v, omega).
+  // `blind`: what the camera did not show, where the law's own motion keeps
+  // to cfg.blind_speed (none: no such limit).
   SafetyOutcome filter(const Command& nominal, const core::Pose2& own, double v, double w,
-                       const std::vector<Neighbour>& neighbours, double dt) const;
+                       const std::vector<Neighbour>& neighbours, double dt,
+                       const std::optional<BlindSpots>& blind = std::nullopt) const;
+  // The speeds [m/s] the law's own motion keeps to (before any barrier
+  // needs more): [v_min, v_max] from the rear and the blind spots.
+  Eigen::Vector2d blindBand(const std::optional<BlindSpots>& blind) const;
   // The barrier conditions filter() enforces (the unit tests look at them).
   std::vector<SafetyConstraint> constraints(const core::Pose2& own,
                                             const std::vector<Neighbour>& neighbours) const;
