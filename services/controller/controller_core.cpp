@@ -195,10 +195,30 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
     // slowing down safely ("leader lost"): keep its command.
     return primary;
   }
+  // Both leaders in one line of sight (|sin delta| < sin_delta_min, Remark
+  // 5.1.5): the spec's law only slows down there, and a follower behind the
+  // line through its leaders falls further behind along it, for good (seven.yaml's
+  // robot 6, caught up after a restart on the line through robots 1 and 3:
+  // never settled in 65 s). It follows one leader at its designed place
+  // instead, from where the two are apart again, until they are seen
+  // kSingularClear apart.
+  if (leaders_.size() != 2 || !all_visible) {
+    singular_ = false;
+  } else if (primary.status == control::CommandStatus::TwoLeaderSingular) {
+    singular_ = true;
+  } else if (singular_ && frame) {
+    const double delta = tracks_[leaders_[1]].last_beta - tracks_[leaders_[0]].last_beta;
+    if (std::abs(std::sin(delta)) >= std::max(kSingularClear, 2.0 * robot_.law.sin_delta_min))
+      singular_ = false;
+  }
   std::optional<int> alternative;
-  if (!all_visible) {
+  if (!all_visible || singular_) {
     if (declared_fallback_ && usable(*declared_fallback_, t)) {
       alternative = *declared_fallback_;
+    } else if (singular_) {
+      // The nearer one: in one line of sight it hides the other.
+      alternative = tracks_[leaders_[0]].view.ell <= tracks_[leaders_[1]].view.ell ? leaders_[0]
+                                                                                  : leaders_[1];
     } else if (leaders_.size() == 2) {
       for (int id : leaders_)
         if (usable(id, t)) alternative = id;  // Remark 5.1.5: keep the leader still in view

@@ -31,7 +31,8 @@ enum class Mode {
   Lf,          // a follower of one leader, in view
   TwoLf,       // a follower of two leaders, both in view
   LfFallback,  // a two-leader follower that lost one leader (Remark 5.1.5: from
-               // view, or it departed: kStoppedBelow), or a
+               // view, or it departed: kStoppedBelow) or sees both in one line
+               // of sight (kSingularClear), or a
                // follower whose leader is lost but its declared fallback is in
                // view: lf on that one, at its designed place
   Acquiring,   // a two-leader follower that has not yet seen one of its leaders:
@@ -147,6 +148,7 @@ class ControllerCore {
   std::optional<control::Command> turnToLook(double t, double v, const control::Command& law);
   double turned_ = 0.0;  // [rad] turned in place since every leader was last seen
   bool followed_ = false;  // some robot's spec names this one (leader or fallback)
+  bool singular_ = false;  // 2lf: its leaders in one line of sight (kSingularClear)
   double sweep_ = 0.0;  // turning round one way (+1/−1) for a leader lost in front, or 0
   std::optional<double> last_frame_;  // [s] sim time of the last frame (seen anything or not)
   core::Pose2 pose_;     // dead-reckoned from odometry (leader waypoints, neighbours)
@@ -161,6 +163,12 @@ class ControllerCore {
   int corrections_ = 0;
 };
 
+// A two-leader follower whose law found its leaders in one line of sight
+// (|sin delta| < law.sin_delta_min) follows one of them (the declared
+// fallback, else the nearer) at its designed place until it sees them with
+// |sin delta| at least this, or twice sin_delta_min (seven.yaml designs
+// 30 deg: 0.5).
+inline constexpr double kSingularClear = 0.3;
 // After this long without seeing a leader a two-leader follower falls back
 // to its other leader [s] (≈ 10 frames at 30 ms).
 inline constexpr double kLeaderLostAfter = 0.3;

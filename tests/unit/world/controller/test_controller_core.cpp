@@ -190,6 +190,30 @@ TEST(ControllerCore, TwoLeaderFollowerWaitsUntilItHasSeenBothLeaders) {
   EXPECT_LT(err.at(3), 0.05);
 }
 
+TEST(ControllerCore, TwoLeaderFollowerWithBothLeadersInOneLineOfSightFollowsTheNearerOne) {
+  // Robot 3 sees robots 1 and 2 at one bearing (beta = alpha + theta = 0, eq
+  // 5.4: sin delta = 0, singular for the 2lf law), robot 2 nearer: it follows
+  // robot 2 alone at its designed place (the 2lf law would only slow down,
+  // and behind its leaders' line it would fall back along it for good); its
+  // leaders seen apart again (sin delta 0.72 >= kSingularClear), 2lf again.
+  const auto sc = scenario::parseScenario(kThree);
+  controller_service::ControllerCore core(sc, 3);
+  using Seen = std::vector<controller_service::Seen>;
+  auto run = [&](int from, int to, const Seen& seen) {
+    for (int n = from; n < to; ++n)
+      core.step(n * 0.01, 0.0, 0.0, n % 3 ? std::nullopt : std::optional<Seen>(seen));
+  };
+  run(0, 100, {{1, 2.4, 0.1, -0.1}, {2, 1.2, 0.05, -0.05}});
+  EXPECT_EQ(core.mode(), controller_service::Mode::LfFallback);
+  ASSERT_TRUE(core.fallbackLeader().has_value());
+  EXPECT_EQ(*core.fallbackLeader(), 2);
+  // Apart, but not yet kSingularClear apart (sin 0.2): it keeps the fallback.
+  run(100, 200, {{1, 2.4, 0.1, 0.0}, {2, 1.2, 0.0, -0.1}});
+  EXPECT_EQ(core.mode(), controller_service::Mode::LfFallback);
+  run(200, 300, {{1, 2.4, 0.2, 0.2}, {2, 1.2, -0.2, -0.2}});
+  EXPECT_EQ(core.mode(), controller_service::Mode::TwoLf);
+}
+
 TEST(ControllerCore, FallbackTakesTheDesignedPlaceNotTheCurrentOne) {
   const auto sc = scenario::parseScenario(kThree);
   std::map<int, controller_service::Mode> modes;
