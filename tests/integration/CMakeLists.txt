@@ -111,5 +111,7 @@ visform_integration_test(swarm_faults_chaos swarm_faults_chaos_test.py DOMAIN 71
 visform_integration_test(swarm_faults_world swarm_faults_world_test.py DOMAIN 78 TIMEOUT 300)
 # A two-leader follower's leader killed under vision: it falls back (Remark 5.1.5).
 visform_integration_test(swarm_faults_fallback swarm_faults_fallback_test.py DOMAIN 82 TIMEOUT 300)
+# Paused past the command timeout: declared dead, revived by its services' answers.
+visform_integration_test(swarm_faults_pause swarm_faults_pause_test.py DOMAIN 87 TIMEOUT 300)
 set_tests_properties(swarm_faults_demo swarm_faults_seven swarm_faults_chaos swarm_faults_world
-                     swarm_faults_fallback PROPERTIES LABELS "integration;faults")
+                     swarm_faults_fallback swarm_faults_pause PROPERTIES LABELS "integration;faults")

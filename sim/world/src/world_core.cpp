@@ -76,6 +76,7 @@ std::vector<CameraShot> WorldCore::cameraTick(std::int64_t stamp_ns) {
                                        2 * std::int64_t{config_.ticks_per_frame} * config_.dt_ns;
     const bool due = live || r.frame_sent_ns < 0 || answered_last || lost ||
                      stamp_ns - r.frame_sent_ns >= config_.probe_ns;
+    if (config_.lockstep && !live && due) r.frame_probe_ns = stamp_ns;
     shots.push_back({r.id, r.window, due});
   }
   return shots;
@@ -87,6 +88,14 @@ bool WorldCore::odometryDue(int id, std::int64_t stamp_ns) {
     r.odom_probe_ns = -1;
     return true;
   }
+  // A camera robot's odometry probe goes with its camera's probe frame: it
+  // is revived by a cmd_vel and a pan command of about one tick, and its
+  // controller answers a camera tick after that frame's observations. Probes
+  // of their own (1 s from its death on, the frames' 1 s from its last frame,
+  // on camera ticks) never met: a robot declared dead for a stall of its
+  // services stayed dead while both answered (robots 4 and 7 of a vision
+  // chaos run on a loaded machine, until a restart of one of them).
+  if (r.camera) return r.frame_probe_ns == stamp_ns;
   if (r.odom_probe_ns >= 0 && stamp_ns - r.odom_probe_ns < config_.probe_ns) return false;
   r.odom_probe_ns = stamp_ns;
   return true;
@@ -161,6 +170,15 @@ bool WorldCore::recent(const Robot& r, std::int64_t stamp_ns) const {
   return stamp_ns + window >= r.tick_ns && stamp_ns <= r.tick_ns;
 }
 
+bool WorldCore::aliveAnswer(const Robot& r, std::int64_t stamp_ns) const {
+  // The world does not wait for a dead robot: its answer to the newest probe
+  // may come more than revive_ticks later (a whole frame drawn and searched,
+  // a controller resumed from a pause working through its backlog, while
+  // the others' ticks go on).
+  const std::int64_t probe = r.camera ? r.frame_probe_ns : r.odom_probe_ns;
+  return recent(r, stamp_ns) || (probe >= 0 && stamp_ns == probe);
+}
+
 void WorldCore::takeDuePan(Robot& r) {
   if (!r.wait || !r.wait->pan_frame) return;
   const auto it = r.pan_answers.find(*r.wait->pan_frame);
@@ -176,7 +194,7 @@ void WorldCore::onPanCommand(int id, const PanCommand& m) {
   Robot& r = robot(id);
   r.frame_answered_ns = std::max(r.frame_answered_ns, m.frame_ns);
   if (!world_.alive(id)) {
-    if (config_.lockstep && recent(r, m.frame_ns)) r.last_pan_answer_ns = m.frame_ns;
+    if (config_.lockstep && aliveAnswer(r, m.frame_ns)) r.last_pan_answer_ns = m.frame_ns;
     return;
   }
   if (!config_.lockstep) {
@@ -201,8 +219,8 @@ bool WorldCore::onCommand(int id, const VelocityCommand& c, WallTime now) {
       world_.revive(id, "cmd_vel again (realtime)");
     } else {
       const bool vision_back =
-          !r.camera || (r.last_pan_answer_ns >= 0 && recent(r, r.last_pan_answer_ns));
-      if (!recent(r, c.stamp_ns) || !vision_back) return false;
+          !r.camera || (r.last_pan_answer_ns >= 0 && aliveAnswer(r, r.last_pan_answer_ns));
+      if (!aliveAnswer(r, c.stamp_ns) || !vision_back) return false;
       world_.revive(id, "cmd_vel for t=" + seconds(c.stamp_ns) + " s" +
                             (r.camera ? " and its vision answers again" : ""));
     }
@@ -249,6 +267,7 @@ void WorldCore::declareDead(Robot& r, const std::string& why) {
   r.pan_answers.clear();
   r.window = {};
   r.wait.reset();
+  r.frame_probe_ns = -1;
 }
 
 WorldCore::Poll WorldCore::poll(int id, WallTime now) {

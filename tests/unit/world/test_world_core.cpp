@@ -478,14 +478,53 @@ TEST(WorldCore, InLockstepADeadRobotGetsFramesAndOdometryOnlyAsProbes) {
   Started s(lockstep());
   WorldCore& core = s.core;
   core.framesSent(0, core.cameraTick(0));
+  core.expect(1, 0, kT0, false);
   core.expect(2, 0, kT0, false);
+  ASSERT_EQ(core.poll(1, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
   ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
-  EXPECT_TRUE(core.odometryDue(2, 10 * kMs));  // the first after its death
-  EXPECT_FALSE(core.odometryDue(2, 20 * kMs));
+  // Robot 1 (no camera): every probe_ns from its death on.
+  EXPECT_TRUE(core.odometryDue(1, 10 * kMs));  // the first after its death
+  EXPECT_FALSE(core.odometryDue(1, 20 * kMs));
+  EXPECT_TRUE(core.odometryDue(1, 1010 * kMs));
   EXPECT_TRUE(core.odometryDue(3, 20 * kMs));  // a live robot: every tick
-  EXPECT_TRUE(core.odometryDue(2, 1010 * kMs));
+  // Robot 2 (a camera): on the ticks of its probe frames only.
+  EXPECT_FALSE(core.odometryDue(2, 10 * kMs));
   // Its vision answering at once does not bring the next frame sooner.
   core.onPanCommand(2, {0, 0.0, {}});
   EXPECT_FALSE(shotOf(core.cameraTick(30 * kMs), 2).draw);
-  EXPECT_TRUE(shotOf(core.cameraTick(1000 * kMs), 2).draw);
+  EXPECT_FALSE(core.odometryDue(2, 30 * kMs));
+  EXPECT_FALSE(core.odometryDue(2, 1010 * kMs));
+  EXPECT_TRUE(shotOf(core.cameraTick(1020 * kMs), 2).draw);
+  EXPECT_TRUE(core.odometryDue(2, 1020 * kMs));
+}
+
+TEST(WorldCore, ADeadCameraRobotWhoseServicesAnswerItsProbeTickIsRevived) {
+  // Declared dead for a stall (both services alive, late): its controller
+  // answers the probe frame's tick after that frame's observations, its
+  // vision that frame's pan command: alive again, however late they come.
+  Started s(lockstep());
+  WorldCore& core = s.core;
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(2, 0, kT0, false);
+  ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  core.world().takeEvents();
+  std::int64_t probe = -1;
+  for (std::int64_t t = 10 * kMs; t <= 1100 * kMs && probe < 0; t += 10 * kMs) {
+    const bool camera_tick = (t / kMs) % 30 == 0;
+    const auto shots = camera_tick ? core.cameraTick(t) : std::vector<CameraShot>{};
+    if (camera_tick) core.framesSent(t, shots);
+    core.expect(2, t, kT0, false);
+    if (core.odometryDue(2, t)) {
+      ASSERT_TRUE(camera_tick && shotOf(shots, 2).draw) << "odometry without a frame at t=" << t;
+      probe = t;
+    }
+  }
+  ASSERT_EQ(probe, 1020 * kMs);
+  // The answers come late (the world went on 50 ticks): the newest probe's still count.
+  core.expect(2, probe + 500 * kMs, kT0, false);
+  core.onPanCommand(2, {probe, 0.0, {}});
+  EXPECT_FALSE(core.onCommand(2, {probe - 30 * kMs, 0.0, 0.0}, kT0)) << "not a probe, not recent";
+  EXPECT_TRUE(core.onCommand(2, {probe, 0.0, 0.0}, kT0));
+  EXPECT_TRUE(core.world().alive(2));
+  EXPECT_EQ(eventsOf(core, "revived").size(), 1U);
 }

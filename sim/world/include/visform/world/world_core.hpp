@@ -63,7 +63,8 @@ struct ProtocolConfig {
   // surviving service works through what came while the robot was dead.
   double rejoin_grace_s = 10.0;
   // Lockstep: a dead robot is alive again once its services answer a tick
-  // at most this many ticks old (at least two camera periods).
+  // at most this many ticks old (at least two camera periods), or the
+  // newest probe (odometryDue) however late.
   std::int64_t revive_ticks = 10;
   int ticks_per_frame = 3;
 };
@@ -129,7 +130,9 @@ class WorldCore {
   // Whether robot id's odometry of stamp_ns is sent: always, but a dead
   // robot's in lockstep only every probe_ns (from its death on), like its
   // frames, so that what its surviving services get while it is dead is the
-  // same on every run (they answer those samples before it rejoins).
+  // same on every run (they answer those samples before it rejoins); a
+  // camera robot's with its probe frames (cameraTick(stamp_ns) first), so
+  // that both of its services answer one tick.
   bool odometryDue(int id, std::int64_t stamp_ns);
   // The shots of cameraTick(stamp_ns) were sent to be drawn / were dropped.
   void framesSent(std::int64_t stamp_ns, const std::vector<CameraShot>& shots);
@@ -204,6 +207,7 @@ class WorldCore {
     // rejoin(): restarted services whose first answer is still to come.
     bool rejoin_vision = false, rejoin_controller = false;
     std::int64_t odom_probe_ns = -1;  // lockstep, dead: the last odometry sent
+    std::int64_t frame_probe_ns = -1;  // lockstep, dead: the last camera tick that drew
     bool lastFrameUnanswered() const {
       return frame_sent_ns >= 0 && frame_answered_ns < frame_sent_ns;
     }
@@ -211,6 +215,8 @@ class WorldCore {
   Robot& robot(int id);
   const Robot& robot(int id) const;
   bool recent(const Robot& r, std::int64_t stamp_ns) const;
+  // A dead robot's answer that shows it alive: recent, or to its newest probe.
+  bool aliveAnswer(const Robot& r, std::int64_t stamp_ns) const;
   void takeDuePan(Robot& r);
   void apply(Robot& r, const VelocityCommand& c, WallTime now);
   void declareDead(Robot& r, const std::string& why);
