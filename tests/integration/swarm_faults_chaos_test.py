@@ -7,7 +7,13 @@ last recovery in its chain. --measure oracle, so that it fits the test budget (e
 process kind but the world is then the controllers; the vision services'
 campaign is the longer documented run, README "Fault experiments").
 Skipped (77; under CI=true a failure) when not built.
+
+usage: swarm_faults_chaos_test.py [--vision] [--keep DIR]
+  --vision    vision in the loop (no --measure oracle): the longer documented
+              run of deploy/swarm.md, "Fault campaigns: what they measured"
+  --keep DIR  the run folder at DIR (kept) instead of a temporary one
 """
+import argparse
 import math
 import os
 import shutil
@@ -22,22 +28,30 @@ from fault_helpers import (BIN, SWARM, complete, fault_lines, leftover_processes
 from swarm_helpers import Checks, load_json, wait_running  # noqa: E402
 
 check = Checks()
-BOUND_S = 170  # wall seconds the whole run may take
+BOUND_S = 170  # wall seconds the whole run may take (oracle)
+BOUND_VISION_S = 600  # with vision in the loop: every frame drawn and searched
 VMAX = 1.6  # seven.yaml
 ELL_D = {2: 1.3454, 3: 1.3454, 4: 1.3454, 7: 1.5811}  # seven.yaml's lf specs
 
 
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--vision", action="store_true", help="vision in the loop (the longer documented run)")
+    ap.add_argument("--keep", metavar="DIR", help="the run folder at DIR (kept)")
+    args = ap.parse_args()
     rc = ready()
     if rc is not None:
         return rc
+    bound = BOUND_VISION_S if args.vision else BOUND_S
     with workspace("faults-chaos") as (tmp, env):
         scen = scenario_copy(tmp, "seven-chaos.yaml", "seven.yaml", "\nworld: {command_timeout: 1.0}\n",
                              replace=[("duration: 30", "duration: 72")])
-        run = os.path.join(tmp, "run")
+        run = os.path.abspath(args.keep) if args.keep else os.path.join(tmp, "run")
         t0 = time.monotonic()
+        measure = [] if args.vision else ["--measure", "oracle"]
         p = subprocess.Popen([SWARM, "up", scen, "--build", BIN, "--out", run, "--mode", "lockstep",
-                              "--measure", "oracle", "--no-plots", "--timeout", str(BOUND_S)],
+                              *measure, "--no-plots", "--timeout", str(bound)],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
         check(wait_running(run, p, 0.5), "the swarm runs")
         # 0.35 kills per simulated second: ~21 over 60 s, one every ~3 s. At
@@ -47,7 +61,7 @@ def main():
                            capture_output=True, text=True, env=env, timeout=30)
         check(c.returncode == 0, f"swarm chaos accepted ({c.stdout.strip()}{c.stderr.strip()})")
         try:
-            out, _ = p.communicate(timeout=BOUND_S + 60)
+            out, _ = p.communicate(timeout=bound + 60)
         except subprocess.TimeoutExpired:
             p.kill()
             out, _ = p.communicate()
@@ -69,7 +83,10 @@ def main():
         status = load_json(os.path.join(run, "status.json"))
         check(status.get("state") == "done" and not status.get("dead"), f"ran to its end, nobody dead ({status})")
         err = table(os.path.join(run, "errors.csv"))
-        leaders = {f["id"]: f["leaders"] for f in load_json(os.path.join(run, "summary.json"))["followers"]}
+        summary = load_json(os.path.join(run, "summary.json"))
+        leaders = {f["id"]: f["leaders"] for f in summary["followers"]}
+        print(f"collision episodes {summary.get('collisions')}, closest approach "
+              f"{summary.get('min_pair_distance_m')} m")
 
         def upstream(k):
             out = {k}
@@ -113,7 +130,7 @@ def main():
                   f"robot {fid} back in spec {took if took is None else round(took, 2)} s (<= 5 s; "
                   f"{d:.2f} m from its place, {VMAX - v_slot:.2f} m/s to spare) after the last recovery "
                   f"in its chain (t={last:.2f} s)")
-        if check.failures:  # kept for a look: the temporary folder goes
+        if check.failures and not args.keep:  # kept for a look: the temporary folder goes
             keep = os.path.join(tempfile.gettempdir(), f"visform-faults-chaos-failed-{os.getpid()}")
             shutil.copytree(run, keep, ignore=shutil.ignore_patterns("*.csv"), dirs_exist_ok=True)
             print(f"run folder kept in {keep} (without its CSV files)")
