@@ -161,7 +161,9 @@ class ControllerCore {
   control::NeighbourMemory neighbours_{0.0};
   std::optional<control::BlindSpots> blind_;  // the last frame's, when its pan is known
   double blind_pan_ = 0.0;     // |pan| beyond which ahead is blind [rad] (kBlindBeyond)
-  bool placed_ = false;        // it has been near its place (kPlacedWithin)
+  bool placed_ = false;        // it has held its place (kPlacedWithin, kPlacedFor)
+  std::optional<double> near_since_;  // [s] near its place in every frame since
+  bool leaders_seen_ = false;         // all its leaders were in view once
   control::SafetyOutcome safety_outcome_;
   std::map<int, Eigen::Vector2d> half_bodies_;  // every robot's, from the scenario
   Mode mode_ = Mode::Leader;
@@ -218,14 +220,18 @@ inline constexpr double kLookAroundFrames = 1.0;  // [s]
 // the heading kBlindBeyond outside the image (the bench's wedge, leaders 30°
 // off), or the follower's designed leader bearings plus kBlindMargin
 // (seven.yaml's robot 2 has its leader 48° off by design and looks 54-61° off
-// on the circle). It applies once the follower has been near its place
-// (within kPlacedWithin of its spec): a follower that held its place and now
-// looks at a leader beside or behind it is in a formation that broke up, and
-// where one does robots are everywhere. Before, it is on its way from the
+// on the circle). It applies once the follower has held its place (within
+// kPlacedWithin of its spec in every frame for kPlacedFor, or from the first
+// sight of its leaders on: a formation that starts formed; a follower that
+// weaves about its place, as over a link that delays its commands, has not
+// held it): one that held its place and now looks at a leader beside or
+// behind it is in a formation that broke up, and where one does robots are
+// everywhere. Before, it is on its way from the
 // scenario's start pose, which the scenario's author laid out (§5.5: beside
 // its leader, 90° off, with an empty path ahead).
 inline constexpr double kBlindBeyond = 0.5236;  // [rad]
 inline constexpr double kPlacedWithin = 0.25;   // [m] on ell, [rad] on alpha
+inline constexpr double kPlacedFor = 1.0;       // [s]
 inline constexpr double kBlindMargin = 0.35;    // [rad]
 
 }  // namespace visform::controller_service
