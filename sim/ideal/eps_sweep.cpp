@@ -1,5 +1,5 @@
 // visform-eps-sweep: settle time of a scenario's followers against the HGO's
-// epsilon, for several measurement periods (README, "Choosing epsilon").
+// epsilon, for several measurement periods (docs/tools.md, docs/formations.md).
 // It shows the sampled-data trap: with held measurements a very small epsilon
 // re-converges to each held sample and estimates rates of about zero.
 

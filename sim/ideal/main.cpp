@@ -1,4 +1,4 @@
-// visform-sim: the ideal-sensing formation simulator (README, "visform-sim").
+// visform-sim: the ideal-sensing formation simulator (docs/tools.md, "visform-sim").
 
 #include <chrono>
 #include <cstdio>

@@ -1,4 +1,4 @@
-// visform-scenario-info --check as a user runs it (README, "visform-scenario-info").
+// visform-scenario-info --check as a user runs it (docs/tools.md, "visform-scenario-info").
 
 #include <fstream>
 

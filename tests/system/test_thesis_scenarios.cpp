@@ -1,5 +1,5 @@
 // Every shipped §5.5 scenario, run through visform-sim, meets the acceptance
-// bounds of the thesis reproduction (README, "Reproducing chapter 5").
+// bounds of the thesis reproduction (docs/formations.md, "Chapter 5 with ideal sensing").
 
 #include <algorithm>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #pragma once
 // A scenario: the robots, their formation graph and laws, time, sensing and
-// the world around them, as read from a YAML file (format: README.md, "Scenario
-// format"). Every program of visform takes one.
+// the world around them, as read from a YAML file (format: docs/scenario-format.md;
+// README, "Scenario format"). Every program of visform takes one.
 
 #include <cstdint>
 #include <optional>
