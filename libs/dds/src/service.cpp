@@ -36,6 +36,10 @@ void StatusWriter::write(const ServiceState& state) {
   impl_->writer.write(s);
 }
 
+bool StatusWriter::waitForReaders(int count, std::chrono::milliseconds timeout) const {
+  return impl_->writer.waitForReaders(count, timeout);
+}
+
 void serve(Pump& pump, const ShutdownSignal& shutdown, StatusWriter& status,
            const std::function<ServiceState()>& state,
            const std::function<void()>& stopCallbacks) {

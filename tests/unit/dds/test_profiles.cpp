@@ -11,6 +11,7 @@
 #include "visform/dds/error.hpp"
 #include "visform/dds/participant.hpp"
 #include "test_domain.hpp"
+#include "test_match.hpp"
 #include "visform/dds/topics.hpp"
 
 namespace visform::dds {
@@ -77,7 +78,7 @@ TEST(Profiles, XmlParticipantTalksToCodeParticipant) {
   Participant xml(opts(test::domain(), kProfiles + "localhost.xml"));
   auto w = xml.makeWriter<T>(topics::cmdVel(1), qos::observations());
   auto r = code.makeReader<T>(topics::cmdVel(1), qos::observations());
-  ASSERT_TRUE(w.waitForReaders(1, std::chrono::milliseconds(5000)));
+  ASSERT_TRUE(test::matchedBothWays(w, r, std::chrono::milliseconds(5000)));
   geometry_msgs::msg::dds_::TwistStamped_ m;
   m.twist().linear().x(0.42);
   ASSERT_TRUE(w.write(m));

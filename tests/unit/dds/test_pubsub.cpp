@@ -14,6 +14,7 @@
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
 #include "test_domain.hpp"
+#include "test_match.hpp"
 #include "visform/dds/topics.hpp"
 
 namespace visform::dds {
@@ -44,8 +45,7 @@ TEST(PubSub, ReliableCommandsArriveInOrder) {
   EXPECT_EQ(a.name(), "robot1/controller");
   auto w = a.makeWriter<TwistType>(topics::cmdVel(1), qos::observations());
   auto r = b.makeReader<TwistType>(topics::cmdVel(1), qos::observations());
-  ASSERT_TRUE(w.waitForReaders(1, kMatch));
-  ASSERT_TRUE(r.waitForWriters(1, kMatch));
+  ASSERT_TRUE(test::matchedBothWays(w, r, kMatch));
   EXPECT_FALSE(r.take().has_value());
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(w.write(twist(0.1 * i, -0.2 * i, 10'000'000LL * i)));
   for (int i = 0; i < 5; ++i) {
@@ -80,10 +80,7 @@ TEST(PubSub, PartitionsIsolateRobots) {
     return o;
   }());
   auto rw = c.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel(), {topics::robotPartition(1)});
-  // Both sides matched before writing: a volatile writer that has not yet
-  // matched the reader sends it nothing (this raced under load in CI).
-  ASSERT_TRUE(rw.waitForWriters(1, kMatch));
-  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  ASSERT_TRUE(test::matchedBothWays(w, rw, kMatch));
   ASSERT_TRUE(w.write(twist(1.0, 0.0, 1)));
   EXPECT_TRUE(rw.waitForSample(milliseconds(2000)).has_value());
   EXPECT_FALSE(r.waitForSample(milliseconds(300)).has_value());
@@ -100,7 +97,7 @@ TEST(PubSub, FullRgbFrameArrives) {
   Participant vision(options("vision", 4, test::domain()));
   auto w = world.makeWriter<ImageType>(topics::image(4), qos::image(true), {topics::robotPartition(4)});
   auto r = vision.makeReader<ImageType>(topics::image(4), qos::image(true));
-  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  ASSERT_TRUE(test::matchedBothWays(w, r, kMatch));
   sensor_msgs::msg::dds_::Image_ img;
   img.width(640);
   img.height(480);
@@ -132,7 +129,7 @@ TEST(PubSub, FullRgbFramesOverUdpOnly) {
   Participant vision(udpOnly(options("vision", 5, test::domain())));
   auto w = world.makeWriter<ImageType>(topics::image(5), qos::image(true), {topics::robotPartition(5)});
   auto r = vision.makeReader<ImageType>(topics::image(5), qos::image(true));
-  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  ASSERT_TRUE(test::matchedBothWays(w, r, kMatch));
   sensor_msgs::msg::dds_::Image_ img;
   img.width(640);
   img.height(480);
@@ -177,7 +174,7 @@ TEST(PubSub, ObservationsSequence) {
   Participant controller(options("controller", 3, test::domain()));
   auto w = vision.makeWriter<ObsType>(topics::observations(3), qos::observations());
   auto r = controller.makeReader<ObsType>(topics::observations(3), qos::observations());
-  ASSERT_TRUE(w.waitForReaders(1, kMatch));
+  ASSERT_TRUE(test::matchedBothWays(w, r, kMatch));
   visform::msg::Observations obs;
   obs.observer(3);
   obs.frame_seq(17);
@@ -212,7 +209,7 @@ TEST(PubSub, StatusLivelinessFollowsWrites) {
   Participant b(options("launcher_side", 1, test::domain()));
   auto w = a.makeWriter<visform::msg::ServiceStatusPubSubType>(topics::status(1), qos::status());
   auto r = b.makeReader<visform::msg::ServiceStatusPubSubType>(topics::status(1), qos::status());
-  ASSERT_TRUE(r.waitForWriters(1, kMatch));
+  ASSERT_TRUE(test::matchedBothWays(w, r, kMatch));
   visform::msg::ServiceStatus s;
   s.service("controller");
   const auto until = [](auto pred, milliseconds timeout) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "test_domain.hpp"
+#include "test_match.hpp"
 #include "visform/dds/error.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
@@ -111,10 +112,7 @@ TEST(ReceiveOverUdp, ReadersAdvertiseUdpOnlyAndReceive) {
   for (auto k : reader_kinds) EXPECT_EQ(k, LOCATOR_KIND_UDPv4);
 
   auto w = robot.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
-  // Both sides of the match: a best-effort reader drops samples of a writer
-  // it has not matched yet (failed once under ctest -j2 on a fresh clone).
-  ASSERT_TRUE(w.waitForReaders(1, milliseconds(5000)));
-  ASSERT_TRUE(r.waitForWriters(1, milliseconds(5000)));
+  ASSERT_TRUE(test::matchedBothWays(w, r, milliseconds(5000)));
   geometry_msgs::msg::dds_::TwistStamped_ m;
   m.header().stamp(toTime(42'000'000));
   m.twist().linear().x(0.25);
@@ -168,12 +166,8 @@ TEST(ReceiveOverUdp, CallbackWaitsForAnotherReadersSample) {
   auto second = p.makeReader<TwistType>(topics::cmdVel(1), qos::cmdVel());
   auto w1 = peer.makeWriter<TwistType>(topics::odom(1), qos::cmdVel());
   auto w2 = peer.makeWriter<TwistType>(topics::cmdVel(1), qos::cmdVel());
-  // Both sides matched: a best-effort reader drops samples of writers it has
-  // not matched yet.
-  ASSERT_TRUE(w1.waitForReaders(1, milliseconds(5000)));
-  ASSERT_TRUE(w2.waitForReaders(1, milliseconds(5000)));
-  ASSERT_TRUE(first.waitForWriters(1, milliseconds(5000)));
-  ASSERT_TRUE(second.waitForWriters(1, milliseconds(5000)));
+  ASSERT_TRUE(test::matchedBothWays(w1, first, milliseconds(5000)));
+  ASSERT_TRUE(test::matchedBothWays(w2, second, milliseconds(5000)));
 
   std::mutex m;
   std::condition_variable cv;

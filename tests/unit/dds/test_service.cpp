@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "test_domain.hpp"
+#include "test_match.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/qos.hpp"
 #include "visform/dds/service.hpp"
@@ -35,7 +36,9 @@ TEST(Serve, WritesTheStatusEachPeriodThenShuttingDownAndStopsTheCallbacks) {
   Participant launcher(options("launcher", 4));
   StatusWriter status(service, 4, "vision");
   auto reader = launcher.makeReader<StatusType>(topics::status(4), qos::status());
-  ASSERT_TRUE(reader.waitForWriters(1, milliseconds(5000)));
+  // The first status (heartbeat 1) is written at once: a writer that has
+  // not matched the reader yet would send it nothing.
+  ASSERT_TRUE(test::matchedBothWays(status, reader, milliseconds(5000)));
   std::atomic<int> work_runs{0}, state_calls{0};
   bool stopped = false;
   Pump pump([&] { ++work_runs; });

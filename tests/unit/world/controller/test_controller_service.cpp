@@ -11,9 +11,9 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include "../service_process.hpp"
+#include "test_match.hpp"
 #include "visform/dds/odometry.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
@@ -44,12 +44,17 @@ struct PlayedWorld {
     o.profile_file.clear();
     return o;
   }
-  // Odometry and cmd_vel matched; best effort: the match is let settle both ways.
+  // Odometry and cmd_vel matched on this side.
   bool matched() {
-    const bool ok =
-        odom.waitForReaders(1, milliseconds(10000)) && cmd.waitForWriters(1, milliseconds(10000));
-    std::this_thread::sleep_for(milliseconds(200));
-    return ok;
+    return odom.waitForReaders(1, milliseconds(10000)) && cmd.waitForWriters(1, milliseconds(10000));
+  }
+  // The first tick's answer. Odometry is best effort, and whether the
+  // controller's reader has matched our writer cannot be seen from this
+  // process: the tick is sent again until answered, as the world does.
+  std::optional<Twist> firstAnswer(std::int64_t stamp_ns) {
+    return dds::test::untilAnswered(
+        [&] { odom.write(dds::makeOdometry(2, {stamp_ns, 0.0, 0.0}, {})); },
+        [&](milliseconds wait) { return cmd.waitForSample(wait); }, milliseconds(10000));
   }
   test::ServiceProcess controller;
   dds::Participant world;
@@ -62,11 +67,16 @@ TEST(ControllerService, AnswersEachTickAndARepeatedTickWithTheSameCommand) {
   ASSERT_TRUE(w.controller.started());
   ASSERT_TRUE(w.matched());
 
-  auto tick = [&](std::int64_t stamp_ns) {
+  // Tick `stamp_ns`'s answer; answers to firstAnswer's repeated sends of an
+  // earlier tick may still come, and are skipped.
+  auto tick = [&](std::int64_t stamp_ns) -> std::optional<Twist> {
     EXPECT_TRUE(w.odom.write(dds::makeOdometry(2, {stamp_ns, 0.0, 0.0}, {})));
-    return w.cmd.waitForSample(milliseconds(3000));
+    const auto end = std::chrono::steady_clock::now() + milliseconds(3000);
+    while (auto a = w.cmd.waitForSample(end - std::chrono::steady_clock::now()))
+      if (dds::toNanoseconds(a->header().stamp()) == stamp_ns) return a;
+    return std::nullopt;
   };
-  const std::optional<Twist> first = tick(0);
+  const std::optional<Twist> first = w.firstAnswer(0);
   ASSERT_TRUE(first.has_value());
   EXPECT_EQ(dds::toNanoseconds(first->header().stamp()), 0);
   // The leader follows its circle (v 0.5, w 0.2), from rest: a finite command.
@@ -117,10 +127,8 @@ TEST(ControllerService, AFollowersCmdVelAppearsOnceItsVisionIsThere) {
   auto observations = vision.makeWriter<visform::msg::ObservationsPubSubType>(
       dds::topics::observations(2), dds::qos::observations());
   ASSERT_TRUE(w.cmd.waitForWriters(1, milliseconds(10000)));
-  std::this_thread::sleep_for(milliseconds(200));  // best effort: let the match settle both ways
   // Not a camera tick: no frame to wait for.
-  ASSERT_TRUE(w.odom.write(dds::makeOdometry(2, {10'000'000, 0.0, 0.0}, {})));
-  EXPECT_TRUE(w.cmd.waitForSample(milliseconds(3000)).has_value());
+  EXPECT_TRUE(w.firstAnswer(10'000'000).has_value());
   EXPECT_EQ(w.controller.stop(), 0);
 }
 

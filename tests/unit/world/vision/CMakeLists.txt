@@ -6,6 +6,8 @@ target_include_directories(test_vision_core PRIVATE ${PROJECT_SOURCE_DIR}/tests/
 # The vision process against a world played by the test (DDS, one process).
 if(TARGET visform-vision)
   visform_test(test_vision_service SOURCES test_vision_service.cpp DEPS visform::dds visform::vision LABELS system)
-  target_include_directories(test_vision_service PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/vision)
+  # face_scene.hpp of the vision tests; test_match.hpp of the DDS tests.
+  target_include_directories(test_vision_service PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/vision
+                             ${PROJECT_SOURCE_DIR}/tests/unit/dds)
   add_dependencies(test_vision_service visform-vision)
 endif()

@@ -16,6 +16,7 @@
 
 #include "../service_process.hpp"
 #include "face_scene.hpp"
+#include "test_match.hpp"
 #include "visform/dds/participant.hpp"
 #include "visform/dds/time.hpp"
 #include "visform/dds/topics.hpp"
@@ -133,23 +134,27 @@ TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
   // lost (images, best effort) or comes with the next heartbeat (pan,
   // seconds later): whole frames and their states until an answer shows
   // both paths (its angle is the states' 0.3).
-  bool ready = false;
-  for (int k = 0; k < 100 && !ready; ++k) {
-    visform::msg::Pan s;
-    s.stamp(dds::toTime(0));
-    s.angle(0.3);
-    ASSERT_TRUE(pan.write(s));
-    sensor_msgs::msg::dds_::Image_ whole;
-    whole.width(640);
-    whole.height(480);
-    whole.step(640);
-    whole.encoding("mono8");
-    whole.data(std::vector<std::uint8_t>(640 * 480, 128));
-    ASSERT_TRUE(image.write(whole));
-    const auto a = pan_cmd.waitForSample(milliseconds(100));
-    ready = a && a->angle() == 0.3;
-  }
-  ASSERT_TRUE(ready) << "the service never answered with the pan state";
+  const auto ready = dds::test::untilAnswered(
+      [&] {
+        visform::msg::Pan s;
+        s.stamp(dds::toTime(0));
+        s.angle(0.3);
+        EXPECT_TRUE(pan.write(s));
+        sensor_msgs::msg::dds_::Image_ whole;
+        whole.width(640);
+        whole.height(480);
+        whole.step(640);
+        whole.encoding("mono8");
+        whole.data(std::vector<std::uint8_t>(640 * 480, 128));
+        EXPECT_TRUE(image.write(whole));
+      },
+      [&](milliseconds wait) -> std::optional<visform::msg::Pan> {
+        auto a = pan_cmd.waitForSample(wait);
+        if (a && a->angle() == 0.3) return a;
+        return std::nullopt;
+      },
+      milliseconds(10000), milliseconds(100));
+  ASSERT_TRUE(ready.has_value()) << "the service never answered with the pan state";
   std::this_thread::sleep_for(milliseconds(200));
   pan_cmd.takeAll();  // answers to the other warm-up frames
   sensor_msgs::msg::dds_::Image_ m;

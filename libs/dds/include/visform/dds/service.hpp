@@ -39,6 +39,8 @@ class StatusWriter {
   ~StatusWriter();
   StatusWriter(StatusWriter&&) noexcept;
   void write(const ServiceState& state);
+  // True once at least `count` readers (a launcher's) matched, false after `timeout`.
+  bool waitForReaders(int count, std::chrono::milliseconds timeout) const;
 
  private:
   struct Impl;
