@@ -203,13 +203,14 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
     const formation::Spec& spec = *robot_.follow;
     const auto& a = tracks_.at(leaders_[0]).view;
     const double second = leaders_.size() == 1 ? a.alpha : tracks_.at(leaders_[1]).view.ell;
-    const bool near = a.valid && std::abs(a.ell - spec.ell) < kPlacedWithin &&
-                      std::abs(second - spec.second) < kPlacedWithin;
-    if (!near) near_since_.reset();
+    const double off = a.valid ? std::max(std::abs(a.ell - spec.ell), std::abs(second - spec.second))
+                               : std::numeric_limits<double>::infinity();
+    if (off >= kPlacedWithin) near_since_.reset();
     else if (!near_since_) near_since_ = t;
-    // Near it at the first sight of its leaders: the scenario started the
-    // formation formed (the bench's wedge).
-    placed_ = near_since_ && (!leaders_seen_ || t - *near_since_ >= kPlacedFor - 1e-9);
+    // In its place at the first sight of its leaders: the scenario started
+    // the formation formed (the bench's wedge).
+    placed_ = (!leaders_seen_ && off < kStartedWithin) ||
+              (near_since_ && t - *near_since_ >= kPlacedFor - 1e-9);
   }
   leaders_seen_ = leaders_seen_ || all_visible;
   const bool never_seen_one = std::any_of(

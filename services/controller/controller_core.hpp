@@ -221,17 +221,19 @@ inline constexpr double kLookAroundFrames = 1.0;  // [s]
 // off), or the follower's designed leader bearings plus kBlindMargin
 // (seven.yaml's robot 2 has its leader 48° off by design and looks 54-61° off
 // on the circle). It applies once the follower has held its place (within
-// kPlacedWithin of its spec in every frame for kPlacedFor, or from the first
-// sight of its leaders on: a formation that starts formed; a follower that
-// weaves about its place, as over a link that delays its commands, has not
-// held it): one that held its place and now looks at a leader beside or
-// behind it is in a formation that broke up, and where one does robots are
-// everywhere. Before, it is on its way from the
-// scenario's start pose, which the scenario's author laid out (§5.5: beside
-// its leader, 90° off, with an empty path ahead).
+// kPlacedWithin of its spec in every frame for kPlacedFor, or within
+// kStartedWithin at the first sight of its leaders: a formation that starts
+// formed, as the bench's wedge): one that held its place and now looks at a
+// leader beside or behind it is in a formation that broke up, and where one
+// does robots are everywhere. Before, it is on its way from the scenario's
+// start pose, which the scenario's author laid out (§5.5: beside its leader,
+// 90° off, with an empty path ahead). A follower that weaves about its place,
+// as over a link that delays its commands (swarm_netfaults' demo: its pan
+// swings 0.5-1.5 rad), has not held it.
 inline constexpr double kBlindBeyond = 0.5236;  // [rad]
-inline constexpr double kPlacedWithin = 0.25;   // [m] on ell, [rad] on alpha
-inline constexpr double kPlacedFor = 1.0;       // [s]
+inline constexpr double kPlacedWithin = 0.15;   // [m] on ell, [rad] on alpha
+inline constexpr double kPlacedFor = 2.0;       // [s]
+inline constexpr double kStartedWithin = 0.05;  // [m], [rad]
 inline constexpr double kBlindMargin = 0.35;    // [rad]
 
 }  // namespace visform::controller_service
