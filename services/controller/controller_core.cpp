@@ -54,6 +54,7 @@ ControllerCore::ControllerCore(const scenario::Scenario& sc, int robot)
     neighbours_ = control::NeighbourMemory(sc.safety.memory);
     for (const auto& r : sc.robots) half_bodies_[r.id] = half(r.body);
     blind_pan_ = 0.5 * sc.camera.hfov_deg * M_PI / 180.0 + kBlindBeyond;
+    blind_ahead_ = sc.safety.blind == control::SafetyConfig::Blind::All;
   }
   if (robot_.isLeader()) {
     leader_ = std::make_unique<control::LeaderController>(*robot_.trajectory, robot_.limits);
@@ -137,7 +138,7 @@ control::Command ControllerCore::step(double t, double v, double w,
       neighbours_.see(t, pose_, robot_.limits.d, s.id, s.ell, s.alpha, s.theta);
     blind_.reset();
     if (std::isfinite(pan)) {
-      blind_ = control::BlindSpots{placed_ && std::abs(core::wrapAngle(pan)) > blind_pan_};
+      blind_ = control::BlindSpots{blind_ahead_ && placed_ && std::abs(core::wrapAngle(pan)) > blind_pan_};
     }
   }
   std::vector<control::Neighbour> around = neighbours_.at(t, pose_.position());

@@ -160,6 +160,7 @@ class ControllerCore {
   std::optional<control::SafetyFilter> safety_;
   control::NeighbourMemory neighbours_{0.0};
   std::optional<control::BlindSpots> blind_;  // the last frame's, when its pan is known
+  bool blind_ahead_ = false;   // safety.blind: all
   double blind_pan_ = 0.0;     // |pan| beyond which ahead is blind [rad] (kBlindBeyond)
   bool placed_ = false;        // it has held its place (kPlacedWithin, kPlacedFor)
   std::optional<double> near_since_;  // [s] near its place in every frame since

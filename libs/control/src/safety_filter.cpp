@@ -283,10 +283,10 @@ std::vector<SafetyConstraint> SafetyFilter::constraints(
 
 Eigen::Vector2d SafetyFilter::blindBand(const std::optional<BlindSpots>& blind) const {
   double lo = rear_ == Rear::Unseen ? 0.0 : -limits_.vmax, hi = limits_.vmax;
-  if (!blind) return {lo, hi};
+  if (!blind || cfg_.blind == SafetyConfig::Blind::Off) return {lo, hi};
   const double slow = std::min(cfg_.blind_speed, limits_.vmax);
   lo = std::max(lo, -slow);  // behind is never in the image
-  if (blind->ahead) hi = slow;
+  if (blind->ahead && cfg_.blind == SafetyConfig::Blind::All) hi = slow;
   return {lo, hi};
 }
 

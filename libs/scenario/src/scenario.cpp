@@ -58,6 +58,14 @@ control::SafetyConfig readSafety(MapReader m, control::SafetyConfig s) {
   s.leaders = m.boolean("leaders", s.leaders);
   s.window = m.nonNegative("window", s.window);
   s.blind_speed = m.nonNegative("blind_speed", s.blind_speed);
+  const std::string blind = m.choice("blind", s.blind == control::SafetyConfig::Blind::All ? "all"
+                                             : s.blind == control::SafetyConfig::Blind::Reverse
+                                                 ? "reverse"
+                                                 : "off",
+                                     {"off", "reverse", "all"});
+  s.blind = blind == "all"       ? control::SafetyConfig::Blind::All
+            : blind == "reverse" ? control::SafetyConfig::Blind::Reverse
+                                 : control::SafetyConfig::Blind::Off;
   m.finish();
   return s;
 }

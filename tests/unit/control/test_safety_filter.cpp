@@ -286,6 +286,13 @@ TEST(SafetyFilter, ACameraThatLooksAheadDoesNotReverseBlind) {
 
 TEST(SafetyFilter, WhatTheCameraDidNotShowIsDrivenIntoAtBlindSpeedOnly) {
   SafetyConfig cfg;  // blind_speed 0.3
+  // Off by default: the law's command passes.
+  Command fast_back;
+  fast_back.v = -1.0;
+  EXPECT_FALSE(SafetyFilter(cfg, RobotLimits{})
+                   .filter(fast_back, {0, 0, 0}, -0.5, 0.0, {}, kDt, BlindSpots{true})
+                   .active);
+  cfg.blind = SafetyConfig::Blind::All;
   SafetyFilter filter(cfg, RobotLimits{});
   Command ahead;
   ahead.v = 1.2;
@@ -314,6 +321,12 @@ TEST(SafetyFilter, WhatTheCameraDidNotShowIsDrivenIntoAtBlindSpeedOnly) {
   out = filter.filter(ahead, {0, 0, 0}, 0.5, 0.0, {n}, kDt, behind);
   EXPECT_NEAR(out.command.v, -1.0 + 2.0 * (0.6 - 0.55 - kDistanceMargin), 1e-6);
   EXPECT_LT(out.command.v, -0.3);
+  // Reverse: behind only.
+  SafetyConfig rev = cfg;
+  rev.blind = SafetyConfig::Blind::Reverse;
+  EXPECT_FALSE(SafetyFilter(rev, RobotLimits{}).filter(ahead, {0, 0, 0}, 1.0, 0.0, {}, kDt, around).active);
+  EXPECT_NEAR(SafetyFilter(rev, RobotLimits{}).filter(back, {0, 0, 0}, -0.5, 0.0, {}, kDt, around).command.v,
+              -0.3, 1e-9);
   // blind_speed 0: no blind motion at all.
   cfg.blind_speed = 0.0;
   EXPECT_NEAR(

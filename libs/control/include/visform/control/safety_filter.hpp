@@ -35,9 +35,16 @@ struct SafetyConfig {
   // robot close by stays in every frame, not only in the whole ones. 0: the
   // leaders only.
   double window = 2.0;
-  // The law's own motion where the camera does not look (BlindSpots:
-  // backward, and forward while the camera looks far off the heading) at most
-  // this fast [m/s]; faster only where a barrier needs it (SafetyFilter::filter).
+  // Blind motion (BlindSpots, docs/safety.md "Blind motion"): the law's own
+  // motion where the camera does not look at most blind_speed [m/s], faster
+  // only where a barrier needs it. Reverse: backward (behind is never in the
+  // image); All: also forward while a follower that held its place looks far
+  // off its heading (services/controller kBlindBeyond). Off by default: All
+  // keeps the bench's broken-up wedge free of contacts, but a follower left
+  // behind on a circle, its leader curving off to the side, cannot catch up
+  // at blind speed; Reverse alone did not help the bench.
+  enum class Blind { Off, Reverse, All };
+  Blind blind = Blind::Off;
   double blind_speed = 0.3;
 };
 
