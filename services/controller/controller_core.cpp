@@ -199,7 +199,7 @@ control::Command ControllerCore::followerStep(double t, double v, double w,
 
   const bool all_visible =
       std::all_of(leaders_.begin(), leaders_.end(), [&](int id) { return usable(id, t); });
-  if (all_visible && frame && !placed_) {
+  if (blind_ahead_ && all_visible && frame && !placed_) {  // only safety.blind: all asks
     // Near its place: lf (ell, alpha), 2lf (ell_ik, ell_jk) of the spec.
     const formation::Spec& spec = *robot_.follow;
     const auto& a = tracks_.at(leaders_[0]).view;

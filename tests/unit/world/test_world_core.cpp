@@ -61,6 +61,14 @@ const CameraShot& shotOf(const std::vector<CameraShot>& shots, int id) {
   throw std::runtime_error("no shot of robot " + std::to_string(id));
 }
 
+// The first frame goes out and robot `id` never answers its tick: what the
+// world makes of it 2 s later.
+WorldCore::Poll silentFromTheFirstFrame(WorldCore& core, int id) {
+  core.framesSent(0, core.cameraTick(0));
+  core.expect(id, 0, kT0, false);
+  return core.poll(id, kT0 + std::chrono::seconds(2));
+}
+
 // Every robot answers tick stamp_ns with a zero command (no pan command due).
 void answerAll(WorldCore& core, std::int64_t stamp_ns) {
   for (int id : core.world().ids()) {
@@ -333,9 +341,7 @@ TEST(WorldCore, ARevivedRobotIsAcceptedAgain) {
 TEST(WorldCore, ACameraRobotIsRevivedOnlyOnceItsVisionAnswersToo) {
   Started started(lockstep());
   WorldCore& core = started.core;
-  core.framesSent(0, core.cameraTick(0));
-  core.expect(2, 0, kT0, false);
-  ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  ASSERT_EQ(silentFromTheFirstFrame(core, 2), WorldCore::Poll::Dead);
   core.expect(2, 300 * kMs, kT0, false);
   EXPECT_FALSE(core.onCommand(2, {300 * kMs, 0.0, 0.0}, kT0)) << "its vision is still silent";
   EXPECT_FALSE(core.world().alive(2));
@@ -504,9 +510,7 @@ TEST(WorldCore, ADeadCameraRobotWhoseServicesAnswerItsProbeTickIsRevived) {
   // vision that frame's pan command: alive again, however late they come.
   Started s(lockstep());
   WorldCore& core = s.core;
-  core.framesSent(0, core.cameraTick(0));
-  core.expect(2, 0, kT0, false);
-  ASSERT_EQ(core.poll(2, kT0 + std::chrono::seconds(2)), WorldCore::Poll::Dead);
+  ASSERT_EQ(silentFromTheFirstFrame(core, 2), WorldCore::Poll::Dead);
   core.world().takeEvents();
   std::int64_t probe = -1;
   for (std::int64_t t = 10 * kMs; t <= 1100 * kMs && probe < 0; t += 10 * kMs) {

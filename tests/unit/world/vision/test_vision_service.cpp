@@ -42,6 +42,17 @@ dds::ParticipantOptions playedWorldOptions(int domain) {
   return o;
 }
 
+// A mono8 frame of one grey (nothing to see), unstamped.
+sensor_msgs::msg::dds_::Image_ grayFrame(std::uint32_t width, std::uint32_t height) {
+  sensor_msgs::msg::dds_::Image_ m;
+  m.width(width);
+  m.height(height);
+  m.step(width);
+  m.encoding("mono8");
+  m.data(std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height, 128));
+  return m;
+}
+
 TEST(VisionService, AnswersAWrongSizedFrameAsNothingSeenAndGoesOn) {
   test::ServiceProcess vision("visform-vision", 2, "tests/integration/world/three.yaml",
                               kWrongSizedDomain);
@@ -140,13 +151,7 @@ TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
         s.stamp(dds::toTime(0));
         s.angle(0.3);
         EXPECT_TRUE(pan.write(s));
-        sensor_msgs::msg::dds_::Image_ whole;
-        whole.width(640);
-        whole.height(480);
-        whole.step(640);
-        whole.encoding("mono8");
-        whole.data(std::vector<std::uint8_t>(640 * 480, 128));
-        EXPECT_TRUE(image.write(whole));
+        EXPECT_TRUE(image.write(grayFrame(640, 480)));
       },
       [&](milliseconds wait) -> std::optional<visform::msg::Pan> {
         auto a = pan_cmd.waitForSample(wait);
@@ -157,13 +162,8 @@ TEST(VisionService, ARealtimeWindowWaitsForItsPanState) {
   ASSERT_TRUE(ready.has_value()) << "the service never answered with the pan state";
   std::this_thread::sleep_for(milliseconds(200));
   pan_cmd.takeAll();  // answers to the other warm-up frames
-  sensor_msgs::msg::dds_::Image_ m;
+  sensor_msgs::msg::dds_::Image_ m = grayFrame(200, 100);
   m.header().stamp(dds::toTime(30'000'000));
-  m.width(200);
-  m.height(100);
-  m.step(200);
-  m.encoding("mono8");
-  m.data(std::vector<std::uint8_t>(200 * 100, 128));
   ASSERT_TRUE(image.write(m));
   std::this_thread::sleep_for(milliseconds(100));  // the frame is there first
   visform::msg::Pan p;
